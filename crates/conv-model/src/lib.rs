@@ -1,0 +1,3 @@
+//! conv-model: the checked scenario turned into physical components.
+
+pub mod ring;

@@ -1,0 +1,535 @@
+//! The checked scenario: what the checker hands to the model. Every physical
+//! value is in SI base units (rad for angles, rad/s for angular speeds) and
+//! carries the span of the text that set it, so that design checks and the
+//! simulator can point back at the input. Optional inputs with defaults carry
+//! the span of their block header.
+
+use conv_syntax::Span;
+
+/// A value in SI base units plus where it came from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Val {
+    pub si: f64,
+    pub span: Span,
+    /// True when the value is the schema's default, not written by the user.
+    pub defaulted: bool,
+}
+
+impl Val {
+    pub fn new(si: f64, span: Span) -> Val {
+        Val {
+            si,
+            span,
+            defaulted: false,
+        }
+    }
+
+    pub fn default_at(si: f64, span: Span) -> Val {
+        Val {
+            si,
+            span,
+            defaulted: true,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// The label of the `scenario` block (`scenario "li2022-amt-8-gear"`).
+    pub name: String,
+    pub title: Option<String>,
+    pub span: Span,
+    /// Drives in the order written; at least one.
+    pub drives: Vec<Drive>,
+    pub belt: Belt,
+    pub take_up: TakeUp,
+    pub start: Start,
+    pub simulate: Simulate,
+    pub limits: Limits,
+    pub probes: Vec<Probe>,
+    pub expectations: Vec<Expectation>,
+}
+
+/// Design limits used by the static checks and by report verdicts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limits {
+    /// Largest allowed belt acceleration; default 0.3 m/s^2 (the industrial limit the paper quotes).
+    pub max_acceleration: Val,
+    /// Least allowed drive-pulley slip margin F_2 (e^(mu alpha) - 1) / (F_1 - F_2); default 1.0.
+    pub min_slip_margin: Val,
+    /// A ramp should last at least this many fundamental belt periods; default 3.
+    pub min_ramp_periods: Val,
+    /// Damping torque at rated speed above this fraction of the motor's rated torque is implausible; default 0.2.
+    pub max_drag_fraction: Val,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Drive {
+    pub name: String,
+    pub span: Span,
+    /// Index into `Belt::elements` of the pulley this drive turns. The head
+    /// drive (named `head`, or the first drive without `at`) turns the loop's
+    /// start, which is `DriveLocation::Head`.
+    pub at: DriveLocation,
+    pub motor: Motor,
+    pub clutch: Option<Clutch>,
+    pub gearbox: Option<Gearbox>,
+    pub reducer: Reducer,
+    pub pulley: DrivePulley,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DriveLocation {
+    /// The head pulley: the start (and end) of the loop.
+    Head,
+    /// A pulley in the loop, by index into `Belt::elements`.
+    Pulley(usize),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Motor {
+    /// Three-phase induction motor on the Kloss curve (eq. 25).
+    Induction(InductionMotor),
+    /// A speed-controlled (VFD) motor whose speed follows the start curve,
+    /// limited by its torque.
+    Vfd(VfdMotor),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct InductionMotor {
+    pub span: Span,
+    /// n_1, rad/s.
+    pub synchronous_speed: Val,
+    /// Rated speed, rad/s.
+    pub rated_speed: Val,
+    /// T_max, N*m.
+    pub breakdown_torque: Val,
+    /// s_m, dimensionless.
+    pub critical_slip: Val,
+    /// kg*m^2.
+    pub rotor_inertia: Val,
+    /// Rated power, W, if given (used in messages only).
+    pub rated_power: Option<Val>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct VfdMotor {
+    pub span: Span,
+    /// Motor speed at which the belt reaches the target speed, rad/s.
+    pub rated_speed: Val,
+    /// Torque limit of the drive, N*m.
+    pub max_torque: Val,
+    pub rotor_inertia: Val,
+    /// Proportional gain of the speed loop, N*m per rad/s.
+    pub speed_gain: Val,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Clutch {
+    /// Delivers the torque the TCU's eq. 23 law asks for, up to `capacity`
+    /// (the paper's own simulation, reference section 4).
+    TorqueControlled { span: Span, capacity: Val },
+    /// Torque from actuator travel, eq. 7: mu [K1 d + K2 d^2 + K3 d^3], d = x - x0.
+    Dry(DryClutch),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct DryClutch {
+    pub span: Span,
+    pub facing_friction: Val,
+    /// N*m per m of travel beyond the touch point (K1 already includes the friction radius).
+    pub k1: Val,
+    pub k2: Val,
+    pub k3: Val,
+    /// x0, m.
+    pub touch_point: Val,
+    /// Full actuator travel, m.
+    pub max_travel: Val,
+    /// Actuator time constant, s.
+    pub actuator_time: Val,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gearbox {
+    pub span: Span,
+    /// J_i, kg*m^2.
+    pub input_inertia: Val,
+    /// J_t (the paper's output-side inertia of the AMT), kg*m^2.
+    pub output_inertia: Val,
+    /// C_i, N*m*s/rad.
+    pub input_damping: Val,
+    /// C_o, N*m*s/rad.
+    pub output_damping: Val,
+    /// eta_g, 0..1.
+    pub efficiency: Val,
+    /// i_g per gear, gear 1 first; strictly decreasing.
+    pub gears: Vec<Val>,
+    pub gears_span: Span,
+    pub shift: ShiftTiming,
+}
+
+/// The upshift sequence of reference section 7, each phase a duration in s.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShiftTiming {
+    pub span: Span,
+    /// Clutch torque falls to zero.
+    pub release: Val,
+    /// Clutch open, no torque.
+    pub open: Val,
+    /// Gear lever to neutral.
+    pub neutral: Val,
+    /// Select the new gate.
+    pub select: Val,
+    /// Into the higher gear (synchroniser).
+    pub engage_gear: Val,
+    /// Clutch closes the bearing gap, no torque.
+    pub close_gap: Val,
+    /// Torque rises to the touch (half-engagement) point.
+    pub touch: Val,
+}
+
+impl ShiftTiming {
+    pub fn total(&self) -> f64 {
+        self.release.si
+            + self.open.si
+            + self.neutral.si
+            + self.select.si
+            + self.engage_gear.si
+            + self.close_gap.si
+            + self.touch.si
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reducer {
+    pub span: Span,
+    /// i_r.
+    pub ratio: Val,
+    /// J_r at the reducer's output shaft, kg*m^2.
+    pub inertia: Val,
+    /// eta_r, 0..1.
+    pub efficiency: Val,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrivePulley {
+    pub span: Span,
+    /// r_d, m.
+    pub radius: Val,
+    /// alpha, rad.
+    pub wrap: Val,
+    /// mu between belt and lagging.
+    pub friction: Val,
+    /// Pulley inertia about its shaft, kg*m^2 (0 when lumped in the belt mass).
+    pub inertia: Val,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Belt {
+    pub span: Span,
+    /// The loop in running order from the head pulley.
+    pub elements: Vec<BeltElement>,
+    pub stiffness: Spread,
+    pub damping: Spread,
+    /// Total resistance F_f, N, spread over units in proportion to moving mass
+    /// unless a segment gives its own.
+    pub resistance: Option<Val>,
+    /// Speed below which Coulomb resistance is smoothed (tanh(v / v_s)), m/s.
+    pub resistance_smoothing: Val,
+}
+
+impl Belt {
+    pub fn segments(&self) -> impl Iterator<Item = &Segment> {
+        self.elements.iter().filter_map(|e| match e {
+            BeltElement::Segment(s) => Some(s),
+            BeltElement::Pulley(_) => None,
+        })
+    }
+
+    /// Every mass of the loop: segments (belt, rollers and load) and pulleys, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.elements
+            .iter()
+            .map(|e| match e {
+                BeltElement::Segment(s) => s.mass.si + s.load.si,
+                BeltElement::Pulley(p) => p.mass.si,
+            })
+            .sum()
+    }
+
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.elements.iter().position(|e| e.name() == name)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum BeltElement {
+    Segment(Segment),
+    Pulley(LoopPulley),
+}
+
+impl BeltElement {
+    pub fn name(&self) -> &str {
+        match self {
+            BeltElement::Segment(s) => &s.name,
+            BeltElement::Pulley(p) => &p.name,
+        }
+    }
+
+    pub fn span(&self) -> Span {
+        match self {
+            BeltElement::Segment(s) => s.span,
+            BeltElement::Pulley(p) => p.span,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    pub name: String,
+    pub span: Span,
+    /// Belt plus idler rollers, kg (a per-metre input is already multiplied by the length).
+    pub mass: Val,
+    /// Bulk load carried, kg.
+    pub load: Val,
+    /// Number of lumped units this segment is cut into.
+    pub units: usize,
+    pub units_span: Span,
+    /// m, if given (needed for per-metre inputs).
+    pub length: Option<Val>,
+    /// Lift over the segment (end minus start height), m; default 0.
+    pub lift: Val,
+    /// This segment's share of the resistance, N, if given.
+    pub resistance: Option<Val>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoopPulley {
+    pub name: String,
+    pub span: Span,
+    /// Equivalent translating mass, kg.
+    pub mass: Val,
+}
+
+/// A stiffness or damping value with its meaning made explicit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spread {
+    /// N/m for stiffness, N*s/m for damping.
+    pub value: Val,
+    pub per: Per,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Per {
+    /// The spring rate of the whole loop: every one of the n elements in series
+    /// is n times stiffer.
+    Loop,
+    /// The spring rate of each element between two units.
+    Unit,
+    /// The spring rate of one metre of belt (EA / 1 m): an element of length l
+    /// has value / (l / 1 m).
+    Metre,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum TakeUp {
+    /// A gravity take-up: a carriage of `mass` pulled by `force` (counterweight),
+    /// carrying two belt strands, at `at`.
+    Gravity {
+        span: Span,
+        force: Val,
+        mass: Val,
+        /// Carriage travel available from its initial position, m (either way).
+        travel: Val,
+        at: Location,
+    },
+    /// A fixed (screw) take-up: the loop is pre-tensioned to `pretension` and
+    /// its length is fixed.
+    Fixed {
+        span: Span,
+        pretension: Val,
+        at: Location,
+    },
+}
+
+impl TakeUp {
+    pub fn at(&self) -> Location {
+        match self {
+            TakeUp::Gravity { at, .. } | TakeUp::Fixed { at, .. } => *at,
+        }
+    }
+
+    /// The tension each strand sees at the take-up when the belt is at rest, N.
+    pub fn strand_tension(&self) -> f64 {
+        match self {
+            TakeUp::Gravity { force, .. } => force.si / 2.0,
+            TakeUp::Fixed { pretension, .. } => pretension.si,
+        }
+    }
+}
+
+/// A place in the loop: the start or end of an element.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Location {
+    pub element: usize,
+    pub end: End,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    Start,
+    End,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Start {
+    /// Eq. 5: one N = 4 trapezoid per gear through an AMT.
+    Segmented(Segmented),
+    /// One classical curve (eq. 1-4) followed by a speed-controlled drive.
+    Curve(CurveStart),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segmented {
+    pub span: Span,
+    pub gears: Vec<GearStep>,
+    /// Proportional gain of the TCU's feedback on output-shaft acceleration
+    /// error, as a fraction of the feed-forward inertia term (dimensionless);
+    /// default 1.
+    pub feedback_gain: Val,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct GearStep {
+    /// 1-based gear number as written (`gear 3 { ... }`).
+    pub gear: usize,
+    pub span: Span,
+    /// T_k, s.
+    pub ramp: Val,
+    /// Run time after the ramp, s.
+    pub hold: Val,
+    /// Explicit a_kmax, m/s^2, if written.
+    pub a_max: Option<Val>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CurveKind {
+    Sine,
+    Triangular,
+    Trapezoid { n: u32 },
+    Parabolic,
+}
+
+impl CurveKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            CurveKind::Sine => "sine",
+            CurveKind::Triangular => "triangular",
+            CurveKind::Trapezoid { .. } => "trapezoid",
+            CurveKind::Parabolic => "parabolic",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveStart {
+    pub span: Span,
+    pub kind: CurveKind,
+    pub kind_span: Span,
+    /// v_b, m/s.
+    pub target_speed: Val,
+    /// T, s.
+    pub time: Val,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulate {
+    pub span: Span,
+    /// End time, s (absolute; `end_of_start` already resolved).
+    pub until: Val,
+    pub output_every: Val,
+    pub rtol: Val,
+    /// Absolute tolerance on belt displacements, m; other states are scaled from it.
+    pub atol: Val,
+    pub max_step: Val,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe {
+    pub name: String,
+    pub span: Span,
+    pub target: ProbeTarget,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ProbeTarget {
+    /// Unit `unit` (1-based, as written) of belt element `element` (a segment).
+    Unit { element: usize, unit: usize },
+    /// A pulley of the loop (its translating mass).
+    Pulley { element: usize },
+}
+
+/// `max(front.acceleration) <= 0.3 m/s^2`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expectation {
+    pub span: Span,
+    /// The text of the left-hand side as written, for reports.
+    pub text: String,
+    pub aggregate: Aggregate,
+    pub signal: Signal,
+    pub compare: conv_syntax::ast::Compare,
+    pub value: Val,
+    /// Absolute tolerance in SI (a `%` tolerance is already multiplied out).
+    pub tolerance: Option<Val>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Aggregate {
+    Max,
+    Min,
+    /// Largest absolute value.
+    MaxAbs,
+    /// The value at the end of the run.
+    Final,
+}
+
+/// A recorded time series an expectation or report can refer to.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Signal {
+    /// A probe quantity: `front.speed` etc.
+    Probe {
+        probe: usize,
+        quantity: ProbeQuantity,
+    },
+    /// `belt.acceleration`, `belt.speed`, `belt.jerk`: over every probe.
+    Belt(ProbeQuantity),
+    /// `head.slip_margin`, `head.tight_tension`, ... of drive `drive`.
+    Drive {
+        drive: usize,
+        quantity: DriveQuantity,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ProbeQuantity {
+    Speed,
+    Acceleration,
+    Jerk,
+    Tension,
+    Position,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DriveQuantity {
+    SlipMargin,
+    TightTension,
+    LooseTension,
+    MotorSpeed,
+    MotorTorque,
+    ClutchTorque,
+    ClutchHeat,
+    OutputSpeed,
+    OutputAcceleration,
+    OutputJerk,
+}

@@ -1,0 +1,14 @@
+//! conv-syntax: the .conv grammar (`grammar/conv.pest`), the syntax tree with
+//! byte spans, the source map, and the one diagnostic type every later stage
+//! uses. This crate knows nothing of units, physics, the solver or LSP.
+
+pub mod ast;
+pub mod diag;
+pub mod parser;
+pub mod source;
+pub mod span;
+
+pub use diag::{Diagnostic, Label, Severity};
+pub use parser::{parse, Parsed};
+pub use source::{LineCol, SourceFile, SourceMap};
+pub use span::{FileId, Span, Spanned};
