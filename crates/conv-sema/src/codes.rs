@@ -1,0 +1,36 @@
+//! Every diagnostic code the checker emits, in one place. Each has a fixture
+//! under tests/fixtures and an entry in docs/diagnostics.md.
+
+pub const NAME_UNKNOWN: &str = "conv::name::unknown";
+pub const NAME_DUPLICATE: &str = "conv::name::duplicate";
+pub const SCHEMA_UNKNOWN_BLOCK: &str = "conv::schema::unknown_block";
+pub const SCHEMA_UNKNOWN_TYPE: &str = "conv::schema::unknown_type";
+pub const SCHEMA_UNKNOWN_FIELD: &str = "conv::schema::unknown_field";
+pub const SCHEMA_DUPLICATE_FIELD: &str = "conv::schema::duplicate_field";
+pub const SCHEMA_DUPLICATE_BLOCK: &str = "conv::schema::duplicate_block";
+pub const SCHEMA_MISSING_FIELD: &str = "conv::schema::missing_field";
+pub const SCHEMA_MISSING_BLOCK: &str = "conv::schema::missing_block";
+pub const SCHEMA_WRONG_KIND: &str = "conv::schema::wrong_kind";
+pub const SCHEMA_QUALIFIER: &str = "conv::schema::qualifier";
+pub const SCHEMA_LABEL: &str = "conv::schema::label";
+pub const SCHEMA_MISPLACED: &str = "conv::schema::misplaced";
+pub const UNITS_MISMATCH: &str = "conv::units::mismatch";
+pub const UNITS_UNKNOWN: &str = "conv::units::unknown";
+pub const UNITS_SYNTAX: &str = "conv::units::syntax";
+pub const UNITS_OPERANDS: &str = "conv::units::operands";
+pub const EXPR_EXPONENT: &str = "conv::expr::exponent";
+pub const EXPR_FUNCTION: &str = "conv::expr::function";
+pub const EXPR_CYCLE: &str = "conv::expr::cycle";
+pub const EXPR_NOT_FINITE: &str = "conv::expr::not_finite";
+pub const RANGE_OUT_OF_RANGE: &str = "conv::range::out_of_range";
+pub const RANGE_GEAR_ORDER: &str = "conv::range::gear_order";
+pub const IMPORT_NOT_FOUND: &str = "conv::import::not_found";
+pub const IMPORT_CYCLE: &str = "conv::import::cycle";
+pub const IMPORT_UNKNOWN_NAME: &str = "conv::import::unknown_name";
+pub const IMPORT_CONTENT: &str = "conv::import::content";
+pub const TEMPLATE_UNKNOWN: &str = "conv::template::unknown";
+pub const TEMPLATE_KIND: &str = "conv::template::kind";
+pub const REF_UNKNOWN: &str = "conv::ref::unknown";
+pub const REF_INDEX: &str = "conv::ref::index";
+pub const EXPECT_SIGNAL: &str = "conv::expect::signal";
+pub const EXPECT_FORM: &str = "conv::expect::form";

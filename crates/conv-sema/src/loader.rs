@@ -1,0 +1,272 @@
+//! Loads a root file and everything it imports: the shipped standard library
+//! (`use std::motors::...`, compiled into the binary so a bare `convc` needs no
+//! install tree) and files relative to the importer (`use "site.conv"`).
+
+use crate::codes;
+use conv_syntax::ast::{File, Item, UseSource};
+use conv_syntax::{parse, Diagnostic, FileId, SourceFile, SourceMap, Span};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// The standard library, one module per file of `stdlib/`.
+pub const STDLIB: &[(&str, &str)] = &[
+    ("curves", include_str!("../../../stdlib/curves.conv")),
+    ("motors", include_str!("../../../stdlib/motors.conv")),
+    ("gearboxes", include_str!("../../../stdlib/gearboxes.conv")),
+];
+
+/// Where file text comes from: the disk for the CLI, open editor buffers for
+/// the language server.
+pub trait FileSystem {
+    fn read(&self, path: &Path) -> std::io::Result<String>;
+}
+
+pub struct RealFs;
+
+impl FileSystem for RealFs {
+    fn read(&self, path: &Path) -> std::io::Result<String> {
+        std::fs::read_to_string(path)
+    }
+}
+
+/// One name a `use` brings into a file's scope.
+#[derive(Clone, Debug)]
+pub struct Import {
+    pub from: FileId,
+    /// `Some(name)`: only that name; `None`: every let and template.
+    pub name: Option<(String, Span)>,
+    pub span: Span,
+}
+
+#[derive(Debug, Default)]
+pub struct Loaded {
+    pub sources: SourceMap,
+    /// Parsed files by `FileId`.
+    pub files: Vec<File>,
+    pub imports: HashMap<FileId, Vec<Import>>,
+    pub had_syntax_errors: bool,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Loaded {
+    pub fn file(&self, id: FileId) -> &File {
+        &self.files[id.0 as usize]
+    }
+}
+
+struct Loader<'a> {
+    fs: &'a dyn FileSystem,
+    out: Loaded,
+    /// Files being loaded, for cycle detection.
+    stack: Vec<FileId>,
+    std_ids: HashMap<&'static str, FileId>,
+}
+
+/// Loads `root` and its imports. Never fails: problems become diagnostics.
+pub fn load(root: SourceFile, fs: &dyn FileSystem) -> (Loaded, FileId) {
+    let mut loader = Loader {
+        fs,
+        out: Loaded::default(),
+        stack: Vec::new(),
+        std_ids: HashMap::new(),
+    };
+    let id = loader.add(root);
+    loader.process(id);
+    (loader.out, id)
+}
+
+impl Loader<'_> {
+    fn add(&mut self, source: SourceFile) -> FileId {
+        let text = source.text.clone();
+        let id = self.out.sources.add(source);
+        let parsed = parse(id, &text);
+        if !parsed.diagnostics.is_empty() {
+            self.out.had_syntax_errors = true;
+        }
+        self.out.diagnostics.extend(parsed.diagnostics);
+        self.out.files.push(parsed.file);
+        id
+    }
+
+    fn process(&mut self, id: FileId) {
+        self.stack.push(id);
+        let uses: Vec<_> = self
+            .out
+            .file(id)
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Use(u) => Some(u.clone()),
+                _ => None,
+            })
+            .collect();
+        for u in uses {
+            match &u.source {
+                UseSource::Module(path) => self.use_module(id, path, u.span),
+                UseSource::File {
+                    path,
+                    path_span,
+                    name,
+                } => {
+                    let name = name.as_ref().map(|n| (n.name.clone(), n.span));
+                    self.use_file(id, path, *path_span, name, u.span)
+                }
+            }
+        }
+        self.stack.pop();
+    }
+
+    fn use_module(&mut self, importer: FileId, path: &[conv_syntax::ast::Ident], span: Span) {
+        let names: Vec<&str> = path.iter().map(|p| p.name.as_str()).collect();
+        if names.first() != Some(&"std") || names.len() < 2 || names.len() > 3 {
+            let d = Diagnostic::error(codes::IMPORT_NOT_FOUND, format!("cannot import `{}`", names.join("::")))
+                .with_primary(span, "not a library module")
+                .with_help(format!(
+                    "library modules are `std::NAME` or `std::NAME::ITEM` with NAME one of {}; import a file with `use \"path/file.conv\"`",
+                    module_list()
+                ));
+            self.out.diagnostics.push(d);
+            return;
+        }
+        let module_ident = &path[1];
+        let Some(&(module, text)) = STDLIB.iter().find(|(m, _)| *m == module_ident.name) else {
+            let mut d = Diagnostic::error(
+                codes::IMPORT_NOT_FOUND,
+                format!("no library module `std::{}`", module_ident.name),
+            )
+            .with_primary(module_ident.span, "no such module");
+            d = match crate::suggest::closest(&module_ident.name, STDLIB.iter().map(|(m, _)| *m)) {
+                Some(s) => d.with_help(format!(
+                    "did you mean `std::{s}`? The library has {}",
+                    module_list()
+                )),
+                None => d.with_help(format!("the library has {}", module_list())),
+            };
+            self.out.diagnostics.push(d);
+            return;
+        };
+        let id = match self.std_ids.get(module) {
+            Some(&id) => id,
+            None => {
+                let id = self.add(SourceFile::new(format!("std::{module}"), None, text));
+                self.std_ids.insert(module, id);
+                self.process(id);
+                id
+            }
+        };
+        let name = path.get(2).map(|n| (n.name.clone(), n.span));
+        self.out.imports.entry(importer).or_default().push(Import {
+            from: id,
+            name,
+            span,
+        });
+    }
+
+    fn use_file(
+        &mut self,
+        importer: FileId,
+        rel: &str,
+        path_span: Span,
+        name: Option<(String, Span)>,
+        span: Span,
+    ) {
+        let base = self
+            .out
+            .sources
+            .get(importer)
+            .path
+            .as_ref()
+            .and_then(|p| p.parent().map(Path::to_path_buf))
+            .unwrap_or_else(|| PathBuf::from("."));
+        let joined = base.join(rel);
+        let path = std::fs::canonicalize(&joined).unwrap_or(joined.clone());
+        if let Some(existing) = self.out.sources.find_path(&path) {
+            if self.stack.contains(&existing) {
+                let chain: Vec<String> = self
+                    .stack
+                    .iter()
+                    .skip_while(|&&f| f != existing)
+                    .map(|&f| self.out.sources.get(f).name.clone())
+                    .chain(std::iter::once(self.out.sources.get(existing).name.clone()))
+                    .collect();
+                self.out.diagnostics.push(
+                    Diagnostic::error(codes::IMPORT_CYCLE, "import cycle")
+                        .with_primary(
+                            path_span,
+                            "this import leads back to a file that is still being loaded",
+                        )
+                        .with_note(format!("cycle: {}", chain.join(" -> ")))
+                        .with_help(
+                            "move the shared definitions into a third file that both import",
+                        ),
+                );
+                return;
+            }
+            self.out.imports.entry(importer).or_default().push(Import {
+                from: existing,
+                name,
+                span,
+            });
+            return;
+        }
+        match self.fs.read(&path) {
+            Ok(text) => {
+                let display = joined.display().to_string();
+                let id = self.add(SourceFile::new(display, Some(path), text));
+                self.process(id);
+                self.check_library_content(id);
+                self.out.imports.entry(importer).or_default().push(Import {
+                    from: id,
+                    name,
+                    span,
+                });
+            }
+            Err(err) => {
+                self.out.diagnostics.push(
+                    Diagnostic::error(codes::IMPORT_NOT_FOUND, format!("cannot read `{rel}`"))
+                        .with_primary(path_span, err.to_string())
+                        .with_help(format!(
+                            "the path is relative to the importing file's folder: {}",
+                            base.display()
+                        )),
+                );
+            }
+        }
+    }
+
+    /// An imported file may only define constants and templates (and import
+    /// others): a scenario's blocks come from the root file alone.
+    fn check_library_content(&mut self, id: FileId) {
+        let spans: Vec<Span> = self
+            .out
+            .file(id)
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Block(b) => Some(b.header_span),
+                Item::Probe(p) => Some(p.name.span),
+                _ => None,
+            })
+            .collect();
+        for span in spans {
+            self.out.diagnostics.push(
+                Diagnostic::error(
+                    codes::IMPORT_CONTENT,
+                    "an imported file may only hold `let`, `template` and `use`",
+                )
+                .with_primary(span, "this is not imported")
+                .with_help(
+                    "wrap the block in `template NAME = ...` and start from it with `from NAME`",
+                ),
+            );
+        }
+    }
+}
+
+fn module_list() -> String {
+    STDLIB
+        .iter()
+        .map(|(m, _)| format!("`std::{m}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

@@ -1,0 +1,1293 @@
+//! The checker's driver: scopes, field paths, and the typed lowering of every
+//! block into the checked [`Scenario`]. It never stops at the first problem:
+//! each block is lowered on its own, and the scenario is produced only when
+//! nothing was wrong.
+
+use crate::children::match_blocks;
+use crate::codes;
+use crate::eval::{builtins, Binding, Evaluator, Scope, Value};
+use crate::fields::{self, show, Fields};
+use crate::loader::Loaded;
+use crate::merge::{merge, MBlock, MEntry, Templates};
+use crate::scenario::*;
+use crate::schema::{self, BlockSpec};
+use crate::suggest;
+use conv_syntax::ast::{Expr, ExprKind, Item, PathSeg};
+use conv_syntax::{Diagnostic, FileId, Span};
+use conv_units::parse_unit;
+use std::collections::HashMap;
+
+pub struct Lowered {
+    pub scenario: Option<Scenario>,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+pub fn lower(loaded: &Loaded, root: FileId) -> Lowered {
+    let mut diags = Vec::new();
+    let (scopes, templates) = build_scopes(loaded, &mut diags);
+
+    // Top-level blocks of the root file, with templates applied.
+    let root_file = loaded.file(root);
+    let blocks: Vec<MBlock> = root_file
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            Item::Block(b) => Some(merge(b, root, &templates, &mut diags)),
+            _ => None,
+        })
+        .collect();
+    let matched = match_blocks(
+        &mut diags,
+        schema::TOP_LEVEL,
+        blocks.iter(),
+        None,
+        !loaded.had_syntax_errors,
+    );
+
+    let mut field_paths = HashMap::new();
+    for (spec, b) in &matched {
+        index_fields(spec, b, &block_path(spec, b), &mut field_paths);
+    }
+    let is_unit = |name: &str| parse_unit(name).is_ok();
+    let mut ev = Evaluator::new(&scopes, &field_paths, &is_unit);
+    for (name, q) in builtins() {
+        // Built-ins are in every scope unless a file defines the name itself.
+        let _ = (name, q);
+    }
+
+    // Constants are checked even when unused, so a bad `let` is never silent.
+    for item in &root_file.items {
+        if let Item::Let(l) = item {
+            ev.eval_def(&l.name.name, root, &l.value, l.span, l.value.span);
+        }
+    }
+
+    let mut cx = Cx { ev, diags };
+    let scenario = cx.scenario(&matched, loaded, root);
+    let mut diagnostics = cx.diags;
+    diagnostics.extend(cx.ev.diagnostics);
+    let ok = !diagnostics.iter().any(|d| d.is_error())
+        && !loaded.diagnostics.iter().any(|d| d.is_error());
+    Lowered {
+        scenario: if ok { scenario } else { None },
+        diagnostics,
+    }
+}
+
+fn build_scopes(
+    loaded: &Loaded,
+    diags: &mut Vec<Diagnostic>,
+) -> (HashMap<FileId, Scope>, Templates) {
+    // Each file's own definitions first.
+    let mut own_lets: HashMap<FileId, HashMap<String, Binding>> = HashMap::new();
+    let mut own_templates: Templates = HashMap::new();
+    for (id, _) in loaded.sources.files() {
+        let mut lets = HashMap::new();
+        let mut temps = HashMap::new();
+        let mut first: HashMap<String, Span> = HashMap::new();
+        for item in &loaded.file(id).items {
+            let (name, span) = match item {
+                Item::Let(l) => (&l.name, l.span),
+                Item::Template(t) => (&t.name, t.span),
+                _ => continue,
+            };
+            if let Some(prev) = first.get(&name.name) {
+                diags.push(
+                    Diagnostic::error(
+                        codes::NAME_DUPLICATE,
+                        format!("`{}` is defined twice", name.name),
+                    )
+                    .with_primary(name.span, "defined again here")
+                    .with_secondary(*prev, "first defined here")
+                    .with_help("rename one of them"),
+                );
+                continue;
+            }
+            if builtins().iter().any(|(b, _)| *b == name.name) || name.name == "end_of_start" {
+                diags.push(
+                    Diagnostic::error(
+                        codes::NAME_DUPLICATE,
+                        format!("`{}` is a built-in name", name.name),
+                    )
+                    .with_primary(name.span, "cannot be redefined")
+                    .with_help("choose another name"),
+                );
+                continue;
+            }
+            first.insert(name.name.clone(), name.span);
+            match item {
+                Item::Let(l) => {
+                    lets.insert(
+                        l.name.name.clone(),
+                        Binding::Let {
+                            file: id,
+                            expr: l.value.clone(),
+                            span,
+                        },
+                    );
+                }
+                Item::Template(t) => {
+                    temps.insert(t.name.name.clone(), (id, t.block.clone()));
+                }
+                _ => {}
+            }
+        }
+        own_lets.insert(id, lets);
+        own_templates.insert(id, temps);
+    }
+    let mut scopes = HashMap::new();
+    let mut templates: Templates = HashMap::new();
+    for (id, _) in loaded.sources.files() {
+        let mut scope = Scope::default();
+        for (name, q) in builtins() {
+            scope.names.insert(name.to_string(), Binding::Builtin(q));
+        }
+        let mut temps = own_templates[&id].clone();
+        for import in loaded.imports.get(&id).into_iter().flatten() {
+            let lets = &own_lets[&import.from];
+            let ts = &own_templates[&import.from];
+            match &import.name {
+                Some((name, span)) => {
+                    if let Some(b) = lets.get(name) {
+                        scope.names.insert(name.clone(), b.clone());
+                    } else if let Some(t) = ts.get(name) {
+                        temps.insert(name.clone(), t.clone());
+                    } else {
+                        let all: Vec<&str> =
+                            lets.keys().chain(ts.keys()).map(String::as_str).collect();
+                        diags.push(
+                            Diagnostic::error(
+                                codes::IMPORT_UNKNOWN_NAME,
+                                format!(
+                                    "`{}` has no `{name}`",
+                                    loaded.sources.get(import.from).name
+                                ),
+                            )
+                            .with_primary(*span, "not defined there")
+                            .with_help(suggest::help_for(name, &all, "name")),
+                        );
+                    }
+                }
+                None => {
+                    for (n, b) in lets {
+                        scope.names.insert(n.clone(), b.clone());
+                    }
+                    for (n, t) in ts {
+                        temps.insert(n.clone(), t.clone());
+                    }
+                }
+            }
+        }
+        for (n, b) in &own_lets[&id] {
+            scope.names.insert(n.clone(), b.clone());
+        }
+        scopes.insert(id, scope);
+        templates.insert(id, temps);
+    }
+    (scopes, templates)
+}
+
+/// The dotted path other fields use to refer to a block's fields.
+fn block_path(spec: &BlockSpec, b: &MBlock) -> String {
+    match spec.label {
+        schema::LabelRule::Name => b.first_label().unwrap_or_else(|| spec.kind.into()),
+        _ => spec.kind.to_string(),
+    }
+}
+
+fn index_fields(
+    spec: &'static BlockSpec,
+    b: &MBlock,
+    path: &str,
+    out: &mut HashMap<String, Binding>,
+) {
+    for e in &b.entries {
+        match e {
+            MEntry::Field(file, f)
+                if spec
+                    .field(&f.name.name)
+                    .is_some_and(|fs| fs.ty != schema::FieldType::Location) =>
+            {
+                out.entry(format!("{path}.{}", f.name.name))
+                    .or_insert(Binding::Field {
+                        file: *file,
+                        expr: f.value.clone(),
+                        span: f.span,
+                    });
+            }
+            MEntry::Block(child) => {
+                let Some(cspec) = spec.children.iter().find(|c| c.kind == child.kind.name) else {
+                    continue;
+                };
+                if cspec.label == schema::LabelRule::Number {
+                    continue;
+                }
+                let seg = match cspec.label {
+                    schema::LabelRule::Name => child.first_label().unwrap_or_default(),
+                    _ => cspec.kind.to_string(),
+                };
+                index_fields(cspec, child, &format!("{path}.{seg}"), out);
+            }
+            _ => {}
+        }
+    }
+}
+
+struct Cx<'a> {
+    ev: Evaluator<'a>,
+    diags: Vec<Diagnostic>,
+}
+
+impl Cx<'_> {
+    fn read(&mut self, spec: &'static BlockSpec, b: &MBlock, path: &str) -> Fields {
+        fields::read(&mut self.ev, spec, b, path)
+    }
+
+    fn children<'b>(
+        &mut self,
+        spec: &'static BlockSpec,
+        b: &'b MBlock,
+    ) -> Vec<(&'static BlockSpec, &'b MBlock)> {
+        let title = fields::block_title(spec);
+        match_blocks(
+            &mut self.diags,
+            spec.children,
+            b.blocks(),
+            Some((&title, b.header_span)),
+            true,
+        )
+    }
+
+    fn scenario(
+        &mut self,
+        matched: &[(&'static BlockSpec, &MBlock)],
+        loaded: &Loaded,
+        root: FileId,
+    ) -> Option<Scenario> {
+        fn of<'m, 'b>(
+            matched: &'m [(&'static BlockSpec, &'b MBlock)],
+            kind: &'static str,
+        ) -> impl Iterator<Item = (&'static BlockSpec, &'b MBlock)> + 'm {
+            matched.iter().filter(move |(s, _)| s.kind == kind).copied()
+        }
+
+        let meta = of(matched, "scenario").next().map(|(spec, b)| {
+            let f = self.read(spec, b, "scenario");
+            (
+                b.first_label().unwrap_or_default(),
+                f.text("title"),
+                b.header_span,
+            )
+        });
+        let belt = of(matched, "belt")
+            .next()
+            .and_then(|(spec, b)| self.belt(spec, b));
+        let drives: Vec<Option<Drive>> = of(matched, "drive")
+            .map(|(spec, b)| self.drive(spec, b, belt.as_ref()))
+            .collect();
+        self.check_drive_names(&of(matched, "drive").map(|(_, b)| b).collect::<Vec<_>>());
+        let take_up = of(matched, "take_up")
+            .next()
+            .and_then(|(spec, b)| self.take_up(spec, b, belt.as_ref()));
+        let head_gearbox = drives
+            .iter()
+            .flatten()
+            .find(|d| d.at == DriveLocation::Head)
+            .and_then(|d| d.gearbox.clone());
+        let start = of(matched, "start")
+            .next()
+            .and_then(|(spec, b)| self.start(spec, b));
+        self.ev.end_of_start = start
+            .as_ref()
+            .map(|s| end_of_start(s, head_gearbox.as_ref()));
+        let simulate = of(matched, "simulate")
+            .next()
+            .and_then(|(spec, b)| self.simulate(spec, b));
+        let limits = match of(matched, "limits").next() {
+            Some((spec, b)) => self.limits(spec, b),
+            None => self.limits_default(),
+        };
+        let drives_ok: Option<Vec<Drive>> = drives.into_iter().collect();
+        let probes = self.probes(loaded, root, belt.as_ref());
+        let expectations = self.expectations(
+            of(matched, "expect").map(|(_, b)| b).collect(),
+            &probes,
+            drives_ok.as_deref().unwrap_or(&[]),
+        );
+
+        let (name, title, span) = meta?;
+        Some(Scenario {
+            name,
+            title,
+            span,
+            drives: drives_ok?,
+            belt: belt?,
+            take_up: take_up?,
+            start: start?,
+            simulate: simulate?,
+            limits: limits?,
+            probes: probes?,
+            expectations: expectations?,
+        })
+    }
+
+    fn check_drive_names(&mut self, blocks: &[&MBlock]) {
+        let mut seen: HashMap<String, Span> = HashMap::new();
+        for b in blocks {
+            let Some(label) = b.labels.first() else {
+                continue;
+            };
+            if let Some(first) = seen.get(&label.text()) {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::NAME_DUPLICATE,
+                        format!("two drives are named `{}`", label.text()),
+                    )
+                    .with_primary(label.span, "named again here")
+                    .with_secondary(*first, "first named here")
+                    .with_help("give each drive its own name"),
+                );
+            } else {
+                seen.insert(label.text(), label.span);
+            }
+        }
+    }
+
+    fn drive(
+        &mut self,
+        spec: &'static BlockSpec,
+        b: &MBlock,
+        belt: Option<&Belt>,
+    ) -> Option<Drive> {
+        let name = b.first_label().unwrap_or_default();
+        let f = self.read(spec, b, &name);
+        let children = self.children(spec, b);
+        let mut motor = None;
+        let mut clutch = None;
+        let mut gearbox = None;
+        let mut reducer = None;
+        let mut pulley = None;
+        let mut ok = true;
+        for (cspec, cb) in &children {
+            let path = format!("{name}.{}", cspec.kind);
+            let cf = self.read(cspec, cb, &path);
+            match (cspec.kind, cspec.type_name) {
+                ("motor", Some("induction")) => {
+                    motor = (|| {
+                        Some(Motor::Induction(InductionMotor {
+                            span: cb.header_span,
+                            synchronous_speed: cf.num("synchronous_speed")?,
+                            rated_speed: cf.num("rated_speed")?,
+                            breakdown_torque: cf.num("breakdown_torque")?,
+                            critical_slip: cf.num("critical_slip")?,
+                            rotor_inertia: cf.num("rotor_inertia")?,
+                            rated_power: cf.num("rated_power"),
+                        }))
+                    })();
+                    if let Some(Motor::Induction(m)) = &motor {
+                        if m.rated_speed.si >= m.synchronous_speed.si {
+                            self.diags.push(
+                                Diagnostic::error(codes::RANGE_OUT_OF_RANGE, "an induction motor's rated speed must be below its synchronous speed")
+                                    .with_primary(m.rated_speed.span, format!("{}", show(m.rated_speed.si, "rpm")))
+                                    .with_secondary(m.synchronous_speed.span, format!("synchronous: {}", show(m.synchronous_speed.si, "rpm")))
+                                    .with_help("an induction motor needs slip to make torque; check the two speeds"),
+                            );
+                            ok = false;
+                        }
+                    }
+                }
+                ("motor", _) => {
+                    motor = (|| {
+                        let max_torque = cf.num("max_torque")?;
+                        let rated_speed = cf.num("rated_speed")?;
+                        Some(Motor::Vfd(VfdMotor {
+                            span: cb.header_span,
+                            rated_speed,
+                            rotor_inertia: cf.num("rotor_inertia")?,
+                            // Full torque at a 10 % speed error: stiff enough to
+                            // follow a start curve, soft enough not to chatter.
+                            speed_gain: cf.num("speed_gain").unwrap_or(Val::default_at(
+                                max_torque.si / (0.1 * rated_speed.si),
+                                cb.header_span,
+                            )),
+                            max_torque,
+                        }))
+                    })();
+                }
+                ("clutch", Some("torque_controlled")) => {
+                    clutch = cf.num("capacity").map(|capacity| Clutch::TorqueControlled {
+                        span: cb.header_span,
+                        capacity,
+                    });
+                }
+                ("clutch", _) => {
+                    clutch = (|| {
+                        Some(Clutch::Dry(DryClutch {
+                            span: cb.header_span,
+                            facing_friction: cf.num("facing_friction")?,
+                            k1: cf.num("k1")?,
+                            k2: cf.num("k2")?,
+                            k3: cf.num("k3")?,
+                            touch_point: cf.num("touch_point")?,
+                            max_travel: cf.num("max_travel")?,
+                            actuator_time: cf.num("actuator_time")?,
+                        }))
+                    })();
+                    if let Some(Clutch::Dry(c)) = &clutch {
+                        if c.touch_point.si >= c.max_travel.si {
+                            self.diags.push(
+                                Diagnostic::error(
+                                    codes::RANGE_OUT_OF_RANGE,
+                                    "the touch point must lie before the full travel",
+                                )
+                                .with_primary(c.touch_point.span, show(c.touch_point.si, "mm"))
+                                .with_secondary(c.max_travel.span, show(c.max_travel.si, "mm"))
+                                .with_help(
+                                    "torque begins at `touch_point` and is largest at `max_travel`",
+                                ),
+                            );
+                            ok = false;
+                        }
+                    }
+                }
+                ("gearbox", _) => gearbox = self.gearbox(cspec, cb, &cf, &path),
+                ("reducer", _) => {
+                    reducer = (|| {
+                        Some(Reducer {
+                            span: cb.header_span,
+                            ratio: cf.num("ratio")?,
+                            inertia: cf.num("inertia")?,
+                            efficiency: cf.num("efficiency")?,
+                        })
+                    })()
+                }
+                ("pulley", _) => {
+                    pulley = (|| {
+                        Some(DrivePulley {
+                            span: cb.header_span,
+                            radius: cf.num("radius")?,
+                            wrap: cf.num("wrap")?,
+                            friction: cf.num("friction")?,
+                            inertia: cf.num("inertia")?,
+                        })
+                    })()
+                }
+                _ => {}
+            }
+        }
+        let has = |k: &str| children.iter().any(|(s, _)| s.kind == k);
+        if has("clutch") && !has("gearbox") {
+            let span = children
+                .iter()
+                .find(|(s, _)| s.kind == "clutch")
+                .map(|(_, b)| b.header_span)
+                .unwrap_or(b.header_span);
+            self.diags.push(
+                Diagnostic::error(codes::SCHEMA_MISSING_BLOCK, "a clutch needs a gearbox after it")
+                    .with_primary(span, "this clutch drives nothing")
+                    .with_help("add `gearbox amt { ... }` after the clutch, or remove the clutch for a direct drive"),
+            );
+            ok = false;
+        }
+        if has("gearbox") && !has("clutch") {
+            let span = children
+                .iter()
+                .find(|(s, _)| s.kind == "gearbox")
+                .map(|(_, b)| b.header_span)
+                .unwrap_or(b.header_span);
+            self.diags.push(
+                Diagnostic::error(codes::SCHEMA_MISSING_BLOCK, "an AMT needs a clutch before it")
+                    .with_primary(span, "nothing can interrupt power for the shifts")
+                    .with_help("add `clutch torque_controlled { capacity = ... N*m }` (or `clutch dry`) between motor and gearbox"),
+            );
+            ok = false;
+        }
+        let at = match f.loc("at") {
+            None => Some(DriveLocation::Head),
+            Some(expr) => belt.and_then(|belt| {
+                let (element, _) = self.location(&expr, belt, true)?;
+                Some(DriveLocation::Pulley(element))
+            }),
+        };
+        if !ok {
+            return None;
+        }
+        Some(Drive {
+            name,
+            span: b.header_span,
+            at: at?,
+            motor: motor?,
+            clutch,
+            gearbox,
+            reducer: reducer?,
+            pulley: pulley?,
+        })
+    }
+
+    fn gearbox(
+        &mut self,
+        spec: &'static BlockSpec,
+        b: &MBlock,
+        f: &Fields,
+        path: &str,
+    ) -> Option<Gearbox> {
+        let children = self.children(spec, b);
+        let shift_block = children.iter().find(|(s, _)| s.kind == "shift");
+        let sf = match shift_block {
+            Some((sspec, sb)) => self.read(sspec, sb, &format!("{path}.shift")),
+            None => {
+                // No `shift` block: every phase takes the paper's default.
+                let empty = MBlock {
+                    file: b.file,
+                    kind: b.kind.clone(),
+                    labels: Vec::new(),
+                    entries: Vec::new(),
+                    span: b.span,
+                    header_span: b.header_span,
+                };
+                self.read(&schema::SHIFT, &empty, &format!("{path}.shift"))
+            }
+        };
+        let shift_span = shift_block
+            .map(|(_, sb)| sb.header_span)
+            .unwrap_or(b.header_span);
+        let shift = (|| {
+            Some(ShiftTiming {
+                span: shift_span,
+                release: sf.num("release")?,
+                open: sf.num("open")?,
+                neutral: sf.num("neutral")?,
+                select: sf.num("select")?,
+                engage_gear: sf.num("engage_gear")?,
+                close_gap: sf.num("close_gap")?,
+                touch: sf.num("touch")?,
+            })
+        })();
+        let (gears, gears_span) = f.list("gears")?;
+        if gears.is_empty() {
+            self.diags.push(
+                Diagnostic::error(codes::RANGE_OUT_OF_RANGE, "the gear table is empty")
+                    .with_primary(gears_span, "no gears")
+                    .with_help(
+                        "list each gear's ratio, gear 1 first: `gears = [14.28, 10.62, ...]`",
+                    ),
+            );
+            return None;
+        }
+        let mut ordered = true;
+        for pair in gears.windows(2) {
+            if pair[1].si >= pair[0].si {
+                ordered = false;
+                self.diags.push(
+                    Diagnostic::error(codes::RANGE_GEAR_ORDER, "gear ratios must strictly decrease from gear 1 up")
+                        .with_primary(pair[1].span, format!("{} is not below the gear before", conv_units::sig(pair[1].si, 4)))
+                        .with_secondary(pair[0].span, "the gear before")
+                        .with_help("list gear 1 (the largest ratio, slowest) first; each upshift lowers the ratio"),
+                );
+            }
+        }
+        if !ordered {
+            return None;
+        }
+        Some(Gearbox {
+            span: b.header_span,
+            input_inertia: f.num("input_inertia")?,
+            output_inertia: f.num("output_inertia")?,
+            input_damping: f.num("input_damping")?,
+            output_damping: f.num("output_damping")?,
+            efficiency: f.num("efficiency")?,
+            gears,
+            gears_span,
+            shift: shift?,
+        })
+    }
+
+    fn belt(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Belt> {
+        let f = self.read(spec, b, "belt");
+        let children = self.children(spec, b);
+        let mut elements = Vec::new();
+        let mut ok = true;
+        let mut names: HashMap<String, Span> = HashMap::new();
+        for (cspec, cb) in &children {
+            let name = cb.first_label().unwrap_or_default();
+            let name_span = cb.labels.first().map(|l| l.span).unwrap_or(cb.header_span);
+            if let Some(first) = names.get(&name) {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::NAME_DUPLICATE,
+                        format!("two belt elements are named `{name}`"),
+                    )
+                    .with_primary(name_span, "named again here")
+                    .with_secondary(*first, "first named here")
+                    .with_help("every segment and pulley of the loop needs its own name"),
+                );
+                ok = false;
+                continue;
+            }
+            names.insert(name.clone(), name_span);
+            let cf = self.read(cspec, cb, &format!("belt.{name}"));
+            match cspec.kind {
+                "segment" => match self.segment(&cf, name, cb) {
+                    Some(s) => elements.push(BeltElement::Segment(s)),
+                    None => ok = false,
+                },
+                _ => match cf.num("mass") {
+                    Some(mass) => elements.push(BeltElement::Pulley(LoopPulley {
+                        name,
+                        span: cb.header_span,
+                        mass,
+                    })),
+                    None => ok = false,
+                },
+            }
+        }
+        if ok
+            && !elements
+                .iter()
+                .any(|e| matches!(e, BeltElement::Segment(_)))
+        {
+            self.diags.push(
+                Diagnostic::error(codes::SCHEMA_MISSING_BLOCK, "the belt has no segment")
+                    .with_primary(b.header_span, "no `segment` here")
+                    .with_help("add the strands in layout order from the head: `segment carry { ... }`, `pulley tail { ... }`, `segment return { ... }`"),
+            );
+            ok = false;
+        }
+        let stiffness = f.num("stiffness").zip(f.per("stiffness"));
+        let damping = f.num("damping").zip(f.per("damping"));
+        for (name, per) in [
+            ("stiffness", f.per("stiffness")),
+            ("damping", f.per("damping")),
+        ] {
+            if per == Some(Per::Metre) {
+                for e in &elements {
+                    if let BeltElement::Segment(s) = e {
+                        if s.length.is_none() {
+                            self.diags.push(
+                                Diagnostic::error(codes::SCHEMA_MISSING_FIELD, format!("`{name} ... per metre` needs every segment's `length`"))
+                                    .with_primary(s.span, format!("`{}` has no length", s.name))
+                                    .with_secondary(f.span_of(name).unwrap_or(b.header_span), "per metre")
+                                    .with_help("add `length = ... m` to the segment, or give the value per loop or per unit"),
+                            );
+                            ok = false;
+                        }
+                    }
+                }
+            }
+        }
+        if !ok {
+            return None;
+        }
+        let (stiffness, stiffness_per) = stiffness?;
+        let (damping, damping_per) = damping?;
+        Some(Belt {
+            span: b.header_span,
+            elements,
+            stiffness: Spread {
+                value: stiffness,
+                per: stiffness_per,
+            },
+            damping: Spread {
+                value: damping,
+                per: damping_per,
+            },
+            resistance: f.num("resistance"),
+            resistance_smoothing: f.num("resistance_smoothing")?,
+        })
+    }
+
+    fn segment(&mut self, f: &Fields, name: String, b: &MBlock) -> Option<Segment> {
+        let length = f.num("length");
+        let mut total = |field: &str| -> Option<Val> {
+            let v = f.num(field)?;
+            if f.form(field) == 0 {
+                return Some(v);
+            }
+            match length {
+                Some(l) => Some(Val {
+                    si: v.si * l.si,
+                    ..v
+                }),
+                None => {
+                    self.diags.push(
+                        Diagnostic::error(
+                            codes::SCHEMA_MISSING_FIELD,
+                            format!("a `{field}` per metre needs the segment's `length`"),
+                        )
+                        .with_primary(v.span, "given per metre")
+                        .with_secondary(b.header_span, "this segment has no `length`")
+                        .with_help("add `length = ... m`, or give the total in kg"),
+                    );
+                    None
+                }
+            }
+        };
+        let mass = total("mass");
+        let load = total("load");
+        let (units, units_span) = f.count("units")?;
+        Some(Segment {
+            name,
+            span: b.header_span,
+            mass: mass?,
+            load: load?,
+            units: units as usize,
+            units_span,
+            length,
+            lift: f.num("lift")?,
+            resistance: f.num("resistance"),
+        })
+    }
+
+    /// `return.end`, `carry.start`, or a pulley name. With `pulley_only`, the
+    /// place must be a pulley (a drive turns a pulley).
+    fn location(&mut self, expr: &Expr, belt: &Belt, pulley_only: bool) -> Option<(usize, End)> {
+        let names: Vec<&str> = belt.elements.iter().map(|e| e.name()).collect();
+        let bad_form = |cx: &mut Self| {
+            cx.diags.push(
+                Diagnostic::error(codes::REF_UNKNOWN, "not a place in the belt loop")
+                    .with_primary(
+                        expr.span,
+                        "expected `SEGMENT.start`, `SEGMENT.end` or a pulley name",
+                    )
+                    .with_help(format!(
+                        "the loop has {}",
+                        names
+                            .iter()
+                            .map(|n| format!("`{n}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )),
+            );
+            None
+        };
+        let Some(path) = expr.dotted() else {
+            return bad_form(self);
+        };
+        let root = path[0];
+        let Some(element) = belt.find(&root.name) else {
+            self.diags.push(
+                Diagnostic::error(
+                    codes::REF_UNKNOWN,
+                    format!("the belt has no element `{}`", root.name),
+                )
+                .with_primary(root.span, "not in the loop")
+                .with_help(suggest::help_for(&root.name, &names, "belt element")),
+            );
+            return None;
+        };
+        let is_pulley = matches!(belt.elements[element], BeltElement::Pulley(_));
+        match (path.len(), is_pulley, pulley_only) {
+            (1, true, _) => Some((element, End::End)),
+            (1, false, true) | (2, false, true) => {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::REF_UNKNOWN,
+                        format!("`{}` is a segment, not a pulley", root.name),
+                    )
+                    .with_primary(expr.span, "a drive turns a pulley")
+                    .with_help("name a `pulley` of the belt, e.g. `at = tail`"),
+                );
+                None
+            }
+            (2, false, false) => match path[1].name.as_str() {
+                "start" => Some((element, End::Start)),
+                "end" => Some((element, End::End)),
+                other => {
+                    self.diags.push(
+                        Diagnostic::error(
+                            codes::REF_UNKNOWN,
+                            format!("`{other}` is not an end of a segment"),
+                        )
+                        .with_primary(path[1].span, "expected `start` or `end`")
+                        .with_help(suggest::help_for(
+                            other,
+                            &["start", "end"],
+                            "end",
+                        )),
+                    );
+                    None
+                }
+            },
+            _ => bad_form(self),
+        }
+    }
+
+    fn take_up(
+        &mut self,
+        spec: &'static BlockSpec,
+        b: &MBlock,
+        belt: Option<&Belt>,
+    ) -> Option<TakeUp> {
+        let f = self.read(spec, b, "take_up");
+        let at = f.loc("at").and_then(|expr| {
+            let belt = belt?;
+            let (element, end) = self.location(&expr, belt, false)?;
+            Some(Location {
+                element,
+                end,
+                span: expr.span,
+            })
+        });
+        match spec.type_name {
+            Some("gravity") => Some(TakeUp::Gravity {
+                span: b.header_span,
+                force: f.num("force")?,
+                mass: f.num("mass")?,
+                travel: f.num("travel")?,
+                at: at?,
+            }),
+            _ => Some(TakeUp::Fixed {
+                span: b.header_span,
+                pretension: f.num("pretension")?,
+                at: at?,
+            }),
+        }
+    }
+
+    fn start(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Start> {
+        let f = self.read(spec, b, "start");
+        let kind_span = b.labels.first().map(|l| l.span).unwrap_or(b.header_span);
+        let kind = match spec.type_name {
+            Some("segmented") => {
+                let children = self.children(spec, b);
+                let mut gears = Vec::new();
+                let mut ok = true;
+                for (gspec, gb) in children {
+                    let number = match gb.labels.first().map(|l| &l.kind) {
+                        Some(conv_syntax::ast::LabelKind::Int(n)) => *n as usize,
+                        _ => 0,
+                    };
+                    let gf = self.read(gspec, gb, &format!("start.gear{number}"));
+                    match (gf.num("ramp"), gf.num("hold")) {
+                        (Some(ramp), Some(hold)) => gears.push(GearStep {
+                            gear: number,
+                            span: gb.header_span,
+                            ramp,
+                            hold,
+                            a_max: gf.num("a_max"),
+                        }),
+                        _ => ok = false,
+                    }
+                }
+                if ok && gears.is_empty() {
+                    self.diags.push(
+                        Diagnostic::error(codes::SCHEMA_MISSING_BLOCK, "a segmented start needs at least one gear")
+                            .with_primary(b.header_span, "no `gear` here")
+                            .with_help("add `gear 1 { ramp = 4 s  hold = 5 s }` and one block per further gear"),
+                    );
+                    ok = false;
+                }
+                if !ok {
+                    return None;
+                }
+                return Some(Start::Segmented(Segmented {
+                    span: b.header_span,
+                    gears,
+                    feedback_gain: f.num("feedback_gain")?,
+                }));
+            }
+            Some("sine") => CurveKind::Sine,
+            Some("triangular") => CurveKind::Triangular,
+            Some("parabolic") => CurveKind::Parabolic,
+            _ => CurveKind::Trapezoid {
+                n: f.count("n").map(|(n, _)| n as u32)?,
+            },
+        };
+        Some(Start::Curve(CurveStart {
+            span: b.header_span,
+            kind,
+            kind_span,
+            target_speed: f.num("target")?,
+            time: f.num("time")?,
+        }))
+    }
+
+    fn simulate(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Simulate> {
+        let f = self.read(spec, b, "simulate");
+        Some(Simulate {
+            span: b.header_span,
+            until: f.num("until")?,
+            output_every: f.num("output_every")?,
+            rtol: f.num("rtol")?,
+            atol: f.num("atol")?,
+            max_step: f.num("max_step")?,
+        })
+    }
+
+    fn limits(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Limits> {
+        let f = self.read(spec, b, "limits");
+        Some(Limits {
+            max_acceleration: f.num("max_acceleration")?,
+            min_slip_margin: f.num("min_slip_margin")?,
+            min_ramp_periods: f.num("min_ramp_periods")?,
+            max_drag_fraction: f.num("max_drag_fraction")?,
+        })
+    }
+
+    fn limits_default(&mut self) -> Option<Limits> {
+        let d = |name: &str| match schema::LIMITS.field(name).map(|f| f.default) {
+            Some(schema::Default::Value(v, _)) => Val::default_at(v, Span::default()),
+            _ => Val::default_at(0.0, Span::default()),
+        };
+        Some(Limits {
+            max_acceleration: d("max_acceleration"),
+            min_slip_margin: d("min_slip_margin"),
+            min_ramp_periods: d("min_ramp_periods"),
+            max_drag_fraction: d("max_drag_fraction"),
+        })
+    }
+
+    fn probes(&mut self, loaded: &Loaded, root: FileId, belt: Option<&Belt>) -> Option<Vec<Probe>> {
+        let mut out = Vec::new();
+        let mut ok = true;
+        let mut seen: HashMap<String, Span> = HashMap::new();
+        for item in &loaded.file(root).items {
+            let Item::Probe(p) = item else { continue };
+            if let Some(first) = seen.get(&p.name.name) {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::NAME_DUPLICATE,
+                        format!("two probes are named `{}`", p.name.name),
+                    )
+                    .with_primary(p.name.span, "named again here")
+                    .with_secondary(*first, "first named here")
+                    .with_help("give each probe its own name"),
+                );
+                ok = false;
+                continue;
+            }
+            seen.insert(p.name.name.clone(), p.name.span);
+            let Some(belt) = belt else {
+                ok = false;
+                continue;
+            };
+            match self.probe_target(&p.target, belt) {
+                Some(target) => out.push(Probe {
+                    name: p.name.name.clone(),
+                    span: p.span,
+                    target,
+                }),
+                None => ok = false,
+            }
+        }
+        ok.then_some(out)
+    }
+
+    fn probe_target(&mut self, expr: &Expr, belt: &Belt) -> Option<ProbeTarget> {
+        let names: Vec<&str> = belt.elements.iter().map(|e| e.name()).collect();
+        let form_help = "a probe names a belt unit, `SEGMENT.unit[N]` (1 is the unit nearest the head), or a pulley";
+        let ExprKind::Path { root, rest } = &expr.peeled().kind else {
+            self.diags.push(
+                Diagnostic::error(codes::REF_UNKNOWN, "a probe must name a place on the belt")
+                    .with_primary(expr.span, "not a belt place")
+                    .with_help(form_help),
+            );
+            return None;
+        };
+        let Some(element) = belt.find(&root.name) else {
+            self.diags.push(
+                Diagnostic::error(
+                    codes::REF_UNKNOWN,
+                    format!("the belt has no element `{}`", root.name),
+                )
+                .with_primary(root.span, "not in the loop")
+                .with_help(suggest::help_for(&root.name, &names, "belt element")),
+            );
+            return None;
+        };
+        match (&belt.elements[element], rest.as_slice()) {
+            (BeltElement::Pulley(_), []) => Some(ProbeTarget::Pulley { element }),
+            (BeltElement::Segment(seg), [PathSeg::Member(m), PathSeg::Index(i)])
+                if m.name == "unit" =>
+            {
+                let unit = match self.ev.eval(FileId(0), i) {
+                    Some(Value::Num(q))
+                        if q.dim.is_dimensionless() && q.value.fract() == 0.0 && q.value >= 1.0 =>
+                    {
+                        q.value as usize
+                    }
+                    Some(_) => {
+                        self.diags.push(
+                            Diagnostic::error(
+                                codes::REF_INDEX,
+                                "a unit index is a whole number from 1",
+                            )
+                            .with_primary(i.span, "not a unit number")
+                            .with_help(format!("`{}` has units 1 to {}", seg.name, seg.units)),
+                        );
+                        return None;
+                    }
+                    None => return None,
+                };
+                if unit > seg.units {
+                    self.diags.push(
+                        Diagnostic::error(
+                            codes::REF_INDEX,
+                            format!(
+                                "`{}` has {} units; unit[{unit}] does not exist",
+                                seg.name, seg.units
+                            ),
+                        )
+                        .with_primary(i.span, format!("at most {}", seg.units))
+                        .with_secondary(seg.units_span, "the unit count")
+                        .with_help("units are numbered from 1, nearest the head"),
+                    );
+                    return None;
+                }
+                Some(ProbeTarget::Unit { element, unit })
+            }
+            _ => {
+                self.diags.push(
+                    Diagnostic::error(codes::REF_UNKNOWN, "not a probe place")
+                        .with_primary(expr.span, "expected `SEGMENT.unit[N]` or a pulley name")
+                        .with_help(form_help),
+                );
+                None
+            }
+        }
+    }
+
+    fn expectations(
+        &mut self,
+        blocks: Vec<&MBlock>,
+        probes: &Option<Vec<Probe>>,
+        drives: &[Drive],
+    ) -> Option<Vec<Expectation>> {
+        let mut out = Vec::new();
+        let mut ok = true;
+        for b in blocks {
+            for e in &b.entries {
+                match e {
+                    MEntry::Assert(file, a) => {
+                        match self.expectation(*file, a, probes.as_deref().unwrap_or(&[]), drives) {
+                            Some(x) => out.push(x),
+                            None => ok = false,
+                        }
+                    }
+                    MEntry::Field(_, f) => {
+                        self.diags.push(
+                            Diagnostic::error(
+                                codes::EXPECT_FORM,
+                                "`expect` holds comparisons, not fields",
+                            )
+                            .with_primary(f.span, "a field")
+                            .with_help(
+                                "write a comparison such as `max(front.acceleration) <= 0.3 m/s^2`",
+                            ),
+                        );
+                        ok = false;
+                    }
+                    MEntry::Block(inner) => {
+                        self.diags.push(
+                            Diagnostic::error(codes::SCHEMA_UNKNOWN_BLOCK, "`expect` holds comparisons, not blocks")
+                                .with_primary(inner.header_span, "a block")
+                                .with_help("write a comparison such as `final(front.speed) == 4.32 m/s +- 1 %`"),
+                        );
+                        ok = false;
+                    }
+                }
+            }
+        }
+        // Comparisons outside `expect` are reported where they stand.
+        (ok && probes.is_some()).then_some(out)
+    }
+
+    fn expectation(
+        &mut self,
+        file: FileId,
+        a: &conv_syntax::ast::Assertion,
+        probes: &[Probe],
+        drives: &[Drive],
+    ) -> Option<Expectation> {
+        let form = |cx: &mut Self, span: Span| {
+            cx.diags.push(
+                Diagnostic::error(codes::EXPECT_FORM, "an expectation starts with `max`, `min`, `max_abs` or `final` of a signal")
+                    .with_primary(span, "expected e.g. `max(front.acceleration)`")
+                    .with_help("signals are PROBE.speed|acceleration|jerk|tension|position, belt.QUANTITY (over every probe), or DRIVE.slip_margin, DRIVE.tight_tension, ..."),
+            );
+            None
+        };
+        let ExprKind::Call { func, args } = &a.lhs.peeled().kind else {
+            return form(self, a.lhs.span);
+        };
+        let aggregate = match func.name.as_str() {
+            "max" => Aggregate::Max,
+            "min" => Aggregate::Min,
+            "max_abs" => Aggregate::MaxAbs,
+            "final" => Aggregate::Final,
+            other => {
+                self.diags.push(
+                    Diagnostic::error(codes::EXPECT_FORM, format!("unknown aggregate `{other}`"))
+                        .with_primary(func.span, "not an aggregate")
+                        .with_help(suggest::help_for(other, schema::AGGREGATES, "aggregate")),
+                );
+                return None;
+            }
+        };
+        if args.len() != 1 {
+            return form(self, a.lhs.span);
+        }
+        let Some(path) = args[0].dotted() else {
+            return form(self, args[0].span);
+        };
+        if path.len() != 2 {
+            return form(self, args[0].span);
+        }
+        let (owner, quantity) = (path[0], path[1]);
+        let probe_names: Vec<&str> = probes.iter().map(|p| p.name.as_str()).collect();
+        let drive_names: Vec<&str> = drives.iter().map(|d| d.name.as_str()).collect();
+        let pick = |list: &[(&'static str, &'static str)], q: &str| {
+            list.iter().find(|(n, _)| *n == q).copied()
+        };
+        let (signal, unit) = if let Some(i) = probes.iter().position(|p| p.name == owner.name) {
+            let Some((_, unit)) = pick(schema::PROBE_QUANTITIES, &quantity.name) else {
+                return self.unknown_quantity(quantity, schema::PROBE_QUANTITIES);
+            };
+            (
+                Signal::Probe {
+                    probe: i,
+                    quantity: probe_quantity(&quantity.name),
+                },
+                unit,
+            )
+        } else if owner.name == "belt" {
+            let Some((_, unit)) = pick(schema::PROBE_QUANTITIES, &quantity.name) else {
+                return self.unknown_quantity(quantity, schema::PROBE_QUANTITIES);
+            };
+            (Signal::Belt(probe_quantity(&quantity.name)), unit)
+        } else if let Some(i) = drives.iter().position(|d| d.name == owner.name) {
+            let Some((_, unit)) = pick(schema::DRIVE_QUANTITIES, &quantity.name) else {
+                return self.unknown_quantity(quantity, schema::DRIVE_QUANTITIES);
+            };
+            (
+                Signal::Drive {
+                    drive: i,
+                    quantity: drive_quantity(&quantity.name),
+                },
+                unit,
+            )
+        } else {
+            let mut all = probe_names.clone();
+            all.extend(drive_names.iter().copied());
+            all.push("belt");
+            self.diags.push(
+                Diagnostic::error(
+                    codes::EXPECT_SIGNAL,
+                    format!("`{}` is not a probe or a drive", owner.name),
+                )
+                .with_primary(owner.span, "unknown")
+                .with_help(
+                    match suggest::closest(&owner.name, all.iter().copied()) {
+                        Some(c) => format!("did you mean `{c}`?"),
+                        None => "declare a probe first: `probe front = carry.unit[1]`".to_string(),
+                    },
+                ),
+            );
+            return None;
+        };
+        let expected = fields::dim_of(unit);
+        let rhs = match self.ev.eval(file, &a.rhs)? {
+            Value::Num(q) => q,
+            other => {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::SCHEMA_WRONG_KIND,
+                        format!("a limit must be a number, found {}", other.kind_name()),
+                    )
+                    .with_primary(a.rhs.span, "not a number")
+                    .with_help("compare with a quantity, e.g. `0.3 m/s^2`"),
+                );
+                return None;
+            }
+        };
+        if rhs.dim != expected {
+            let name = format!("{}.{}", owner.name, quantity.name);
+            fields::report_mismatch(&mut self.ev, &name, &[unit], rhs.dim, a.rhs.span);
+            return None;
+        }
+        let tolerance = match &a.tolerance {
+            None => None,
+            Some(t) => match self.ev.eval(file, t)? {
+                Value::Num(q) if q.dim.is_dimensionless() => {
+                    Some(Val::new((q.value * rhs.value).abs(), t.span))
+                }
+                Value::Num(q) if q.dim == expected => Some(Val::new(q.value.abs(), t.span)),
+                Value::Num(q) => {
+                    fields::report_mismatch(&mut self.ev, "tolerance", &[unit, "%"], q.dim, t.span);
+                    return None;
+                }
+                _ => return form(self, t.span),
+            },
+        };
+        Some(Expectation {
+            span: a.span,
+            text: format!(
+                "{}({}.{}) {} ...",
+                func.name,
+                owner.name,
+                quantity.name,
+                a.compare.symbol()
+            ),
+            aggregate,
+            signal,
+            compare: a.compare,
+            value: Val::new(rhs.value, a.rhs.span),
+            tolerance,
+        })
+    }
+
+    fn unknown_quantity<T>(
+        &mut self,
+        q: &conv_syntax::ast::Ident,
+        list: &[(&str, &str)],
+    ) -> Option<T> {
+        let names: Vec<&str> = list.iter().map(|(n, _)| *n).collect();
+        self.diags.push(
+            Diagnostic::error(
+                codes::EXPECT_SIGNAL,
+                format!("no recorded quantity `{}`", q.name),
+            )
+            .with_primary(q.span, "not recorded")
+            .with_help(suggest::help_for(&q.name, &names, "quantity")),
+        );
+        None
+    }
+}
+
+fn probe_quantity(name: &str) -> ProbeQuantity {
+    match name {
+        "speed" => ProbeQuantity::Speed,
+        "acceleration" => ProbeQuantity::Acceleration,
+        "jerk" => ProbeQuantity::Jerk,
+        "tension" => ProbeQuantity::Tension,
+        _ => ProbeQuantity::Position,
+    }
+}
+
+fn drive_quantity(name: &str) -> DriveQuantity {
+    match name {
+        "slip_margin" => DriveQuantity::SlipMargin,
+        "tight_tension" => DriveQuantity::TightTension,
+        "loose_tension" => DriveQuantity::LooseTension,
+        "motor_speed" => DriveQuantity::MotorSpeed,
+        "motor_torque" => DriveQuantity::MotorTorque,
+        "clutch_torque" => DriveQuantity::ClutchTorque,
+        "clutch_heat" => DriveQuantity::ClutchHeat,
+        "output_speed" => DriveQuantity::OutputSpeed,
+        "output_acceleration" => DriveQuantity::OutputAcceleration,
+        _ => DriveQuantity::OutputJerk,
+    }
+}
+
+/// The end of the last hold of a segmented start (ramps, holds and the shifts
+/// between gears), or the curve's time.
+pub fn end_of_start(start: &Start, gearbox: Option<&Gearbox>) -> f64 {
+    match start {
+        Start::Segmented(s) => {
+            let steps: f64 = s.gears.iter().map(|g| g.ramp.si + g.hold.si).sum();
+            let shifts = s.gears.len().saturating_sub(1) as f64;
+            steps + shifts * gearbox.map_or(0.0, |g| g.shift.total())
+        }
+        Start::Curve(c) => c.time.si,
+    }
+}

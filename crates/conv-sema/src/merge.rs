@@ -1,0 +1,186 @@
+//! Blocks with their templates applied. `motor induction from li2022_300kw {
+//! rotor_inertia = 4.5 kg*m^2 }` starts from the template's entries; the block's
+//! own fields replace the template's field of the same name, and child blocks
+//! with the same kind and label are merged the same way. Each entry remembers
+//! the file it was written in, so it is evaluated in that file's scope.
+
+use crate::codes;
+use crate::suggest;
+use conv_syntax::ast::{Assertion, Block, BlockLabel, Entry, Field, Ident};
+use conv_syntax::{Diagnostic, FileId, Span};
+use std::collections::HashMap;
+
+#[derive(Clone, Debug)]
+pub struct MBlock {
+    pub file: FileId,
+    pub kind: Ident,
+    pub labels: Vec<BlockLabel>,
+    pub entries: Vec<MEntry>,
+    pub span: Span,
+    pub header_span: Span,
+}
+
+#[derive(Clone, Debug)]
+pub enum MEntry {
+    Field(FileId, Field),
+    Block(MBlock),
+    Assert(FileId, Assertion),
+}
+
+impl MBlock {
+    pub fn first_label(&self) -> Option<String> {
+        self.labels.first().map(|l| l.text())
+    }
+
+    pub fn blocks(&self) -> impl Iterator<Item = &MBlock> {
+        self.entries.iter().filter_map(|e| match e {
+            MEntry::Block(b) => Some(b),
+            _ => None,
+        })
+    }
+}
+
+/// Templates visible in each file: name -> (defining file, block).
+pub type Templates = HashMap<FileId, HashMap<String, (FileId, Block)>>;
+
+pub fn merge(
+    block: &Block,
+    file: FileId,
+    templates: &Templates,
+    diags: &mut Vec<Diagnostic>,
+) -> MBlock {
+    merge_depth(block, file, templates, diags, 0)
+}
+
+fn merge_depth(
+    block: &Block,
+    file: FileId,
+    templates: &Templates,
+    diags: &mut Vec<Diagnostic>,
+    depth: usize,
+) -> MBlock {
+    let own = MBlock {
+        file,
+        kind: block.kind.clone(),
+        labels: block.labels.clone(),
+        entries: block
+            .entries
+            .iter()
+            .map(|e| match e {
+                Entry::Field(f) => MEntry::Field(file, f.clone()),
+                Entry::Block(b) => MEntry::Block(merge_depth(b, file, templates, diags, depth)),
+                Entry::Assert(a) => MEntry::Assert(file, a.clone()),
+            })
+            .collect(),
+        span: block.span,
+        header_span: block.header_span,
+    };
+    let Some(from) = &block.from else {
+        return own;
+    };
+    let visible = templates.get(&file);
+    let Some((tfile, tblock)) = visible.and_then(|t| t.get(&from.name)) else {
+        let names: Vec<&str> = visible
+            .map(|t| t.keys().map(String::as_str).collect())
+            .unwrap_or_default();
+        let help = match suggest::closest(&from.name, names.iter().copied()) {
+            Some(c) => format!("did you mean `{c}`?"),
+            None => "define it with `template NAME = ...` or import it, e.g. `use std::motors::li2022_300kw`".into(),
+        };
+        diags.push(
+            Diagnostic::error(
+                codes::TEMPLATE_UNKNOWN,
+                format!("unknown template `{}`", from.name),
+            )
+            .with_primary(from.span, "no template of this name is in scope")
+            .with_help(help),
+        );
+        return own;
+    };
+    if depth > 16 {
+        diags.push(
+            Diagnostic::error(
+                codes::EXPR_CYCLE,
+                format!("template `{}` starts from itself", from.name),
+            )
+            .with_primary(from.span, "templates form a cycle")
+            .with_help("a template may start from another, but not from itself"),
+        );
+        return own;
+    }
+    let same_type = tblock.kind.name == block.kind.name
+        && tblock.labels.first().map(|l| l.text()) == block.labels.first().map(|l| l.text());
+    let typed_label = |b: &Block| {
+        b.labels
+            .first()
+            .map(|l| format!(" {}", l.text()))
+            .unwrap_or_default()
+    };
+    if !same_type && !(tblock.kind.name == block.kind.name && block.labels.is_empty()) {
+        diags.push(
+            Diagnostic::error(
+                codes::TEMPLATE_KIND,
+                format!(
+                    "template `{}` is a `{}{}`, not a `{}{}`",
+                    from.name,
+                    tblock.kind.name,
+                    typed_label(tblock),
+                    block.kind.name,
+                    typed_label(block)
+                ),
+            )
+            .with_primary(from.span, "template of another kind")
+            .with_secondary(tblock.header_span, "the template is defined here")
+            .with_help("start from a template of the same kind and type"),
+        );
+        return own;
+    }
+    let base = merge_depth(tblock, *tfile, templates, diags, depth + 1);
+    overlay(base, own)
+}
+
+/// `top`'s entries replace or extend `base`'s; the header is `top`'s.
+fn overlay(base: MBlock, top: MBlock) -> MBlock {
+    let mut entries = base.entries;
+    for entry in top.entries {
+        match entry {
+            MEntry::Field(file, f) => {
+                if let Some(slot) = entries
+                    .iter_mut()
+                    .find(|e| matches!(e, MEntry::Field(_, g) if g.name.name == f.name.name))
+                {
+                    *slot = MEntry::Field(file, f);
+                } else {
+                    entries.push(MEntry::Field(file, f));
+                }
+            }
+            MEntry::Block(b) => {
+                let pos = entries
+                    .iter()
+                    .position(|e| matches!(e, MEntry::Block(c) if c.kind.name == b.kind.name && c.first_label() == b.first_label()));
+                match pos {
+                    Some(i) => {
+                        let MEntry::Block(old) = entries.remove(i) else {
+                            unreachable!()
+                        };
+                        entries.insert(i, MEntry::Block(overlay(old, b)));
+                    }
+                    None => entries.push(MEntry::Block(b)),
+                }
+            }
+            MEntry::Assert(file, a) => entries.push(MEntry::Assert(file, a)),
+        }
+    }
+    MBlock {
+        file: top.file,
+        kind: top.kind,
+        labels: if top.labels.is_empty() {
+            base.labels
+        } else {
+            top.labels
+        },
+        entries,
+        span: top.span,
+        header_span: top.header_span,
+    }
+}

@@ -1,0 +1,974 @@
+//! The schema: every block kind, its label, its fields with their expected
+//! dimension, default, range and meaning. This one table drives checking,
+//! suggestions, hover text and the field tables of docs/language.md.
+
+/// What a field's value must be.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FieldType {
+    /// A quantity of one of these dimensions, given as unit expressions
+    /// (`"N*m"`); the first is the preferred one, shown in messages.
+    Quantity(&'static [&'static str]),
+    /// A whole number.
+    Count,
+    /// A string.
+    Text,
+    /// A list of quantities of this dimension.
+    List(&'static str),
+    /// A place in the belt loop: `return.end`, `carry.start`, or a pulley name.
+    Location,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Default {
+    /// No default: the field must be written.
+    Required,
+    /// Optional with no value when absent.
+    Optional,
+    /// This value in SI units, with how the docs show it.
+    Value(f64, &'static str),
+}
+
+/// Allowed range in SI units; `None` is unbounded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub min: Option<f64>,
+    pub min_inclusive: bool,
+    pub max: Option<f64>,
+    pub max_inclusive: bool,
+}
+
+impl Range {
+    pub const ANY: Range = Range {
+        min: None,
+        min_inclusive: true,
+        max: None,
+        max_inclusive: true,
+    };
+    pub const POSITIVE: Range = Range {
+        min: Some(0.0),
+        min_inclusive: false,
+        max: None,
+        max_inclusive: true,
+    };
+    pub const NON_NEGATIVE: Range = Range {
+        min: Some(0.0),
+        min_inclusive: true,
+        max: None,
+        max_inclusive: true,
+    };
+    /// (0, 1]: efficiencies.
+    pub const FRACTION: Range = Range {
+        min: Some(0.0),
+        min_inclusive: false,
+        max: Some(1.0),
+        max_inclusive: true,
+    };
+    /// (0, 1): slips.
+    pub const OPEN_FRACTION: Range = Range {
+        min: Some(0.0),
+        min_inclusive: false,
+        max: Some(1.0),
+        max_inclusive: false,
+    };
+
+    pub fn contains(&self, v: f64) -> bool {
+        let above = match self.min {
+            None => true,
+            Some(m) if self.min_inclusive => v >= m,
+            Some(m) => v > m,
+        };
+        let below = match self.max {
+            None => true,
+            Some(m) if self.max_inclusive => v <= m,
+            Some(m) => v < m,
+        };
+        above && below
+    }
+}
+
+/// Which `per` qualifiers a field takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PerRule {
+    None,
+    Required(&'static [&'static str]),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldSpec {
+    pub name: &'static str,
+    pub ty: FieldType,
+    pub default: Default,
+    pub range: Range,
+    pub per: PerRule,
+    pub doc: &'static str,
+}
+
+/// What a block's labels mean.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LabelRule {
+    /// `belt { }`: no label.
+    None,
+    /// `drive head { }`, `segment carry { }`: a name others refer to.
+    Name,
+    /// `scenario "id" { }`: a string.
+    Text,
+    /// `gear 1 { }`: a whole number.
+    Number,
+    /// `motor induction { }`: a type chosen from the specs sharing this kind.
+    Type,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BlockSpec {
+    pub kind: &'static str,
+    /// For `LabelRule::Type`: which type this spec is.
+    pub type_name: Option<&'static str>,
+    pub label: LabelRule,
+    pub fields: &'static [FieldSpec],
+    pub children: &'static [&'static BlockSpec],
+    /// May appear more than once among its siblings.
+    pub repeated: bool,
+    pub required: bool,
+    /// Holds expectations (`expect`) rather than fields.
+    pub assertions: bool,
+    pub doc: &'static str,
+}
+
+impl BlockSpec {
+    pub fn field(&self, name: &str) -> Option<&'static FieldSpec> {
+        self.fields.iter().find(|f| f.name == name)
+    }
+
+    /// The specs of child blocks of this kind (several when typed).
+    pub fn children_of_kind(&self, kind: &str) -> Vec<&'static BlockSpec> {
+        self.children
+            .iter()
+            .copied()
+            .filter(|c| c.kind == kind)
+            .collect()
+    }
+}
+
+const fn field(
+    name: &'static str,
+    ty: FieldType,
+    default: Default,
+    range: Range,
+    doc: &'static str,
+) -> FieldSpec {
+    FieldSpec {
+        name,
+        ty,
+        default,
+        range,
+        per: PerRule::None,
+        doc,
+    }
+}
+
+const fn q(units: &'static [&'static str]) -> FieldType {
+    FieldType::Quantity(units)
+}
+
+const fn block(
+    kind: &'static str,
+    type_name: Option<&'static str>,
+    label: LabelRule,
+    fields: &'static [FieldSpec],
+    children: &'static [&'static BlockSpec],
+    doc: &'static str,
+) -> BlockSpec {
+    BlockSpec {
+        kind,
+        type_name,
+        label,
+        fields,
+        children,
+        repeated: false,
+        required: false,
+        assertions: false,
+        doc,
+    }
+}
+
+const fn required(mut b: BlockSpec) -> BlockSpec {
+    b.required = true;
+    b
+}
+
+const fn repeated(mut b: BlockSpec) -> BlockSpec {
+    b.repeated = true;
+    b
+}
+
+use self::Default::{Optional, Required, Value};
+
+pub static SCENARIO: BlockSpec = required(block(
+    "scenario",
+    None,
+    LabelRule::Text,
+    &[
+        field(
+            "title",
+            FieldType::Text,
+            Optional,
+            Range::ANY,
+            "A one-line title for reports.",
+        ),
+        field(
+            "description",
+            FieldType::Text,
+            Optional,
+            Range::ANY,
+            "Free text for reports.",
+        ),
+    ],
+    &[],
+    "Names the scenario; its label is the scenario's identifier.",
+));
+
+pub static MOTOR_INDUCTION: BlockSpec = required(block(
+    "motor",
+    Some("induction"),
+    LabelRule::Type,
+    &[
+        field(
+            "synchronous_speed",
+            q(&["rpm"]),
+            Required,
+            Range::POSITIVE,
+            "n_1, the synchronous speed.",
+        ),
+        field(
+            "rated_speed",
+            q(&["rpm"]),
+            Required,
+            Range::POSITIVE,
+            "Speed at rated load; sets each gear's designed belt speed.",
+        ),
+        field(
+            "breakdown_torque",
+            q(&["N*m"]),
+            Required,
+            Range::POSITIVE,
+            "T_max of the Kloss curve (eq. 25).",
+        ),
+        field(
+            "critical_slip",
+            q(&["1"]),
+            Required,
+            Range::OPEN_FRACTION,
+            "s_m, the slip at breakdown torque.",
+        ),
+        field(
+            "rotor_inertia",
+            q(&["kg*m^2"]),
+            Value(0.0, "0 kg*m^2"),
+            Range::NON_NEGATIVE,
+            "Rotor inertia; the paper's model has none.",
+        ),
+        field(
+            "rated_power",
+            q(&["W"]),
+            Optional,
+            Range::POSITIVE,
+            "Nameplate power, for reports.",
+        ),
+    ],
+    &[],
+    "A three-phase induction motor on the Kloss curve (eq. 25), started before the clutch engages.",
+));
+
+pub static MOTOR_VFD: BlockSpec = required(block(
+    "motor",
+    Some("vfd"),
+    LabelRule::Type,
+    &[
+        field("rated_speed", q(&["rpm"]), Required, Range::POSITIVE, "Motor speed at which the belt runs at the start curve's target speed."),
+        field("max_torque", q(&["N*m"]), Required, Range::POSITIVE, "Torque limit of the inverter and motor."),
+        field("rotor_inertia", q(&["kg*m^2"]), Value(0.0, "0 kg*m^2"), Range::NON_NEGATIVE, "Rotor inertia."),
+        field("speed_gain", q(&["N*m*s/rad"]), Optional, Range::POSITIVE, "Proportional gain of the speed loop; default: full torque at 10 % speed error."),
+    ],
+    &[],
+    "A speed-controlled motor (variable-frequency drive) whose speed follows the start curve within its torque limit.",
+));
+
+pub static CLUTCH_TORQUE: BlockSpec = block(
+    "clutch",
+    Some("torque_controlled"),
+    LabelRule::Type,
+    &[field("capacity", q(&["N*m"]), Required, Range::POSITIVE, "Largest torque the clutch can transmit.")],
+    &[],
+    "An ideal clutch that transmits the torque the TCU asks for (eq. 23), up to its capacity, while it slips.",
+);
+
+pub static CLUTCH_DRY: BlockSpec = block(
+    "clutch",
+    Some("dry"),
+    LabelRule::Type,
+    &[
+        field(
+            "facing_friction",
+            q(&["1"]),
+            Required,
+            Range::POSITIVE,
+            "mu of the clutch facings in eq. 7.",
+        ),
+        field(
+            "k1",
+            q(&["N"]),
+            Required,
+            Range::NON_NEGATIVE,
+            "K1 of eq. 7: torque = mu (K1 d + K2 d^2 + K3 d^3), d = x - x0.",
+        ),
+        field(
+            "k2",
+            q(&["N/m"]),
+            Value(0.0, "0 N/m"),
+            Range::ANY,
+            "K2 of eq. 7.",
+        ),
+        field(
+            "k3",
+            q(&["N/m^2"]),
+            Value(0.0, "0 N/m^2"),
+            Range::ANY,
+            "K3 of eq. 7.",
+        ),
+        field(
+            "touch_point",
+            q(&["mm"]),
+            Required,
+            Range::NON_NEGATIVE,
+            "x0, the actuator travel where torque begins.",
+        ),
+        field(
+            "max_travel",
+            q(&["mm"]),
+            Required,
+            Range::POSITIVE,
+            "Full actuator travel (clutch fully engaged).",
+        ),
+        field(
+            "actuator_time",
+            q(&["ms"]),
+            Value(0.05, "50 ms"),
+            Range::POSITIVE,
+            "Time constant of the clutch actuator.",
+        ),
+    ],
+    &[],
+    "A dry friction clutch whose torque follows actuator travel (eq. 7).",
+);
+
+pub static SHIFT: BlockSpec = block(
+    "shift",
+    None,
+    LabelRule::None,
+    &[
+        field(
+            "release",
+            q(&["s"]),
+            Value(0.1, "100 ms"),
+            Range::NON_NEGATIVE,
+            "Clutch torque falls to zero.",
+        ),
+        field(
+            "open",
+            q(&["s"]),
+            Value(0.1, "100 ms"),
+            Range::NON_NEGATIVE,
+            "Clutch open, no torque.",
+        ),
+        field(
+            "neutral",
+            q(&["s"]),
+            Value(0.1, "100 ms"),
+            Range::NON_NEGATIVE,
+            "Gear to neutral.",
+        ),
+        field(
+            "select",
+            q(&["s"]),
+            Value(0.1, "100 ms"),
+            Range::NON_NEGATIVE,
+            "Select the next gate.",
+        ),
+        field(
+            "engage_gear",
+            q(&["s"]),
+            Value(0.2, "200 ms"),
+            Range::NON_NEGATIVE,
+            "Into the higher gear; the synchroniser matches the input shaft.",
+        ),
+        field(
+            "close_gap",
+            q(&["s"]),
+            Value(0.1, "100 ms"),
+            Range::NON_NEGATIVE,
+            "Clutch closes the bearing gap, no torque.",
+        ),
+        field(
+            "touch",
+            q(&["s"]),
+            Value(0.2, "200 ms"),
+            Range::NON_NEGATIVE,
+            "Torque rises to the half-engagement point.",
+        ),
+    ],
+    &[],
+    "The upshift sequence (reference section 7); defaults are the paper's.",
+);
+
+pub static GEARBOX_AMT: BlockSpec = block(
+    "gearbox",
+    Some("amt"),
+    LabelRule::Type,
+    &[
+        field(
+            "input_inertia",
+            q(&["kg*m^2"]),
+            Required,
+            Range::NON_NEGATIVE,
+            "J_i, the input shaft.",
+        ),
+        field(
+            "output_inertia",
+            q(&["kg*m^2"]),
+            Required,
+            Range::NON_NEGATIVE,
+            "J_t, the gearbox at its output shaft.",
+        ),
+        field(
+            "input_damping",
+            q(&["N*m*s/rad"]),
+            Value(0.0, "0 N*m*s/rad"),
+            Range::NON_NEGATIVE,
+            "C_i, viscous drag of the input shaft.",
+        ),
+        field(
+            "output_damping",
+            q(&["N*m*s/rad"]),
+            Value(0.0, "0 N*m*s/rad"),
+            Range::NON_NEGATIVE,
+            "C_o, viscous drag of the output shaft.",
+        ),
+        field(
+            "efficiency",
+            q(&["%"]),
+            Value(1.0, "100 %"),
+            Range::FRACTION,
+            "eta_g.",
+        ),
+        field(
+            "gears",
+            FieldType::List("1"),
+            Required,
+            Range::POSITIVE,
+            "i_g of each gear, gear 1 first, strictly decreasing.",
+        ),
+    ],
+    &[&SHIFT],
+    "An automated mechanical transmission: gear table and shift timing (eq. 6, 8).",
+);
+
+pub static REDUCER: BlockSpec = required(block(
+    "reducer",
+    None,
+    LabelRule::None,
+    &[
+        field("ratio", q(&["1"]), Required, Range::POSITIVE, "i_r."),
+        field(
+            "inertia",
+            q(&["kg*m^2"]),
+            Value(0.0, "0 kg*m^2"),
+            Range::NON_NEGATIVE,
+            "J_r at the reducer's output shaft.",
+        ),
+        field(
+            "efficiency",
+            q(&["%"]),
+            Value(1.0, "100 %"),
+            Range::FRACTION,
+            "eta_r.",
+        ),
+    ],
+    &[],
+    "The reducer between gearbox (or motor) and drive pulley.",
+));
+
+pub static DRIVE_PULLEY: BlockSpec = required(block(
+    "pulley",
+    None,
+    LabelRule::None,
+    &[
+        field("radius", q(&["m"]), Required, Range::POSITIVE, "r_d."),
+        field(
+            "wrap",
+            q(&["deg"]),
+            Value(std::f64::consts::PI, "180 deg"),
+            Range::POSITIVE,
+            "alpha, the wrap angle.",
+        ),
+        field(
+            "friction",
+            q(&["1"]),
+            Required,
+            Range::POSITIVE,
+            "mu between belt and pulley lagging (Euler-Eytelwein, eq. 13).",
+        ),
+        field(
+            "inertia",
+            q(&["kg*m^2"]),
+            Value(0.0, "0 kg*m^2"),
+            Range::NON_NEGATIVE,
+            "Pulley inertia about its shaft.",
+        ),
+    ],
+    &[],
+    "The drive pulley.",
+));
+
+pub static DRIVE: BlockSpec = required(repeated(block(
+    "drive",
+    None,
+    LabelRule::Name,
+    &[field(
+        "at",
+        FieldType::Location,
+        Optional,
+        Range::ANY,
+        "The loop pulley this drive turns; default: the head (the loop's start).",
+    )],
+    &[
+        &MOTOR_INDUCTION,
+        &MOTOR_VFD,
+        &CLUTCH_TORQUE,
+        &CLUTCH_DRY,
+        &GEARBOX_AMT,
+        &REDUCER,
+        &DRIVE_PULLEY,
+    ],
+    "A drive chain in power-flow order: motor, clutch, gearbox, reducer, pulley.",
+)));
+
+pub static SEGMENT: BlockSpec = repeated(block(
+    "segment",
+    None,
+    LabelRule::Name,
+    &[
+        field(
+            "mass",
+            q(&["kg", "kg/m"]),
+            Required,
+            Range::NON_NEGATIVE,
+            "Belt plus idler rollers: total, or per metre with `length`.",
+        ),
+        field(
+            "load",
+            q(&["kg", "kg/m"]),
+            Value(0.0, "0 kg"),
+            Range::NON_NEGATIVE,
+            "Bulk load carried: total, or per metre with `length`.",
+        ),
+        field(
+            "units",
+            FieldType::Count,
+            Required,
+            Range::POSITIVE,
+            "How many lumped units this segment is cut into.",
+        ),
+        field(
+            "length",
+            q(&["m"]),
+            Optional,
+            Range::POSITIVE,
+            "Segment length; needed by per-metre values.",
+        ),
+        field(
+            "lift",
+            q(&["m"]),
+            Value(0.0, "0 m"),
+            Range::ANY,
+            "Height gained from the segment's listed start to its end.",
+        ),
+        field(
+            "resistance",
+            q(&["N"]),
+            Optional,
+            Range::NON_NEGATIVE,
+            "This segment's running resistance; default: a share of the belt's by moving mass.",
+        ),
+    ],
+    &[],
+    "A run of belt (carrying or return strand), in layout order from the head.",
+));
+
+pub static LOOP_PULLEY: BlockSpec = repeated(block(
+    "pulley",
+    None,
+    LabelRule::Name,
+    &[field(
+        "mass",
+        q(&["kg"]),
+        Value(0.0, "0 kg"),
+        Range::NON_NEGATIVE,
+        "Equivalent translating mass of the pulley.",
+    )],
+    &[],
+    "A pulley in the loop (tail, bend, snub).",
+));
+
+const STIFFNESS: FieldSpec = FieldSpec {
+    name: "stiffness",
+    ty: FieldType::Quantity(&["N/m"]),
+    default: Required,
+    range: Range::POSITIVE,
+    per: PerRule::Required(&["loop", "unit", "metre"]),
+    doc: "Belt spring rate, with its meaning: `per loop` (whole loop), `per unit` (each element), `per metre` (EA over 1 m).",
+};
+
+const DAMPING: FieldSpec = FieldSpec {
+    name: "damping",
+    ty: FieldType::Quantity(&["N*s/m"]),
+    default: Required,
+    range: Range::NON_NEGATIVE,
+    per: PerRule::Required(&["loop", "unit", "metre"]),
+    doc: "Belt damping, with its meaning as for `stiffness`.",
+};
+
+pub static BELT: BlockSpec = required(block(
+    "belt",
+    None,
+    LabelRule::None,
+    &[
+        STIFFNESS,
+        DAMPING,
+        field(
+            "resistance",
+            q(&["N"]),
+            Optional,
+            Range::NON_NEGATIVE,
+            "F_f, total running resistance, shared by moving mass.",
+        ),
+        field(
+            "resistance_smoothing",
+            q(&["m/s"]),
+            Value(0.01, "0.01 m/s"),
+            Range::POSITIVE,
+            "v_s of the Coulomb smoothing F tanh(v / v_s).",
+        ),
+    ],
+    &[&SEGMENT, &LOOP_PULLEY],
+    "The belt loop: segments and pulleys in layout order from the head pulley.",
+));
+
+pub static TAKE_UP_GRAVITY: BlockSpec = required(block(
+    "take_up",
+    Some("gravity"),
+    LabelRule::Type,
+    &[
+        field(
+            "force",
+            q(&["N"]),
+            Required,
+            Range::POSITIVE,
+            "F_t, the counterweight force on the take-up pulley (two strands).",
+        ),
+        field(
+            "mass",
+            q(&["kg"]),
+            Required,
+            Range::POSITIVE,
+            "Carriage, pulley and counterweight mass.",
+        ),
+        field(
+            "travel",
+            q(&["m"]),
+            Value(f64::INFINITY, "unlimited"),
+            Range::POSITIVE,
+            "Carriage travel available either way.",
+        ),
+        field(
+            "at",
+            FieldType::Location,
+            Required,
+            Range::ANY,
+            "Where in the loop: `return.end` is next to the head on the return strand.",
+        ),
+    ],
+    &[],
+    "A gravity take-up.",
+));
+
+pub static TAKE_UP_FIXED: BlockSpec = required(block(
+    "take_up",
+    Some("fixed"),
+    LabelRule::Type,
+    &[
+        field(
+            "pretension",
+            q(&["N"]),
+            Required,
+            Range::POSITIVE,
+            "Strand tension at the take-up at rest.",
+        ),
+        field(
+            "at",
+            FieldType::Location,
+            Required,
+            Range::ANY,
+            "Where in the loop.",
+        ),
+    ],
+    &[],
+    "A fixed (screw) take-up.",
+));
+
+pub static GEAR_STEP: BlockSpec = repeated(block(
+    "gear",
+    None,
+    LabelRule::Number,
+    &[
+        field("ramp", q(&["s"]), Required, Range::ANY, "T_k, the trapezoid's duration (eq. 5)."),
+        field("hold", q(&["s"]), Value(0.0, "0 s"), Range::ANY, "Run time at constant speed after the ramp."),
+        field("a_max", q(&["m/s^2"]), Optional, Range::POSITIVE, "Plateau acceleration; default: from the gear's speed step. Checked against it when given."),
+    ],
+    &[],
+    "One gear's trapezoid.",
+));
+
+pub static START_SEGMENTED: BlockSpec = required(block(
+    "start",
+    Some("segmented"),
+    LabelRule::Type,
+    &[field(
+        "feedback_gain",
+        q(&["1"]),
+        Value(1.0, "1"),
+        Range::NON_NEGATIVE,
+        "TCU feedback on output-shaft acceleration error, relative to the feed-forward inertia.",
+    )],
+    &[&GEAR_STEP],
+    "The segmented curve (eq. 5): one trapezoid per gear through the AMT.",
+));
+
+const TARGET: FieldSpec = field(
+    "target",
+    q(&["m/s"]),
+    Required,
+    Range::POSITIVE,
+    "v_b, the belt speed reached.",
+);
+const TIME: FieldSpec = field(
+    "time",
+    q(&["s"]),
+    Required,
+    Range::ANY,
+    "T, the start time.",
+);
+
+pub static START_SINE: BlockSpec = required(block(
+    "start",
+    Some("sine"),
+    LabelRule::Type,
+    &[TARGET, TIME],
+    &[],
+    "Harrison's sine curve (eq. 1).",
+));
+pub static START_TRIANGULAR: BlockSpec = required(block(
+    "start",
+    Some("triangular"),
+    LabelRule::Type,
+    &[TARGET, TIME],
+    &[],
+    "Nordell's triangular curve (eq. 2).",
+));
+pub static START_PARABOLIC: BlockSpec = required(block(
+    "start",
+    Some("parabolic"),
+    LabelRule::Type,
+    &[TARGET, TIME],
+    &[],
+    "Bardos' parabolic curve (eq. 4).",
+));
+pub static START_TRAPEZOID: BlockSpec = required(block(
+    "start",
+    Some("trapezoid"),
+    LabelRule::Type,
+    &[
+        TARGET,
+        TIME,
+        field(
+            "n",
+            FieldType::Count,
+            Value(4.0, "4"),
+            Range::ANY,
+            "N of eq. 3: the ramps take T/N each (N >= 4).",
+        ),
+    ],
+    &[],
+    "Song's trapezoidal curve (eq. 3).",
+));
+
+pub static SIMULATE: BlockSpec = required(block(
+    "simulate",
+    None,
+    LabelRule::None,
+    &[
+        field(
+            "until",
+            q(&["s"]),
+            Required,
+            Range::POSITIVE,
+            "End time; `end_of_start` is the end of the last hold (or of the curve).",
+        ),
+        field(
+            "output_every",
+            q(&["s"]),
+            Value(0.01, "10 ms"),
+            Range::POSITIVE,
+            "Output interval of the trace.",
+        ),
+        field(
+            "rtol",
+            q(&["1"]),
+            Value(1e-6, "1e-6"),
+            Range::POSITIVE,
+            "Relative tolerance of the integrator.",
+        ),
+        field(
+            "atol",
+            q(&["m"]),
+            Value(1e-6, "1e-6 m"),
+            Range::POSITIVE,
+            "Absolute tolerance on belt displacements; other states are scaled from it.",
+        ),
+        field(
+            "max_step",
+            q(&["s"]),
+            Value(0.05, "50 ms"),
+            Range::POSITIVE,
+            "Largest integrator step.",
+        ),
+    ],
+    &[],
+    "Solver and output settings.",
+));
+
+pub static LIMITS: BlockSpec = block(
+    "limits",
+    None,
+    LabelRule::None,
+    &[
+        field(
+            "max_acceleration",
+            q(&["m/s^2"]),
+            Value(0.3, "0.3 m/s^2"),
+            Range::POSITIVE,
+            "Largest allowed belt acceleration.",
+        ),
+        field(
+            "min_slip_margin",
+            q(&["1"]),
+            Value(1.0, "1"),
+            Range::POSITIVE,
+            "Least drive-pulley slip margin F_2 (e^(mu alpha) - 1) / (F_1 - F_2).",
+        ),
+        field(
+            "min_ramp_periods",
+            q(&["1"]),
+            Value(3.0, "3"),
+            Range::POSITIVE,
+            "A ramp should span at least this many fundamental belt periods.",
+        ),
+        field(
+            "max_drag_fraction",
+            q(&["1"]),
+            Value(0.2, "0.2"),
+            Range::POSITIVE,
+            "Largest plausible drive-train drag at rated speed, as a fraction of rated torque.",
+        ),
+    ],
+    &[],
+    "Design limits for the checks and verdicts.",
+);
+
+pub static EXPECT: BlockSpec = BlockSpec {
+    kind: "expect",
+    type_name: None,
+    label: LabelRule::None,
+    fields: &[],
+    children: &[],
+    repeated: true,
+    required: false,
+    assertions: true,
+    doc: "Expectations on the simulated run: `max(front.acceleration) <= 0.3 m/s^2`.",
+};
+
+/// The blocks allowed at the top level of a scenario file.
+pub static TOP_LEVEL: &[&BlockSpec] = &[
+    &SCENARIO,
+    &DRIVE,
+    &BELT,
+    &TAKE_UP_GRAVITY,
+    &TAKE_UP_FIXED,
+    &START_SEGMENTED,
+    &START_SINE,
+    &START_TRIANGULAR,
+    &START_TRAPEZOID,
+    &START_PARABOLIC,
+    &SIMULATE,
+    &LIMITS,
+    &EXPECT,
+];
+
+/// Specs among `candidates` with this kind.
+pub fn of_kind<'a>(candidates: &'a [&'static BlockSpec], kind: &str) -> Vec<&'static BlockSpec> {
+    candidates
+        .iter()
+        .copied()
+        .filter(|c| c.kind == kind)
+        .collect()
+}
+
+/// Every spec reachable from the top level, for documentation and tooling.
+pub fn all_specs() -> Vec<&'static BlockSpec> {
+    fn walk(spec: &'static BlockSpec, out: &mut Vec<&'static BlockSpec>) {
+        if !out.iter().any(|s| std::ptr::eq(*s, spec)) {
+            out.push(spec);
+            for child in spec.children {
+                walk(child, out);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for spec in TOP_LEVEL {
+        walk(spec, &mut out);
+    }
+    out
+}
+
+/// Aggregates allowed on the left of an expectation.
+pub const AGGREGATES: &[&str] = &["max", "min", "max_abs", "final"];
+/// Quantities of a probe (and of `belt`, over every probe).
+pub const PROBE_QUANTITIES: &[(&str, &str)] = &[
+    ("speed", "m/s"),
+    ("acceleration", "m/s^2"),
+    ("jerk", "m/s^3"),
+    ("tension", "N"),
+    ("position", "m"),
+];
+/// Quantities of a drive.
+pub const DRIVE_QUANTITIES: &[(&str, &str)] = &[
+    ("slip_margin", "1"),
+    ("tight_tension", "N"),
+    ("loose_tension", "N"),
+    ("motor_speed", "rpm"),
+    ("motor_torque", "N*m"),
+    ("clutch_torque", "N*m"),
+    ("clutch_heat", "J"),
+    ("output_speed", "rpm"),
+    ("output_acceleration", "rad/s^2"),
+    ("output_jerk", "rad/s^3"),
+];

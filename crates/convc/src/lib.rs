@@ -1,0 +1,55 @@
+//! The convc library: the pipelines the CLI and the language server share, so
+//! that `convc check` and the editor can never disagree, and the diagnostic
+//! output formats.
+
+pub mod catalog;
+pub mod output;
+
+use conv_sema::scenario::Scenario;
+use conv_syntax::{Diagnostic, SourceFile, SourceMap};
+use std::path::Path;
+
+/// Everything `convc check` knows about one file.
+#[derive(Debug)]
+pub struct CheckReport {
+    pub sources: SourceMap,
+    pub diagnostics: Vec<Diagnostic>,
+    /// The checked scenario, when the language-level checks passed (the
+    /// static design checks may still have reported errors).
+    pub scenario: Option<Scenario>,
+}
+
+impl CheckReport {
+    pub fn errors(&self) -> usize {
+        self.diagnostics.iter().filter(|d| d.is_error()).count()
+    }
+
+    pub fn warnings(&self) -> usize {
+        self.diagnostics
+            .iter()
+            .filter(|d| d.severity == conv_syntax::Severity::Warning)
+            .count()
+    }
+}
+
+/// Parse, check and run the static design checks - never the solver.
+pub fn check_source(file: SourceFile) -> CheckReport {
+    finish(conv_sema::check_source(file, &conv_sema::RealFs))
+}
+
+pub fn check_path(path: &Path) -> std::io::Result<CheckReport> {
+    conv_sema::check_file(path).map(finish)
+}
+
+fn finish(checked: conv_sema::Checked) -> CheckReport {
+    let mut diagnostics = checked.diagnostics;
+    if let Some(s) = &checked.scenario {
+        diagnostics.extend(conv_model::design::check(s));
+    }
+    conv_sema::sort_diagnostics(&mut diagnostics);
+    CheckReport {
+        sources: checked.sources,
+        diagnostics,
+        scenario: checked.scenario,
+    }
+}
