@@ -317,7 +317,7 @@ fn read_value(
             let Value::Num(q) = value else {
                 return wrong(ev, "a number", &value);
             };
-            let form = match units.iter().position(|u| dim_of(u) == q.dim) {
+            let form = match units.iter().position(|u| accepts(dim_of(u), q.dim)) {
                 Some(i) => i,
                 None => {
                     report_mismatch(ev, fs.name, units, q.dim, span);
@@ -376,7 +376,7 @@ fn read_value(
                     );
                     return None;
                 };
-                if q.dim != expected {
+                if !accepts(expected, q.dim) {
                     report_mismatch(ev, fs.name, &[unit], q.dim, item_span);
                     return None;
                 }
@@ -387,6 +387,19 @@ fn read_value(
         }
         FieldType::Location => unreachable!("handled above"),
     }
+}
+
+/// Whether a value of dimension `found` fits a field expecting `expected`.
+/// Radians are dimensionless in SI, so a plain-number field (a ratio) also
+/// takes a pure power of angle: `1485 rpm * 0.4 m / (3.15 m/s)` is a ratio.
+/// The reverse is not true: where an angle-bearing quantity is expected
+/// (rad/s), a plain 1/s (Hz) is refused, because that is the rpm-vs-Hz
+/// mistake the angle dimension exists to catch.
+pub fn accepts(expected: Dimension, found: Dimension) -> bool {
+    if expected == found {
+        return true;
+    }
+    expected.is_dimensionless() && found.eq_ignoring_angle(Dimension::NONE)
 }
 
 /// "expected torque [N*m], found force [N]", with the likely fix.

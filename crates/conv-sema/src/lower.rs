@@ -309,10 +309,15 @@ impl Cx<'_> {
         };
         let drives_ok: Option<Vec<Drive>> = drives.into_iter().collect();
         let probes = self.probes(loaded, root, belt.as_ref());
+        // Signals name drives by their block labels, so a drive that failed to
+        // lower does not make its expectations look wrong as well.
+        let drive_names: Vec<String> = of(matched, "drive")
+            .map(|(_, b)| b.first_label().unwrap_or_default())
+            .collect();
         let expectations = self.expectations(
             of(matched, "expect").map(|(_, b)| b).collect(),
             &probes,
-            drives_ok.as_deref().unwrap_or(&[]),
+            &drive_names,
         );
 
         let (name, title, span) = meta?;
@@ -1051,7 +1056,7 @@ impl Cx<'_> {
         &mut self,
         blocks: Vec<&MBlock>,
         probes: &Option<Vec<Probe>>,
-        drives: &[Drive],
+        drives: &[String],
     ) -> Option<Vec<Expectation>> {
         let mut out = Vec::new();
         let mut ok = true;
@@ -1097,7 +1102,7 @@ impl Cx<'_> {
         file: FileId,
         a: &conv_syntax::ast::Assertion,
         probes: &[Probe],
-        drives: &[Drive],
+        drives: &[String],
     ) -> Option<Expectation> {
         let form = |cx: &mut Self, span: Span| {
             cx.diags.push(
@@ -1135,7 +1140,7 @@ impl Cx<'_> {
         }
         let (owner, quantity) = (path[0], path[1]);
         let probe_names: Vec<&str> = probes.iter().map(|p| p.name.as_str()).collect();
-        let drive_names: Vec<&str> = drives.iter().map(|d| d.name.as_str()).collect();
+        let drive_names: Vec<&str> = drives.iter().map(String::as_str).collect();
         let pick = |list: &[(&'static str, &'static str)], q: &str| {
             list.iter().find(|(n, _)| *n == q).copied()
         };
@@ -1155,7 +1160,7 @@ impl Cx<'_> {
                 return self.unknown_quantity(quantity, schema::PROBE_QUANTITIES);
             };
             (Signal::Belt(probe_quantity(&quantity.name)), unit)
-        } else if let Some(i) = drives.iter().position(|d| d.name == owner.name) {
+        } else if let Some(i) = drives.iter().position(|d| *d == owner.name) {
             let Some((_, unit)) = pick(schema::DRIVE_QUANTITIES, &quantity.name) else {
                 return self.unknown_quantity(quantity, schema::DRIVE_QUANTITIES);
             };
