@@ -1,3 +1,8 @@
 //! conv-model: the checked scenario turned into physical components.
 
+pub mod curves;
+pub mod design;
+pub mod drive;
+pub mod modal;
+pub mod programme;
 pub mod ring;

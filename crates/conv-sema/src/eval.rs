@@ -123,7 +123,7 @@ impl<'a> Evaluator<'a> {
                 match parse_unit(&unit.text) {
                     Ok(u) => Some(q(value * u.factor, u.dim)),
                     Err(err) => {
-                        let span = unit.span.sub(err.range.clone());
+                        let span = unit.span.sub_span(err.range.clone());
                         let d = match &err.kind {
                             UnitErrorKind::Unknown(unknown) => {
                                 let mut d = Diagnostic::error(codes::UNITS_UNKNOWN, format!("unknown unit `{}`", unknown.name))

@@ -390,9 +390,16 @@ struct Builder {
 }
 
 impl Builder {
+    /// The pair's span without the whitespace pest's implicit skipping may
+    /// have left at its end (a rule ending in a repetition keeps it).
     fn span(&self, pair: &Pair<'_, Rule>) -> Span {
         let s = pair.as_span();
-        Span::new(self.file, self.base + s.start(), self.base + s.end())
+        let trimmed = s.as_str().trim_end().len();
+        Span::new(
+            self.file,
+            self.base + s.start(),
+            self.base + s.start() + trimmed,
+        )
     }
 
     fn ident(&self, pair: Pair<'_, Rule>) -> Ident {
@@ -427,6 +434,7 @@ impl Builder {
                 let mut inner = children(pair);
                 let name = self.ident(inner.next().expect("let name"));
                 let value = self.expr(inner.next().expect("let value"));
+                let span = span.with_end(value.span.end);
                 Item::Let(LetDecl { name, value, span })
             }
             Rule::template_decl => {
@@ -439,6 +447,7 @@ impl Builder {
                 let mut inner = children(pair);
                 let name = self.ident(inner.next().expect("probe name"));
                 let target = self.expr(inner.next().expect("probe target"));
+                let span = span.with_end(target.span.end);
                 Item::Probe(ProbeDecl { name, target, span })
             }
             Rule::block => Item::Block(self.block(pair)),
@@ -503,6 +512,10 @@ impl Builder {
         let per = inner
             .next()
             .map(|q| self.ident(children(q).next().expect("qualifier name")));
+        // End at the last token, never at a comment pest skipped after it.
+        let span = span
+            .to(value.span)
+            .with_end(per.as_ref().map_or(value.span.end, |p| p.span.end));
         Field {
             name,
             value,
@@ -528,6 +541,7 @@ impl Builder {
         let tolerance = inner
             .next()
             .map(|t| self.expr(children(t).next().expect("tolerance value")));
+        let span = span.with_end(tolerance.as_ref().map_or(rhs.span.end, |t| t.span.end));
         Assertion {
             lhs,
             compare,

@@ -32,6 +32,11 @@ impl Span {
         }
     }
 
+    /// The same start with another end offset.
+    pub fn with_end(self, end: u32) -> Span {
+        Span { end, ..self }
+    }
+
     pub fn len(self) -> usize {
         (self.end - self.start) as usize
     }
@@ -45,7 +50,7 @@ impl Span {
     }
 
     /// A sub-span at byte offsets relative to this span's start.
-    pub fn sub(self, range: std::ops::Range<usize>) -> Span {
+    pub fn sub_span(self, range: std::ops::Range<usize>) -> Span {
         Span {
             file: self.file,
             start: self.start + range.start as u32,

@@ -250,3 +250,16 @@ fn unterminated_things_get_their_own_codes() {
     let p = parse(FileId(0), "let a = 1 /* open");
     assert_eq!(p.diagnostics[0].code, "conv::syntax::unterminated_comment");
 }
+
+#[test]
+fn spans_end_at_the_last_token_not_at_a_trailing_comment() {
+    let text = "probe front = carry.unit[1]   // the front\nbelt { stiffness = 5 N/m per loop   // whole loop\n}";
+    let file = parse_ok(text);
+    let Item::Probe(p) = &file.items[0] else {
+        panic!()
+    };
+    assert_eq!(&text[p.target.span.range()], "carry.unit[1]");
+    assert_eq!(&text[p.span.range()], "probe front = carry.unit[1]");
+    let f = field(first_block(&file), "stiffness");
+    assert_eq!(&text[f.span.range()], "stiffness = 5 N/m per loop");
+}

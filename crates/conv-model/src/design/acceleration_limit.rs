@@ -1,0 +1,148 @@
+//! `conv::design::acceleration_limit`: the designed belt acceleration must
+//! stay within `limits.max_acceleration`.
+//!
+//! Segmented start (eq. 5): gear k's designed belt speed is
+//! v_k = n_rated / (i_g,k i_r) r_d (v_0 = 0), and its N = 4 trapezoid gains
+//! 0.75 a_max T_k, so the plateau acceleration is
+//! a_max = (v_k - v_(k-1)) / (0.75 T_k). Where `a_max` is written, the TCU
+//! follows that value instead, so it is the one checked (a written value that
+//! disagrees with the speed step is `conv::design::a_max_mismatch`).
+//! Curve start: the classical curve's peak acceleration (`peak_accel`).
+
+use super::{accel, gear_plan, head_drive, rated_speed, rpm, secs, speed};
+use crate::curves::peak_accel_at;
+use conv_sema::scenario::{Scenario, Start};
+use conv_syntax::Diagnostic;
+use conv_units::sig;
+
+pub const CODE: &str = "conv::design::acceleration_limit";
+
+pub fn check(s: &Scenario) -> Vec<Diagnostic> {
+    let limit = s.limits.max_acceleration;
+    let mut out = Vec::new();
+    match &s.start {
+        Start::Segmented(_) => {
+            let Some((_, d)) = head_drive(s) else {
+                return out;
+            };
+            for p in gear_plan(s) {
+                if !(p.ramp.si > 0.0 && p.a_max.is_finite()) || p.a_max <= limit.si {
+                    continue;
+                }
+                let step = p.step_speed();
+                let source = if p.written_a_max.is_some() {
+                    "as written"
+                } else {
+                    "from the speed step"
+                };
+                // The shortest ramp that keeps the plateau at the limit:
+                // T_k = step / (0.75 a_limit).
+                let min_ramp = step / (0.75 * limit.si);
+                let mut diag = Diagnostic::error(
+                    CODE,
+                    format!(
+                        "gear {} accelerates the belt at {}, above the {} limit",
+                        p.gear,
+                        accel(p.a_max),
+                        accel(limit.si)
+                    ),
+                )
+                .with_primary(
+                    p.ramp.span,
+                    format!("{} ramp for a {} speed step", secs(p.ramp.si), speed(step)),
+                )
+                .with_secondary(
+                    p.ratio.span,
+                    format!("gear {} ratio {}", p.gear, sig(p.ratio.si, 4)),
+                )
+                .with_secondary(
+                    d.reducer.ratio.span,
+                    format!("reducer ratio {}", sig(d.reducer.ratio.si, 4)),
+                )
+                .with_secondary(
+                    d.pulley.radius.span,
+                    format!("pulley radius {} m", sig(d.pulley.radius.si, 3)),
+                )
+                .with_secondary(
+                    rated_speed(d).span,
+                    format!("rated speed {}", rpm(rated_speed(d).si)),
+                )
+                .with_secondary(limit.span, format!("limit {}", accel(limit.si)));
+                if let Some(a) = p.written_a_max {
+                    diag = diag.with_secondary(a.span, format!("a_max = {}", accel(a.si)));
+                }
+                let help = if p.written_a_max.is_some() {
+                    format!(
+                        "lower `a_max` to at most {} and lengthen the ramp to at least {} so that the gear still reaches {}, or raise `limits.max_acceleration`",
+                        accel(limit.si),
+                        secs(min_ramp),
+                        speed(p.v_end)
+                    )
+                } else {
+                    format!(
+                        "lengthen gear {}'s ramp to at least {} (a_max = step / (0.75 T_k)), or raise `limits.max_acceleration`",
+                        p.gear,
+                        secs(min_ramp)
+                    )
+                };
+                out.push(diag.with_help(help).with_note(format!(
+                    "inputs: rated speed {}, gear {} ratio {}, reducer ratio {}, pulley radius {} m, speed step {} -> {}, ramp {}, a_max = {} ({source}), limit {}",
+                    rpm(rated_speed(d).si),
+                    p.gear,
+                    sig(p.ratio.si, 4),
+                    sig(d.reducer.ratio.si, 4),
+                    sig(d.pulley.radius.si, 3),
+                    speed(p.v_start),
+                    speed(p.v_end),
+                    secs(p.ramp.si),
+                    accel(p.a_max),
+                    accel(limit.si)
+                )));
+            }
+        }
+        Start::Curve(c) => {
+            if !super::positive(c.time.si) {
+                return out;
+            }
+            let peak = peak_accel_at(c.kind, c.target_speed.si, c.time.si);
+            if peak.value <= limit.si {
+                return out;
+            }
+            // The peak scales as 1/T, so the shortest start time at the limit
+            // is T * peak / limit.
+            let min_time = c.time.si * peak.value / limit.si;
+            out.push(
+                Diagnostic::error(
+                    CODE,
+                    format!(
+                        "the {} start curve peaks at {}, above the {} limit",
+                        c.kind.name(),
+                        accel(peak.value),
+                        accel(limit.si)
+                    ),
+                )
+                .with_primary(
+                    c.time.span,
+                    format!("{} to reach {}", secs(c.time.si), speed(c.target_speed.si)),
+                )
+                .with_secondary(c.target_speed.span, format!("target speed {}", speed(c.target_speed.si)))
+                .with_secondary(c.kind_span, format!("{} curve", c.kind.name()))
+                .with_secondary(limit.span, format!("limit {}", accel(limit.si)))
+                .with_help(format!(
+                    "lengthen the start to at least {}, or use a curve with a lower peak (trapezoid, then parabolic)",
+                    secs(min_time)
+                ))
+                .with_note(format!(
+                    "inputs: {} curve, target speed {}, time {}, peak acceleration {} at t = {}, limit {}",
+                    c.kind.name(),
+                    speed(c.target_speed.si),
+                    secs(c.time.si),
+                    accel(peak.value),
+                    secs(peak.at),
+                    accel(limit.si)
+                )),
+            );
+        }
+    }
+    out
+}

@@ -1,0 +1,81 @@
+//! `conv::design::horizon` (warning): the simulation should run at least to
+//! the end of the start programme, or it stops before the start is over and
+//! the report judges a belt that is still accelerating.
+
+use super::{gear_plan, secs};
+use conv_sema::scenario::{Scenario, Start};
+use conv_syntax::{Diagnostic, Span};
+
+pub const CODE: &str = "conv::design::horizon";
+
+/// When the start programme ends, s: the end of the last hold for a
+/// segmented start (ramps, holds and one shift sequence between consecutive
+/// gears), T for a curve start. `None` when the programme has no steps the
+/// model can run.
+pub fn programme_end(s: &Scenario) -> Option<(f64, Span)> {
+    match &s.start {
+        Start::Segmented(_) => {
+            let plan = gear_plan(s);
+            let last = plan.last()?;
+            Some((
+                last.start + last.ramp.si.max(0.0) + last.hold.si.max(0.0),
+                last.hold.span,
+            ))
+        }
+        Start::Curve(c) => Some((c.time.si, c.time.span)),
+    }
+}
+
+pub fn check(s: &Scenario) -> Vec<Diagnostic> {
+    let Some((end, end_span)) = programme_end(s) else {
+        return Vec::new();
+    };
+    let until = s.simulate.until;
+    // A relative tolerance keeps `until = end_of_start`, resolved by the
+    // checker with its own sum of the same durations, from warning on
+    // round-off.
+    if until.si >= end - 1e-9 * end.abs().max(1.0) {
+        return Vec::new();
+    }
+    let short = end - until.si;
+    let what = match &s.start {
+        Start::Segmented(_) => "end of the last hold",
+        Start::Curve(_) => "end of the start curve",
+    };
+    let mut note = format!(
+        "inputs: simulate.until = {}, programme end = {} ({what})",
+        secs(until.si),
+        secs(end)
+    );
+    if let (Start::Segmented(_), Some((_, g))) = (&s.start, super::segmented_gearbox(s)) {
+        let plan = gear_plan(s);
+        let ramps: f64 = plan.iter().map(|p| p.ramp.si.max(0.0)).sum();
+        let holds: f64 = plan.iter().map(|p| p.hold.si.max(0.0)).sum();
+        let shifts = plan.len().saturating_sub(1);
+        note.push_str(&format!(
+            " = ramps {} + holds {} + {shifts} shifts of {}",
+            secs(ramps),
+            secs(holds),
+            secs(g.shift.total())
+        ));
+    }
+    vec![Diagnostic::warning(
+        CODE,
+        format!(
+            "the simulation stops at {}, {} before the start programme ends at {}",
+            secs(until.si),
+            secs(short),
+            secs(end)
+        ),
+    )
+    .with_primary(until.span, format!("until = {}", secs(until.si)))
+    .with_secondary(
+        end_span,
+        format!("the programme ends here, at {}", secs(end)),
+    )
+    .with_help(format!(
+        "run until at least {} (`until = end_of_start`), so that the whole start is simulated",
+        secs(end)
+    ))
+    .with_note(note)]
+}

@@ -1,0 +1,421 @@
+//! Modal analysis of the discretised belt: the undamped natural frequencies
+//! of the ring of lumped units, with a modal damping ratio per mode.
+//!
+//! Model. The degrees of freedom are the belt displacements of the ring's
+//! nodes (positive in the direction of travel, see `ring.rs`) plus, for a
+//! gravity take-up, the carriage displacement `y` (positive where it
+//! lengthens the belt path). Every ring element is a Kelvin-Voigt element
+//! whose extension is `x[from] - x[to]`; the take-up element's path runs
+//! round the take-up pulley, so a carriage displacement `y` adds `2 y` to its
+//! extension. The stiffness matrix `K` and the damping matrix `C` are
+//! assembled from these extensions; the mass matrix `M` is diagonal.
+//!
+//! Drive inertia. A drive pulley node carries no translating mass in the ring
+//! (its inertia belongs to the drive chain), but for small oscillations the
+//! drive chain moves with the pulley rim, so the node gets the chain's
+//! inertia reflected to the belt: `J / r_d^2` with
+//! `J = J_pulley + J_r + i_r^2 (J_t + i_g1^2 J_i)`, gear 1 engaged (the
+//! first ramp, where the belt is least stretched and the waves matter most).
+//! The motor rotor is included only when the drive has no clutch: during a
+//! ramp the clutch slips, so the torque it passes is set by the TCU and not by
+//! the rotor's motion, and the rotor drops out of the belt's dynamics.
+//! Efficiencies are left out: they describe power lost in transmission, not
+//! stored energy, and the eigenproblem is the conservative part of the model.
+//!
+//! Massless degrees of freedom (a gravity take-up without carriage mass, a
+//! pulley node of zero mass) are removed by static (Guyan) condensation,
+//! `x_b = -K_bb^-1 K_ba x_a`. For the take-up carriage this is exact: a
+//! massless carriage under a constant counterweight force keeps the take-up
+//! element's tension constant, which is the same as cutting that element out
+//! of the stiffness. The damping matrix is condensed with the same
+//! transformation, which is exact when damping is proportional to stiffness
+//! (as it is for belt elements whose stiffness and damping are spread the same
+//! way).
+//!
+//! Solution. With `M` diagonal and positive, `K phi = w^2 M phi` becomes the
+//! ordinary symmetric problem `(M^-1/2 K M^-1/2) u = w^2 u`, `phi = M^-1/2 u`,
+//! solved with faer's self-adjoint eigen solver; the `phi` come out
+//! mass-normalised (`phi^T M phi = 1`). Modal damping ratios are
+//! `zeta_i = phi_i^T C phi_i / (2 w_i)`, which neglects the coupling of modes
+//! through off-diagonal modal damping terms.
+
+use crate::ring::{NodeKind, Ring};
+use conv_sema::scenario::{Drive, Scenario, TakeUp};
+use faer::linalg::solvers::Solve;
+use faer::{Mat, Side};
+
+/// Eigenvalues `w^2` below this fraction of the largest are rigid-body modes:
+/// floating-point noise in the eigenvalues of `M^-1/2 K M^-1/2` is of order
+/// machine epsilon (2.2e-16) times the largest eigenvalue, and a real elastic
+/// mode of a belt is not nine orders of magnitude below the highest one.
+const RIGID_TOLERANCE: f64 = 1e-9;
+
+/// Natural modes of a belt, rigid-body modes removed.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Modes {
+    /// Natural angular frequencies, rad/s, ascending.
+    pub omegas: Vec<f64>,
+    /// Modal damping ratio of each mode (same order as `omegas`).
+    pub damping_ratios: Vec<f64>,
+    /// Mass-normalised mode shapes (same order), one entry per degree of
+    /// freedom of the model (for a belt: the ring's nodes, then the take-up
+    /// carriage if it has one).
+    pub shapes: Vec<Vec<f64>>,
+}
+
+impl Modes {
+    /// Period of the lowest elastic mode, s.
+    pub fn fundamental_period(&self) -> Option<f64> {
+        self.omegas
+            .first()
+            .filter(|w| **w > 0.0)
+            .map(|w| 2.0 * std::f64::consts::PI / w)
+    }
+
+    /// Damping ratio of the lowest elastic mode.
+    pub fn fundamental_damping(&self) -> Option<f64> {
+        self.damping_ratios.first().copied()
+    }
+}
+
+/// A linear spring-damper acting on a combination of degrees of freedom: its
+/// extension is `sum(coefficient * x[dof])`, its tension
+/// `stiffness * extension + damping * d(extension)/dt`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spring {
+    pub dofs: Vec<(usize, f64)>,
+    /// N/m.
+    pub stiffness: f64,
+    /// N*s/m.
+    pub damping: f64,
+}
+
+impl Spring {
+    /// An ordinary element between two degrees of freedom, extension `x[a] - x[b]`.
+    pub fn between(a: usize, b: usize, stiffness: f64, damping: f64) -> Spring {
+        Spring {
+            dofs: vec![(a, 1.0), (b, -1.0)],
+            stiffness,
+            damping,
+        }
+    }
+}
+
+/// The degrees of freedom of a belt's modal model: masses and springs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModalModel {
+    /// Mass of each degree of freedom, kg.
+    pub masses: Vec<f64>,
+    pub springs: Vec<Spring>,
+}
+
+/// The belt's translating inertia, kg, that drive `d` adds at its pulley rim
+/// with gear 1 engaged (see the module documentation for why).
+pub fn drive_reflected_mass(d: &Drive) -> f64 {
+    let r = d.pulley.radius.si;
+    if r <= 0.0 {
+        return 0.0;
+    }
+    let i_r = d.reducer.ratio.si;
+    let rotor = match &d.motor {
+        conv_sema::scenario::Motor::Induction(m) => m.rotor_inertia.si,
+        conv_sema::scenario::Motor::Vfd(m) => m.rotor_inertia.si,
+    };
+    let rotor = if d.clutch.is_none() { rotor } else { 0.0 };
+    // Inertia at the gearbox output shaft: J_t plus the input side through gear 1.
+    let at_gear_output = match &d.gearbox {
+        Some(g) => {
+            let i_g = g.gears.first().map_or(1.0, |v| v.si);
+            g.output_inertia.si + i_g * i_g * (g.input_inertia.si + rotor)
+        }
+        None => rotor,
+    };
+    let at_pulley = d.pulley.inertia.si + d.reducer.inertia.si + i_r * i_r * at_gear_output;
+    at_pulley / (r * r)
+}
+
+/// Builds the modal model of the scenario's belt: one degree of freedom per
+/// ring node, plus the carriage of a gravity take-up.
+pub fn belt_model(s: &Scenario, ring: &Ring) -> ModalModel {
+    let mut masses: Vec<f64> = ring
+        .nodes
+        .iter()
+        .map(|node| match node.kind {
+            NodeKind::DrivePulley { drive } => {
+                node.mass + s.drives.get(drive).map_or(0.0, drive_reflected_mass)
+            }
+            NodeKind::Unit { .. } | NodeKind::Pulley { .. } => node.mass,
+        })
+        .collect();
+    let mut springs: Vec<Spring> = ring
+        .elements
+        .iter()
+        .map(|e| Spring::between(e.from, e.to, e.stiffness, e.damping))
+        .collect();
+    if let (TakeUp::Gravity { mass, .. }, Some(j)) = (&s.take_up, ring.take_up_element) {
+        let carriage = masses.len();
+        masses.push(mass.si);
+        if let Some(spring) = springs.get_mut(j) {
+            spring.dofs.push((carriage, 2.0));
+        }
+    }
+    ModalModel { masses, springs }
+}
+
+/// Natural modes of the scenario's belt (see the module documentation).
+pub fn belt_modes(s: &Scenario, ring: &Ring) -> Modes {
+    let model = belt_model(s, ring);
+    solve_modes(&model.masses, &model.springs)
+}
+
+/// Assembles the symmetric matrix of `value(spring)` over the springs.
+fn assemble(n: usize, springs: &[Spring], value: impl Fn(&Spring) -> f64) -> Mat<f64> {
+    let mut m = Mat::<f64>::zeros(n, n);
+    for spring in springs {
+        let v = value(spring);
+        for &(a, ca) in &spring.dofs {
+            for &(b, cb) in &spring.dofs {
+                if a < n && b < n {
+                    m[(a, b)] += v * ca * cb;
+                }
+            }
+        }
+    }
+    m
+}
+
+/// Takes rows `rows` and columns `cols` of `m`.
+fn block(m: &Mat<f64>, rows: &[usize], cols: &[usize]) -> Mat<f64> {
+    Mat::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])])
+}
+
+/// Solves `K phi = w^2 M phi` for the model with diagonal masses `masses`
+/// and springs `springs`; rigid-body modes are dropped. Returns no modes when
+/// the model has no positive mass, or when its massless degrees of freedom
+/// cannot be condensed (a massless part that no spring holds).
+pub fn solve_modes(masses: &[f64], springs: &[Spring]) -> Modes {
+    let n = masses.len();
+    let k_full = assemble(n, springs, |s| s.stiffness);
+    let c_full = assemble(n, springs, |s| s.damping);
+
+    let massive: Vec<usize> = (0..n).filter(|&i| masses[i] > 0.0).collect();
+    // A massless degree of freedom that no spring touches does not move and
+    // carries no energy; leaving it out keeps the condensation well-posed.
+    let massless: Vec<usize> = (0..n)
+        .filter(|&i| masses[i] <= 0.0 && k_full[(i, i)] > 0.0)
+        .collect();
+    let na = massive.len();
+    if na == 0 {
+        return Modes::default();
+    }
+
+    let k_aa = block(&k_full, &massive, &massive);
+    let c_aa = block(&c_full, &massive, &massive);
+    // x_b = -X x_a with X = K_bb^-1 K_ba (static condensation).
+    let (k_red, c_red, x) = if massless.is_empty() {
+        (k_aa, c_aa, Mat::<f64>::zeros(0, na))
+    } else {
+        let k_bb = block(&k_full, &massless, &massless);
+        let k_ba = block(&k_full, &massless, &massive);
+        let x = k_bb.full_piv_lu().solve(&k_ba);
+        let residual = &k_bb * &x - &k_ba;
+        let scale = k_ba.norm_max().max(f64::MIN_POSITIVE);
+        if !x.norm_max().is_finite() || residual.norm_max() > 1e-8 * scale {
+            return Modes::default();
+        }
+        let k_ab = block(&k_full, &massive, &massless);
+        let c_ab = block(&c_full, &massive, &massless);
+        let c_ba = block(&c_full, &massless, &massive);
+        let c_bb = block(&c_full, &massless, &massless);
+        let k_red = &k_aa - &k_ab * &x;
+        let c_red = &c_aa - &c_ab * &x - x.transpose() * &c_ba + x.transpose() * &c_bb * &x;
+        (k_red, c_red, x)
+    };
+
+    let inv_sqrt_m: Vec<f64> = massive.iter().map(|&i| 1.0 / masses[i].sqrt()).collect();
+    let a = Mat::from_fn(na, na, |i, j| {
+        // Symmetrise: condensation leaves round-off asymmetry that the
+        // self-adjoint solver would otherwise silently ignore on one side.
+        0.5 * (k_red[(i, j)] + k_red[(j, i)]) * inv_sqrt_m[i] * inv_sqrt_m[j]
+    });
+    let Ok(evd) = a.self_adjoint_eigen(Side::Lower) else {
+        return Modes::default();
+    };
+    let lambdas = evd.S().column_vector();
+    let u = evd.U();
+    let lambda_max = (0..na).map(|i| lambdas[i]).fold(0.0_f64, f64::max);
+
+    let mut modes = Modes::default();
+    for i in 0..na {
+        let lambda = lambdas[i];
+        if lambda_max <= 0.0 || lambda <= RIGID_TOLERANCE * lambda_max {
+            continue;
+        }
+        let omega = lambda.sqrt();
+        let phi_a: Vec<f64> = (0..na).map(|r| u[(r, i)] * inv_sqrt_m[r]).collect();
+        let mut c_modal = 0.0;
+        for r in 0..na {
+            for c in 0..na {
+                c_modal += phi_a[r] * c_red[(r, c)] * phi_a[c];
+            }
+        }
+        let mut shape = vec![0.0; n];
+        for (r, &dof) in massive.iter().enumerate() {
+            shape[dof] = phi_a[r];
+        }
+        for (b, &dof) in massless.iter().enumerate() {
+            shape[dof] = -(0..na).map(|c| x[(b, c)] * phi_a[c]).sum::<f64>();
+        }
+        modes.omegas.push(omega);
+        modes.damping_ratios.push(c_modal / (2.0 * omega));
+        modes.shapes.push(shape);
+    }
+    modes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn close(a: f64, b: f64, rel: f64) -> bool {
+        (a - b).abs() <= rel * b.abs().max(1e-300)
+    }
+
+    #[test]
+    fn two_masses_one_spring() {
+        // w^2 = k (1/m1 + 1/m2); the rigid translation is dropped.
+        let (m1, m2, k, c) = (3.0, 5.0, 200.0, 4.0);
+        let modes = solve_modes(&[m1, m2], &[Spring::between(0, 1, k, c)]);
+        assert_eq!(modes.omegas.len(), 1);
+        let w = (k * (1.0 / m1 + 1.0 / m2)).sqrt();
+        assert!(close(modes.omegas[0], w, 1e-12));
+        // Damping proportional to stiffness: zeta = c w / (2 k).
+        assert!(close(modes.damping_ratios[0], c * w / (2.0 * k), 1e-12));
+        assert!(close(
+            modes.fundamental_period().unwrap_or(0.0),
+            2.0 * PI / w,
+            1e-12
+        ));
+    }
+
+    #[test]
+    fn uniform_ring_matches_the_analytic_spectrum() {
+        // n equal masses m joined in a ring by springs k:
+        // w_j = 2 sqrt(k/m) sin(pi j / n), j = 1..n-1 (j = 0 is rigid).
+        let (n, m, k) = (12usize, 2.0, 50.0);
+        let springs: Vec<Spring> = (0..n)
+            .map(|j| Spring::between(j, (j + 1) % n, k, 0.0))
+            .collect();
+        let modes = solve_modes(&vec![m; n], &springs);
+        let mut expected: Vec<f64> = (1..n)
+            .map(|j| 2.0 * (k / m).sqrt() * (PI * j as f64 / n as f64).sin())
+            .collect();
+        expected.sort_by(f64::total_cmp);
+        assert_eq!(modes.omegas.len(), n - 1);
+        for (w, e) in modes.omegas.iter().zip(&expected) {
+            assert!(close(*w, *e, 1e-10), "{w} vs {e}");
+        }
+    }
+
+    #[test]
+    fn uniform_fixed_free_chain() {
+        // n masses, the first tied to ground by a spring, each to the next:
+        // w_j = 2 sqrt(k/m) sin((2j - 1) pi / (2 (2n + 1))), j = 1..n.
+        // The ground spring is a spring with one end only: its extension is
+        // the first mass's displacement.
+        let (n, m, k) = (8usize, 1.5, 30.0);
+        let mut springs = vec![Spring {
+            dofs: vec![(0, 1.0)],
+            stiffness: k,
+            damping: 0.0,
+        }];
+        springs.extend((0..n - 1).map(|j| Spring::between(j, j + 1, k, 0.0)));
+        let modes = solve_modes(&vec![m; n], &springs);
+        assert_eq!(modes.omegas.len(), n);
+        for (j, w) in modes.omegas.iter().enumerate() {
+            let jj = (j + 1) as f64;
+            let e =
+                2.0 * (k / m).sqrt() * ((2.0 * jj - 1.0) * PI / (2.0 * (2 * n + 1) as f64)).sin();
+            assert!(close(*w, e, 1e-10), "mode {jj}: {w} vs {e}");
+        }
+    }
+
+    #[test]
+    fn uniform_free_free_chain() {
+        // w_j = 2 sqrt(k/m) sin(j pi / (2n)), j = 1..n-1.
+        let (n, m, k) = (10usize, 4.0, 90.0);
+        let springs: Vec<Spring> = (0..n - 1)
+            .map(|j| Spring::between(j, j + 1, k, 0.0))
+            .collect();
+        let modes = solve_modes(&vec![m; n], &springs);
+        assert_eq!(modes.omegas.len(), n - 1);
+        for (j, w) in modes.omegas.iter().enumerate() {
+            let e = 2.0 * (k / m).sqrt() * (((j + 1) as f64) * PI / (2.0 * n as f64)).sin();
+            assert!(close(*w, e, 1e-10), "{w} vs {e}");
+        }
+    }
+
+    #[test]
+    fn massless_carriage_cuts_the_take_up_element() {
+        // A ring whose element 0 also runs round a massless carriage: the
+        // constant-force carriage removes that element, leaving a free-free
+        // chain of the other n - 1 elements.
+        let (n, m, k) = (6usize, 1.0, 10.0);
+        let mut springs: Vec<Spring> = (0..n)
+            .map(|j| Spring::between(j, (j + 1) % n, k, 0.0))
+            .collect();
+        springs[0].dofs.push((n, 2.0));
+        let mut masses = vec![m; n];
+        masses.push(0.0);
+        let modes = solve_modes(&masses, &springs);
+        assert_eq!(modes.omegas.len(), n - 1);
+        for (j, w) in modes.omegas.iter().enumerate() {
+            let e = 2.0 * (k / m).sqrt() * (((j + 1) as f64) * PI / (2.0 * n as f64)).sin();
+            assert!(close(*w, e, 1e-9), "{w} vs {e}");
+        }
+        // The carriage keeps the element at constant length: its shape entry
+        // makes the element's extension vanish in every mode.
+        for shape in &modes.shapes {
+            let ext = shape[0] - shape[1] + 2.0 * shape[n];
+            assert!(ext.abs() < 1e-9, "{ext}");
+        }
+    }
+
+    #[test]
+    fn rayleigh_quotient_of_each_mode_is_its_eigenvalue() {
+        // An irregular ring with a heavy carriage: masses, stiffnesses and
+        // damping all differ from element to element.
+        let masses = vec![7.0, 2.0, 3.5, 1.0, 9.0, 4.0, 6.0];
+        let n = masses.len() - 1;
+        let mut springs: Vec<Spring> = (0..n)
+            .map(|j| Spring::between(j, (j + 1) % n, 100.0 + 37.0 * j as f64, 1.0 + j as f64))
+            .collect();
+        springs[n - 1].dofs.push((n, 2.0));
+        let modes = solve_modes(&masses, &springs);
+        assert_eq!(modes.omegas.len(), masses.len() - 1);
+        let k = assemble(masses.len(), &springs, |s| s.stiffness);
+        let c = assemble(masses.len(), &springs, |s| s.damping);
+        for (i, shape) in modes.shapes.iter().enumerate() {
+            let quad = |m: &Mat<f64>| {
+                let mut q = 0.0;
+                for r in 0..shape.len() {
+                    for s in 0..shape.len() {
+                        q += shape[r] * m[(r, s)] * shape[s];
+                    }
+                }
+                q
+            };
+            let mass: f64 = shape.iter().zip(&masses).map(|(p, m)| p * p * m).sum();
+            assert!(close(mass, 1.0, 1e-10), "mass-normalised");
+            let w2 = modes.omegas[i] * modes.omegas[i];
+            assert!(close(quad(&k) / mass, w2, 1e-9));
+            assert!(close(
+                modes.damping_ratios[i],
+                quad(&c) / (2.0 * modes.omegas[i]),
+                1e-12
+            ));
+        }
+        assert!(modes.omegas.windows(2).all(|w| w[0] <= w[1]));
+    }
+}

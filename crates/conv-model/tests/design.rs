@@ -1,0 +1,725 @@
+//! Design checks against the paper's conveyor (reference sections 6, 7, 9)
+//! and variants of it: every check has a passing and a failing case, with the
+//! expected numbers worked out by hand from the paper's inputs.
+
+mod common;
+
+use common::*;
+use conv_model::design::{self, breakdown_torque, implausible_drag, pulley_slip};
+use conv_model::modal::belt_modes;
+use conv_model::ring::discretise;
+use conv_sema::scenario::{CurveKind, Per, TakeUp};
+use conv_syntax::{Diagnostic, Severity, Span};
+use std::f64::consts::PI;
+
+fn only<'a>(diags: &'a [Diagnostic], code: &str) -> Vec<&'a Diagnostic> {
+    diags.iter().filter(|d| d.code == code).collect()
+}
+
+fn primary(d: &Diagnostic) -> Span {
+    d.primary_span().expect("a primary label")
+}
+
+fn has_secondary(d: &Diagnostic, span: Span) -> bool {
+    d.labels.iter().any(|l| !l.primary && l.span == span)
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs()
+}
+
+/// Every diagnostic of every check follows the house rules: a primary
+/// label, help, and an `inputs:` note.
+fn well_formed(diags: &[Diagnostic]) {
+    for d in diags {
+        assert!(d.labels.iter().any(|l| l.primary), "{}: no primary", d.code);
+        assert!(d.help.is_some(), "{}: no help", d.code);
+        assert!(
+            d.notes.iter().any(|n| n.starts_with("inputs: ")),
+            "{}: no inputs note",
+            d.code
+        );
+    }
+}
+
+// Gear 1 by hand: 1485 rpm = 155.509 rad/s; v_1 = 155.509 / (14.28 * 10) * 0.5
+// = 0.544499 m/s; a_1 = 0.544499 / (0.75 * 4) = 0.181500 m/s^2.
+const V1: f64 = 0.544_499;
+const A1: f64 = 0.181_500;
+
+#[test]
+fn gear_plan_reproduces_the_papers_designed_speeds() {
+    let f = paper_resolved();
+    let plan = design::gear_plan(&f.s);
+    assert_eq!(plan.len(), 8);
+    assert!(close(plan[0].v_end, V1, 1e-5));
+    assert!(close(plan[0].a_max, A1, 1e-5));
+    // Section 7's designed speeds, printed to two decimals; the paper's
+    // rounding is not consistent (gear 3's 0.98798 is printed 0.99, gear 6's
+    // 2.38510 is printed 2.38), so each must lie within 0.006 m/s.
+    let printed = [0.54, 0.73, 0.99, 1.32, 1.78, 2.38, 3.20, 4.32];
+    for (p, v) in plan.iter().zip(printed) {
+        assert!((p.v_end - v).abs() < 0.006, "gear {}: {}", p.gear, p.v_end);
+    }
+    // Gear 8 by hand: 155.509 / 18 * 0.5 = 4.31969 m/s; the step from gear 7
+    // (155.509 / 24.3 * 0.5 = 3.19977 m/s) over 0.75 * 10 s is 0.149323 m/s^2.
+    assert!(close(plan[7].v_end, 4.319_69, 1e-5));
+    assert!(close(plan[7].a_max, 0.149_323, 1e-5));
+    // Ramps 46 s, holds 26 s, 7 shifts of 0.9 s: the start ends at 78.3 s.
+    let end = design::horizon::programme_end(&f.s).map(|e| e.0);
+    assert!(close(end.unwrap_or(0.0), 78.3, 1e-12));
+    // Gear 8's ramp starts after 7 ramps (36 s), 7 holds (23 s) and 7 shifts
+    // (6.3 s): at 65.3 s.
+    assert!(close(plan[7].start, 65.3, 1e-12));
+}
+
+#[test]
+fn the_papers_programme_passes_its_own_checks() {
+    let f = paper_holding();
+    let diags = design::check(&f.s);
+    for code in [
+        design::programme::CODE,
+        design::horizon::CODE,
+        design::acceleration_limit::CODE,
+        design::a_max_mismatch::CODE,
+        pulley_slip::CODE,
+        breakdown_torque::CODE,
+        implausible_drag::CODE,
+    ] {
+        assert!(only(&diags, code).is_empty(), "{code}: {diags:#?}");
+    }
+    well_formed(&diags);
+}
+
+#[test]
+fn acceleration_limit_flags_the_gear_above_the_limit() {
+    let mut f = paper_resolved();
+    set_limit(&mut f, "max_acceleration", 0.15);
+    let diags = design::acceleration_limit::check(&f.s);
+    // Only gear 1 (0.1815 m/s^2) is above 0.15; gear 8 has 0.1493.
+    assert_eq!(diags.len(), 1, "{diags:#?}");
+    let d = &diags[0];
+    assert_eq!(d.severity, Severity::Error);
+    assert_eq!(d.code, "conv::design::acceleration_limit");
+    assert_eq!(
+        primary(d),
+        f.span("step[1].ramp"),
+        "{}",
+        f.name_of(primary(d))
+    );
+    for input in [
+        "gear[1]",
+        "reducer.ratio",
+        "pulley.radius",
+        "motor.rated_speed",
+        "limits.max_acceleration",
+    ] {
+        assert!(has_secondary(d, f.span(input)), "{input}");
+    }
+    assert!(d.message.contains("0.181 m/s^2"), "{}", d.message);
+    assert!(d.message.contains("0.150 m/s^2"), "{}", d.message);
+    // The shortest ramp at the limit: 0.544499 / (0.75 * 0.15) = 4.84 s.
+    assert!(
+        d.help.as_deref().unwrap_or("").contains("4.84 s"),
+        "{:?}",
+        d.help
+    );
+    assert!(
+        d.notes[0].contains("speed step 0 m/s -> 0.544 m/s"),
+        "{:?}",
+        d.notes
+    );
+    well_formed(&diags);
+}
+
+#[test]
+fn acceleration_limit_checks_the_peak_of_a_classical_curve() {
+    let mut f = paper_resolved();
+    // Sine to 4.32 m/s in 20 s peaks at pi/2 * 4.32 / 20 = 0.339 m/s^2 > 0.3.
+    with_curve(&mut f, CurveKind::Sine, 4.32, 20.0);
+    let diags = design::acceleration_limit::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert_eq!(primary(&diags[0]), f.span("curve.time"));
+    assert!(has_secondary(&diags[0], f.span("curve.target_speed")));
+    assert!(
+        diags[0].message.contains("0.339 m/s^2"),
+        "{}",
+        diags[0].message
+    );
+    // T_min = 20 s * 0.339292 / 0.3 = 22.6 s.
+    assert!(diags[0].help.as_deref().unwrap_or("").contains("22.6 s"));
+    // In 30 s the peak is 0.226 m/s^2: passes.
+    with_curve(&mut f, CurveKind::Sine, 4.32, 30.0);
+    assert!(design::acceleration_limit::check(&f.s).is_empty());
+}
+
+#[test]
+fn a_max_mismatch_accepts_rounding_and_rejects_a_wrong_value() {
+    let mut f = paper_resolved();
+    // The paper's 0.18 for gear 1 is 0.83 % below 0.1815: within 1 %.
+    set_a_max(&mut f, 1, 0.18);
+    assert!(design::a_max_mismatch::check(&f.s).is_empty());
+    // Gear 3 by hand: v_3 = 155.509 / 78.7 * 0.5 = 0.987985 m/s, v_2 =
+    // 155.509 / 106.2 * 0.5 = 0.732151 m/s; a = 0.255834 / 3 = 0.0852778.
+    set_a_max(&mut f, 3, 0.1);
+    let diags = design::a_max_mismatch::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    let d = &diags[0];
+    assert_eq!(d.severity, Severity::Error);
+    assert_eq!(primary(d), f.span("step[3].a_max"));
+    assert!(has_secondary(d, f.span("step[3].ramp")));
+    assert!(has_secondary(d, f.span("gear[3]")));
+    assert!(
+        d.message.contains("should be 0.0853 m/s^2"),
+        "{}",
+        d.message
+    );
+    assert!(d
+        .help
+        .as_deref()
+        .unwrap_or("")
+        .contains("a_max = 0.08528 m/s^2"));
+    // With 0.1 the ramp ends at 0.732151 + 0.75 * 0.1 * 4 = 1.03 m/s.
+    assert!(d.help.as_deref().unwrap_or("").contains("1.03 m/s"));
+    well_formed(&diags);
+}
+
+#[test]
+fn slip_margin_of_the_papers_own_parameters() {
+    // Reference section 9.2: F_2 = 33,270 N, F_f = 50,819 N,
+    // m_b = 249,571 kg, a = 0.18 m/s^2, alpha = pi, mu = 0.35.
+    let b = pulley_slip::SlipBudget {
+        loose: 33_270.0,
+        resistance: 50_819.0,
+        lift: 0.0,
+        mass: 249_571.0,
+        accel: 0.18,
+        friction: 0.35,
+        wrap: PI,
+    };
+    // By hand: m_b a = 44,922.78 N, so F_1 - F_2 = 95,741.78 N and
+    // F_1 = 129,011.78 N. e^(0.35 pi) = e^1.099557 = 3.002837, so the capacity
+    // is 33,270 * 2.002837 = 66,634.4 N and the margin 66,634.4 / 95,741.78
+    // = 0.69598: the belt slips. mu_min = ln(129,011.78 / 33,270) / pi
+    // = ln(3.877721) / pi = 1.355226 / pi = 0.43139.
+    assert!(close(b.drive_force(), 95_741.78, 1e-9));
+    assert!(close(b.tight(), 129_011.78, 1e-9));
+    assert!(close(b.capacity(), 66_634.4, 1e-5));
+    assert!(close(b.margin(), 0.695_98, 1e-4));
+    assert!(close(b.mu_min(), 0.431_39, 1e-4));
+    // At mu_min the pulley just holds.
+    let at_min = pulley_slip::SlipBudget {
+        friction: b.mu_min(),
+        ..b
+    };
+    assert!(close(at_min.margin(), 1.0, 1e-12));
+}
+
+#[test]
+fn pulley_slip_fails_the_resolved_scenario_at_mu_035() {
+    let f = paper_resolved();
+    let diags = pulley_slip::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    let d = &diags[0];
+    assert_eq!(d.severity, Severity::Error);
+    assert_eq!(primary(d), f.span("pulley.friction"));
+    for input in [
+        "pulley.wrap",
+        "take_up.force",
+        "belt.resistance",
+        "step[1].ramp",
+    ] {
+        assert!(has_secondary(d, f.span(input)), "{input}");
+    }
+    // By hand with the programme's a_1 = 0.181500: m_b a = 45,297.1 N,
+    // F_1 - F_2 = 96,116.1 N, F_1 = 129,386.1 N; capacity 66,634.4 N;
+    // margin 0.69327; mu_min = ln(3.888972) / pi = 0.43231.
+    assert!(d.message.contains("slip margin 0.693"), "{}", d.message);
+    assert!(
+        d.message.contains("66.63 kN of the 96.12 kN"),
+        "{}",
+        d.message
+    );
+    let help = d.help.as_deref().unwrap_or("");
+    assert!(help.contains("mu = 0.432"), "{help}");
+    // Loose side for margin 1: 96,116.1 / 2.002837 = 47,990 N, take-up 95.98 kN.
+    assert!(
+        help.contains("47.99 kN") && help.contains("95.98 kN"),
+        "{help}"
+    );
+    assert!(d.notes[0].contains("F_1 = 129.4 kN"), "{:?}", d.notes);
+    well_formed(&diags);
+}
+
+#[test]
+fn pulley_slip_passes_at_mu_05() {
+    // e^(0.5 pi) = 4.810477; capacity 33,270 * 3.810477 = 126,775 N over
+    // 96,116 N needed: margin 1.319.
+    let f = paper_holding();
+    assert!(pulley_slip::check(&f.s).is_empty());
+    let (b, _) = pulley_slip::slip_budget(&f.s).expect("a head drive");
+    assert!(close(b.margin(), 1.3190, 1e-4));
+    // Requiring margin 1.5 makes the same pulley an error.
+    let mut f = paper_holding();
+    set_limit(&mut f, "min_slip_margin", 1.5);
+    let diags = pulley_slip::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert!(has_secondary(&diags[0], f.span("limits.min_slip_margin")));
+    assert!(diags[0].message.contains("below the required 1.50"));
+}
+
+#[test]
+fn pulley_slip_at_the_printed_mu_suggests_a_misplaced_factor() {
+    // mu = 0.02: e^(0.02 pi) - 1 = 0.064847, capacity 2,157.5 N, margin 0.0224.
+    let f = paper_printed();
+    let diags = pulley_slip::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert!(
+        diags[0].message.contains("slip margin 0.0224"),
+        "{}",
+        diags[0].message
+    );
+    assert!(diags[0].help.as_deref().unwrap_or("").contains("DIN 22101"));
+}
+
+#[test]
+fn a_fixed_take_up_gives_the_loose_side_its_pretension() {
+    let mut f = paper_holding();
+    let at = f.s.take_up.at();
+    let span = f.span("take_up.force");
+    f.s.take_up = TakeUp::Fixed {
+        span: f.span("take_up"),
+        pretension: conv_sema::scenario::Val::new(20_000.0, span),
+        at,
+    };
+    // Capacity 20,000 * 3.810477 = 76,210 N over 96,116 N: margin 0.793.
+    let diags = pulley_slip::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert!(
+        diags[0].message.contains("slip margin 0.793"),
+        "{}",
+        diags[0].message
+    );
+}
+
+#[test]
+fn breakdown_torque_flags_the_printed_damping() {
+    let f = paper_printed();
+    let diags = breakdown_torque::check(&f.s);
+    assert_eq!(diags.len(), 1, "one diagnostic for the worst gear");
+    let d = &diags[0];
+    assert_eq!(d.severity, Severity::Error);
+    // Gear 8 at the end of its plateau: v = 3.19977 + 0.625 * 0.149323 * 10
+    // = 4.13304 m/s, w_o = 82.661 rad/s, w_o_dot = 2.98645 rad/s^2.
+    // J_o = 10 + (31.5 + 249,571 * 0.25) / 100 = 634.2428 kg*m^2.
+    // Inertia (0.135 * 3.24 + 634.2428) * 2.98645 / 1.8 = 1053.0 N*m;
+    // damping (47.7465 * 3.24 + 47.7465) * 82.661 / 1.8 = 9296.8 N*m;
+    // resistance 50,819 * 0.5 / 10 / 1.8 = 1411.6 N*m; total 11,761 N*m.
+    assert!(
+        d.message.starts_with("gear 8 needs 11760 N*m"),
+        "{}",
+        d.message
+    );
+    assert!(d.message.contains("breakdown torque 4457 N*m"));
+    // Damping dominates, C_i's share (7,104 N*m) more than C_o's.
+    assert_eq!(
+        primary(d),
+        f.span("gearbox.input_damping"),
+        "{}",
+        f.name_of(primary(d))
+    );
+    assert!(has_secondary(d, f.span("motor.breakdown_torque")));
+    assert!(has_secondary(d, f.span("gear[8]")));
+    // Every gear is short; the others are secondary labels on their ramps.
+    for k in 1..=7 {
+        assert!(
+            has_secondary(d, f.span(&format!("step[{k}].ramp"))),
+            "gear {k}"
+        );
+    }
+    // Gear 1 by hand: v = 0.625 * 0.1815 * 4 = 0.45375 m/s, w_o = 9.075 rad/s;
+    // damping (47.7465 * 203.918 + 47.7465) * 9.075 / 14.28 = 6217.8 N*m,
+    // inertia (0.135 * 203.918 + 634.2428) * 3.63 / 14.28 = 168.2 N*m,
+    // resistance 2540.95 / 14.28 = 177.9 N*m: 6564 N*m.
+    assert!(d.notes[0].contains("gear 1 6564 N*m"), "{:?}", d.notes);
+    well_formed(&diags);
+}
+
+#[test]
+fn breakdown_torque_passes_the_resolved_damping() {
+    let f = paper_resolved();
+    assert!(breakdown_torque::check(&f.s).is_empty());
+    // Gear 8 by hand as above with C = 0.03: damping 0.03 * 4.24 * 82.661 / 1.8
+    // = 5.841 N*m, total 1053.0 + 5.8 + 1411.6 = 2470.5 N*m.
+    let needs = breakdown_torque::gear_needs(&f.s);
+    assert_eq!(needs.len(), 8);
+    assert!(close(needs[7].1.total(), 2470.5, 1e-4), "{:?}", needs[7]);
+    assert!(close(needs[0].1.total(), 350.07, 1e-4), "{:?}", needs[0]);
+}
+
+#[test]
+fn breakdown_torque_points_at_a_ramp_that_is_too_short() {
+    let mut f = paper_resolved();
+    // Gear 1 in 0.1 s: a = 0.544499 / 0.075 = 7.25999 m/s^2, w_o_dot =
+    // 145.2 rad/s^2; inertia (27.529 + 634.243) * 145.2 / 14.28 = 6728.8 N*m.
+    step_mut(&mut f, 1).ramp.si = 0.1;
+    let diags = breakdown_torque::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert_eq!(primary(&diags[0]), f.span("step[1].ramp"));
+    assert!(
+        diags[0].message.starts_with("gear 1 needs 69"),
+        "{}",
+        diags[0].message
+    );
+}
+
+#[test]
+fn implausible_drag_flags_the_printed_damping() {
+    let f = paper_printed();
+    let diags = implausible_drag::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    let d = &diags[0];
+    assert_eq!(d.severity, Severity::Error);
+    assert_eq!(primary(d), f.span("gearbox.input_damping"));
+    assert!(has_secondary(d, f.span("gearbox.output_damping")));
+    assert!(has_secondary(d, f.span("motor.breakdown_torque")));
+    // By hand: 5 N*m/rpm * 1485 rpm = 7425 N*m on the input shaft alone (the
+    // reference's ~7,400 N*m, beyond the 4,457 N*m breakdown torque); C_o at
+    // 825 rpm is 4125 N*m on the output shaft, 2291.7 N*m at the motor: 9716.7
+    // N*m. Rated torque: s_r = 15 / 1500 = 0.01, 2 * 4456.67 / (0.01/0.0416 +
+    // 0.0416/0.01) = 8913.34 / 4.400385 = 2025.6 N*m; fraction 4.797.
+    let b = implausible_drag::drag(&f.s.drives[0]).expect("a gearbox");
+    assert!(close(b.input, 7425.0, 1e-9));
+    assert!(close(b.output_at_shaft, 4125.0, 1e-9));
+    assert!(close(b.total(), 9716.67, 1e-6));
+    assert!(close(b.reference, 2025.58, 1e-5));
+    assert!(b.input > 4456.67, "beyond the breakdown torque on its own");
+    assert!(
+        d.message.contains("9717 N*m") && d.message.contains("4.80 times"),
+        "{}",
+        d.message
+    );
+    assert!(d.message.contains("rated torque 2026 N*m"));
+    // Scaled to 20 %: 47.7465 * 0.2 / 4.79698 = 1.991 N*m*s/rad.
+    assert!(d
+        .help
+        .as_deref()
+        .unwrap_or("")
+        .contains("C_i = 1.991 N*m*s/rad"));
+    assert!(d.notes[0].contains("7425 N*m"), "{:?}", d.notes);
+    well_formed(&diags);
+}
+
+#[test]
+fn implausible_drag_passes_the_resolved_damping() {
+    // 0.03 * 155.509 + 0.03 * 86.394 / 1.8 = 4.665 + 1.440 = 6.105 N*m,
+    // 0.30 % of the rated torque.
+    let f = paper_resolved();
+    assert!(implausible_drag::check(&f.s).is_empty());
+    let b = implausible_drag::drag(&f.s.drives[0]).expect("a gearbox");
+    assert!(close(b.total(), 6.105_16, 1e-5));
+    assert!(close(b.fraction(), 0.003_014, 1e-3));
+    // The Kloss curve at rated slip is the rated torque.
+    assert!(close(
+        implausible_drag::kloss_torque(4456.67, 0.0416, 0.01),
+        2025.58,
+        1e-5
+    ));
+}
+
+#[test]
+fn programme_passes_and_fails() {
+    let f = paper_resolved();
+    assert!(design::programme::check(&f.s).is_empty());
+
+    let mut f = paper_resolved();
+    step_mut(&mut f, 2).ramp.si = 0.0;
+    step_mut(&mut f, 4).hold.si = -1.0;
+    gearbox_mut(&mut f).shift.select.si = -0.1;
+    let diags = design::programme::check(&f.s);
+    let spans: Vec<Span> = diags.iter().map(primary).collect();
+    assert_eq!(
+        spans,
+        vec![
+            f.span("step[2].ramp"),
+            f.span("step[4].hold"),
+            f.span("shift.select")
+        ],
+        "{diags:#?}"
+    );
+    assert!(diags.iter().all(|d| d.severity == Severity::Error));
+    well_formed(&diags);
+
+    // Gears 1, 3, ...: the first wrong number is reported at its step.
+    let mut f = paper_resolved();
+    step_mut(&mut f, 2).gear = 3;
+    let diags = design::programme::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert_eq!(primary(&diags[0]), f.span("step[2]"));
+    assert!(has_secondary(&diags[0], f.span("step[1]")));
+
+    // Nine steps for eight gears.
+    let mut f = paper_resolved();
+    if let conv_sema::scenario::Start::Segmented(seg) = &mut f.s.start {
+        let mut extra = seg.gears[7].clone();
+        extra.gear = 9;
+        seg.gears.push(extra);
+    }
+    let diags = design::programme::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert!(diags[0]
+        .message
+        .contains("9 gear steps but the gearbox has 8 gears"));
+    assert!(has_secondary(&diags[0], f.span("gearbox.gears")));
+
+    // A trapezoid curve needs N >= 4.
+    let mut f = paper_resolved();
+    with_curve(&mut f, CurveKind::Trapezoid { n: 3 }, 4.32, 40.0);
+    let diags = design::programme::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert_eq!(primary(&diags[0]), f.span("curve.kind"));
+    with_curve(&mut f, CurveKind::Trapezoid { n: 4 }, 4.32, 40.0);
+    assert!(design::programme::check(&f.s).is_empty());
+}
+
+#[test]
+fn horizon_warns_by_how_much_the_run_is_short() {
+    let f = paper_resolved();
+    assert!(design::horizon::check(&f.s).is_empty());
+    let mut f = paper_resolved();
+    f.s.simulate.until.si = 60.0;
+    let diags = design::horizon::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    let d = &diags[0];
+    assert_eq!(d.severity, Severity::Warning);
+    assert_eq!(primary(d), f.span("simulate.until"));
+    assert!(has_secondary(d, f.span("step[8].hold")));
+    // 78.3 - 60 = 18.3 s.
+    assert!(
+        d.message.contains("18.3 s before") && d.message.contains("78.3 s"),
+        "{}",
+        d.message
+    );
+    assert!(
+        d.notes[0].contains("ramps 46.0 s + holds 26.0 s + 7 shifts of 0.900 s"),
+        "{:?}",
+        d.notes
+    );
+    // A curve start ends at T.
+    with_curve(&mut f, CurveKind::Parabolic, 4.32, 70.0);
+    let diags = design::horizon::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert!(
+        diags[0].message.contains("10.0 s before"),
+        "{}",
+        diags[0].message
+    );
+}
+
+#[test]
+fn belt_modes_of_a_uniform_fixed_take_up_loop() {
+    // One segment of n = 9 equal units of 1000 kg and a drive whose reflected
+    // mass is one unit too (J_r = m r^2 = 1000 * 0.25 = 250 kg*m^2, everything
+    // else without inertia and no gearbox): a ring of 10 equal masses with
+    // equal springs k_e = 10 * k_loop, so w_1 = 2 sqrt(k_e / m) sin(pi / 10).
+    let mut f = paper_resolved();
+    let seg_span = f.span("carry");
+    let mut seg = match &f.s.belt.elements[0] {
+        conv_sema::scenario::BeltElement::Segment(s) => s.clone(),
+        conv_sema::scenario::BeltElement::Pulley(_) => unreachable!("carry is a segment"),
+    };
+    seg.units = 9;
+    seg.mass.si = 9_000.0;
+    seg.load.si = 0.0;
+    seg.span = seg_span;
+    f.s.belt.elements = vec![conv_sema::scenario::BeltElement::Segment(seg)];
+    let at = conv_sema::scenario::Location {
+        element: 0,
+        end: conv_sema::scenario::End::End,
+        span: f.span("take_up.at"),
+    };
+    f.s.take_up = TakeUp::Fixed {
+        span: f.span("take_up"),
+        pretension: conv_sema::scenario::Val::new(10_000.0, f.span("take_up.force")),
+        at,
+    };
+    let d = &mut f.s.drives[0];
+    d.gearbox = None;
+    d.reducer.inertia.si = 250.0;
+    let k_loop = 81_250.0;
+    let c_loop = 11_928.0;
+    let r = discretise(&f.s);
+    assert_eq!(r.len(), 10);
+    let modes = belt_modes(&f.s, &r);
+    let w1 = 2.0 * (10.0 * k_loop / 1000.0_f64).sqrt() * (PI / 10.0).sin();
+    assert!(
+        close(modes.omegas[0], w1, 1e-10),
+        "{} vs {w1}",
+        modes.omegas[0]
+    );
+    // Damping proportional to stiffness: zeta_1 = (c / k) w_1 / 2.
+    assert!(close(
+        modes.damping_ratios[0],
+        c_loop / k_loop * w1 / 2.0,
+        1e-10
+    ));
+}
+
+#[test]
+fn belt_waves_warns_once_for_the_papers_short_ramps() {
+    let f = paper_resolved();
+    let r = discretise(&f.s);
+    let modes = belt_modes(&f.s, &r);
+    let t1 = modes.fundamental_period().expect("an elastic mode");
+    let zeta = modes.fundamental_damping().expect("an elastic mode");
+    // Stiffness and damping are both whole-loop values, so C = (c/k) K and
+    // every mode's damping ratio is (c/k) w / 2 exactly.
+    assert!(close(
+        zeta,
+        11_928.0 / 81_250.0 * (2.0 * PI / t1) / 2.0,
+        1e-9
+    ));
+    // "Several seconds" (reference section 10): longer than 1 s, and so long
+    // that the paper's 4 s ramps last fewer than 3 periods.
+    assert!(t1 > 1.0 && 4.0 < 3.0 * t1, "T_1 = {t1}");
+    let diags = design::belt_waves::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    let d = &diags[0];
+    assert_eq!(d.severity, Severity::Warning);
+    // The shortest ramp (gear 1's 4 s; gears 2-4 tie and follow) is primary.
+    assert_eq!(primary(d), f.span("step[1].ramp"));
+    for k in 2..=4 {
+        assert!(has_secondary(d, f.span(&format!("step[{k}].ramp"))));
+    }
+    assert!(has_secondary(d, f.span("belt.stiffness")));
+    assert!(has_secondary(d, f.span("belt.damping")));
+    let periods = 4.0 / t1;
+    assert!(
+        d.message.contains(&format!(
+            "spans only {} fundamental",
+            conv_units::sig(periods, 3)
+        )),
+        "{}",
+        d.message
+    );
+    // Ramps of 3 T_1 or more are not labelled.
+    for k in 1..=8 {
+        let labelled = d
+            .labels
+            .iter()
+            .any(|l| l.span == f.span(&format!("step[{k}].ramp")));
+        assert_eq!(labelled, RAMPS[k - 1] < 3.0 * t1, "gear {k}");
+    }
+    well_formed(&diags);
+}
+
+#[test]
+fn belt_waves_passes_a_hundred_times_stiffer_belt() {
+    // Stiffness x 100 divides every period by 10 (the masses are unchanged).
+    let base = paper_resolved();
+    let t1 = design::belt_waves::fundamental(&base.s)
+        .expect("a mode")
+        .period;
+    let mut f = paper_resolved();
+    f.s.belt.stiffness.value.si *= 100.0;
+    let stiff = design::belt_waves::fundamental(&f.s)
+        .expect("a mode")
+        .period;
+    assert!(close(stiff, t1 / 10.0, 1e-9), "{stiff} vs {t1}");
+    assert!(design::belt_waves::check(&f.s).is_empty());
+    // Reading the stiffness per element instead of per loop makes each of the
+    // 22 elements 22 times softer: every period grows by sqrt(22), and the
+    // warning stays.
+    let mut f = paper_resolved();
+    f.s.belt.stiffness.per = Per::Unit;
+    let unit = design::belt_waves::fundamental(&f.s)
+        .expect("a mode")
+        .period;
+    assert!(close(unit, t1 * 22.0_f64.sqrt(), 1e-9), "{unit} vs {t1}");
+    assert_eq!(design::belt_waves::check(&f.s).len(), 1);
+}
+
+#[test]
+fn check_runs_every_check_on_the_printed_and_resolved_scenarios() {
+    let printed = design::check(&paper_printed().s);
+    let codes: Vec<&str> = printed.iter().map(|d| d.code).collect();
+    assert_eq!(
+        codes,
+        vec![
+            "conv::design::pulley_slip",
+            "conv::design::breakdown_torque",
+            "conv::design::implausible_drag",
+            "conv::design::belt_waves",
+        ]
+    );
+    well_formed(&printed);
+    let resolved = design::check(&paper_resolved().s);
+    let codes: Vec<&str> = resolved.iter().map(|d| d.code).collect();
+    assert_eq!(
+        codes,
+        vec!["conv::design::pulley_slip", "conv::design::belt_waves"]
+    );
+    let holding = design::check(&paper_holding().s);
+    let codes: Vec<&str> = holding.iter().map(|d| d.code).collect();
+    assert_eq!(codes, vec!["conv::design::belt_waves"]);
+}
+
+/// The paper's belt driven directly by a VFD through the reducer (no clutch,
+/// no gearbox), started on a sine curve to 4.32 m/s in 30 s.
+fn vfd_sine(max_torque: f64) -> Fixture {
+    let mut f = paper_holding();
+    with_curve(&mut f, CurveKind::Sine, 4.32, 30.0);
+    let motor = conv_sema::scenario::Motor::Vfd(conv_sema::scenario::VfdMotor {
+        span: f.span("motor"),
+        // 4.32 m/s * 10 / 0.5 m = 86.4 rad/s at the motor.
+        rated_speed: conv_sema::scenario::Val::new(86.4, f.span("motor.rated_speed")),
+        max_torque: conv_sema::scenario::Val::new(max_torque, f.span("motor.breakdown_torque")),
+        rotor_inertia: conv_sema::scenario::Val::new(2.0, f.span("motor.rotor_inertia")),
+        speed_gain: conv_sema::scenario::Val::new(1000.0, f.span("motor.critical_slip")),
+    });
+    let d = &mut f.s.drives[0];
+    d.clutch = None;
+    d.gearbox = None;
+    d.motor = motor;
+    f
+}
+
+#[test]
+fn breakdown_torque_of_a_vfd_curve_start() {
+    // The need peaks with the acceleration, at T/2: a = pi/2 * 4.32 / 30 =
+    // 0.226195 m/s^2, w_o_dot = 4.52389 rad/s^2. J_o = (31.5 + 249,571 *
+    // 0.25) / 100 = 624.2428 kg*m^2: 2824.0 N*m; resistance 2540.95 N*m; the
+    // rotor (no clutch) 2 * 4.52389 = 9.05 N*m. Total 5374.0 N*m.
+    let f = vfd_sine(5000.0);
+    let diags = breakdown_torque::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    let d = &diags[0];
+    assert!(
+        d.message
+            .starts_with("the sine curve at t = 15.0 s needs 5374 N*m"),
+        "{}",
+        d.message
+    );
+    assert!(d.message.contains("torque limit 5000 N*m"));
+    // The inertia term is the largest: the curve's time is primary.
+    assert_eq!(primary(d), f.span("curve.time"));
+    assert!(breakdown_torque::check(&vfd_sine(6000.0).s).is_empty());
+    // No gearbox, no damping inputs: nothing for the drag check.
+    assert!(implausible_drag::check(&f.s).is_empty());
+    well_formed(&diags);
+}
+
+#[test]
+fn belt_waves_on_a_curve_start() {
+    // 30 s is about 9 periods of 3.32 s: no warning. 8 s is 2.4 periods.
+    let f = vfd_sine(6000.0);
+    assert!(design::belt_waves::check(&f.s).is_empty());
+    let mut f = paper_holding();
+    with_curve(&mut f, CurveKind::Parabolic, 4.32, 8.0);
+    let diags = design::belt_waves::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert_eq!(primary(&diags[0]), f.span("curve.time"));
+    assert!(diags[0]
+        .message
+        .starts_with("the parabolic curve's 8.00 s ramp"));
+}

@@ -1,0 +1,78 @@
+//! Every shipped example checks as its comments say it does.
+
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn codes(rel: &str) -> (Vec<&'static str>, Vec<&'static str>) {
+    let report = convc::check_path(&root().join(rel)).expect("example is readable");
+    let errors = report
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| d.code)
+        .collect();
+    let warnings = report
+        .diagnostics
+        .iter()
+        .filter(|d| !d.is_error())
+        .map(|d| d.code)
+        .collect();
+    (errors, warnings)
+}
+
+#[test]
+fn the_paper_as_printed_is_rejected_for_slip_and_drag_only() {
+    let (errors, warnings) = codes("examples/li2022/as-printed.conv");
+    assert!(errors.contains(&"conv::design::pulley_slip"), "{errors:?}");
+    assert!(
+        errors.contains(&"conv::design::implausible_drag"),
+        "{errors:?}"
+    );
+    // The drag also leaves the motor short of torque: the same finding seen
+    // from the motor's side. Nothing else may fire.
+    for code in &errors {
+        assert!(
+            [
+                "conv::design::pulley_slip",
+                "conv::design::implausible_drag",
+                "conv::design::breakdown_torque"
+            ]
+            .contains(code),
+            "spurious {code}"
+        );
+    }
+    assert!(
+        warnings.iter().all(|w| *w == "conv::design::belt_waves"),
+        "{warnings:?}"
+    );
+}
+
+#[test]
+fn the_reproduction_checks_clean_apart_from_the_explained_wave_warning() {
+    let (errors, warnings) = codes("examples/li2022/amt-8-gear.conv");
+    assert!(errors.is_empty(), "{errors:?}");
+    assert_eq!(warnings, ["conv::design::belt_waves"]);
+}
+
+#[test]
+fn rubber_lagging_slips() {
+    let (errors, _) = codes("examples/variants/rubber-lagging.conv");
+    assert_eq!(errors, ["conv::design::pulley_slip"]);
+}
+
+#[test]
+fn the_other_examples_are_clean() {
+    for rel in [
+        "examples/vfd-sine/vfd-sine.conv",
+        "examples/incline-trapezoid/incline-trapezoid.conv",
+    ] {
+        let (errors, warnings) = codes(rel);
+        assert!(
+            errors.is_empty() && warnings.is_empty(),
+            "{rel}: {errors:?} {warnings:?}"
+        );
+    }
+}
