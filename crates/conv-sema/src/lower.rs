@@ -62,7 +62,11 @@ pub fn lower(loaded: &Loaded, root: FileId) -> Lowered {
         }
     }
 
-    let mut cx = Cx { ev, diags };
+    let mut cx = Cx {
+        ev,
+        diags,
+        sources: &loaded.sources,
+    };
     let scenario = cx.scenario(&matched, loaded, root);
     let mut diagnostics = cx.diags;
     diagnostics.extend(cx.ev.diagnostics);
@@ -236,6 +240,7 @@ fn index_fields(
 struct Cx<'a> {
     ev: Evaluator<'a>,
     diags: Vec<Diagnostic>,
+    sources: &'a conv_syntax::SourceMap,
 }
 
 impl Cx<'_> {
@@ -1226,13 +1231,12 @@ impl Cx<'_> {
         };
         Some(Expectation {
             span: a.span,
-            text: format!(
-                "{}({}.{}) {} ...",
-                func.name,
-                owner.name,
-                quantity.name,
-                a.compare.symbol()
-            ),
+            text: self
+                .sources
+                .text(a.span)
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" "),
             aggregate,
             signal,
             compare: a.compare,

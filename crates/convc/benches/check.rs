@@ -14,8 +14,10 @@ drive head {\n  motor induction { synchronous_speed = 1500 rpm  rated_speed = 14
   gearbox amt { input_inertia = 0.135 kg*m^2  output_inertia = 10 kg*m^2  input_damping = 0.03 N*m*s/rad  output_damping = 0.03 N*m*s/rad\n    gears = [14.28, 10.62, 7.87, 5.87, 4.375, 3.26, 2.43, 1.8] }\n\
   reducer { ratio = 10  inertia = 31.5 kg*m^2 }\n  pulley { radius = 0.5 m  friction = 0.45 }\n}\n",
     );
+    // Each segment costs one `let` line and eight belt lines; about 30 lines
+    // follow the segments.
     let fixed = s.lines().count() + 30;
-    let segments = (lines.saturating_sub(fixed)) / 9;
+    let segments = lines.saturating_sub(fixed).div_ceil(9);
     for i in 0..segments {
         s.push_str(&format!("let seg_mass_{i} = 2 t + {i} kg\n"));
     }

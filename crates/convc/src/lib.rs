@@ -3,6 +3,7 @@
 //! output formats.
 
 pub mod catalog;
+pub mod cmd_simulate;
 pub mod output;
 
 use conv_sema::scenario::Scenario;

@@ -33,6 +33,11 @@ enum Command {
         #[arg(long, value_name = "warnings")]
         deny: Option<Deny>,
     },
+    /// Check, then simulate a scenario with CVODE and write trace.csv and summary.json.
+    ///
+    /// Exit status: 0 every expectation held, 1 errors in the scenario or a
+    /// failed expectation, 2 usage or I/O problem, 3 the solver failed.
+    Simulate(convc::cmd_simulate::Args),
     /// Print the catalogue entry of a diagnostic code, e.g. `conv::units::mismatch`.
     Explain {
         /// The code; `list` prints every code.
@@ -53,6 +58,10 @@ fn main() -> ExitCode {
             format,
             deny,
         } => check(&files, format, deny.is_some()),
+        Command::Simulate(args) => match convc::cmd_simulate::run(&args, colour_wanted()) {
+            Ok(outcome) => outcome.exit,
+            Err(code) => code,
+        },
         Command::Explain { code } => explain(&code),
     }
 }

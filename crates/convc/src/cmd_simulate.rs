@@ -1,0 +1,182 @@
+//! `convc simulate FILE [-o DIR]`: check, then simulate, then write the run
+//! directory. Exit status: 0 all expectations held, 1 an expectation failed or
+//! the scenario has errors, 2 usage or I/O problems, 3 the solver failed.
+
+use crate::output;
+use conv_units::sig;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The scenario to simulate.
+    pub file: PathBuf,
+    /// Where to write trace.csv and summary.json; default `out/SCENARIO`.
+    #[arg(short, long)]
+    pub out: Option<PathBuf>,
+    /// Print nothing on success but the output paths' directory.
+    #[arg(long)]
+    pub quiet: bool,
+    /// The short summary on stdout as text (default) or JSON.
+    #[arg(long, value_enum, default_value_t = SummaryFormat::Text)]
+    pub format: SummaryFormat,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SummaryFormat {
+    Text,
+    Json,
+}
+
+/// What a finished run left behind, for the caller to build on.
+pub struct RunOutcome {
+    pub dir: PathBuf,
+    pub exit: ExitCode,
+}
+
+pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
+    let report = match crate::check_path(&args.file) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: cannot read `{}`: {e}", args.file.display());
+            return Err(ExitCode::from(2));
+        }
+    };
+    if !report.diagnostics.is_empty() && !(args.quiet && report.errors() == 0) {
+        eprint!(
+            "{}",
+            output::human(&report.diagnostics, &report.sources, colour)
+        );
+    }
+    let scenario = match (&report.scenario, report.errors()) {
+        (Some(s), 0) => s,
+        _ => {
+            eprintln!(
+                "{}: {} error(s); fix them before simulating (`convc check` lists them)",
+                args.file.display(),
+                report.errors()
+            );
+            return Err(ExitCode::from(1));
+        }
+    };
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&scenario.name));
+
+    let until = scenario.simulate.until.si;
+    let bar = indicatif::ProgressBar::new((until * 1000.0).round().max(1.0) as u64);
+    if !std::io::stderr().is_terminal() || args.quiet {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ms ({eta})")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(format!("simulating {}", scenario.name));
+    let result = conv_sim::simulate(scenario, &mut |t| {
+        bar.set_position((t * 1000.0).round() as u64)
+    });
+    bar.finish_and_clear();
+    let result = match result {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error[conv::sim::failed]: {e}");
+            if let Some(cause) = e.likely_cause() {
+                eprintln!("  help: {cause}");
+            }
+            return Err(ExitCode::from(3));
+        }
+    };
+    if let Err(e) = conv_sim::write_outputs(&result, scenario, &dir) {
+        eprintln!("error: cannot write the run to `{}`: {e}", dir.display());
+        return Err(ExitCode::from(2));
+    }
+    let failed: Vec<_> = result.verdicts.iter().filter(|v| !v.passed).collect();
+    if !args.quiet {
+        match args.format {
+            SummaryFormat::Text => print!("{}", short_summary(&result, &dir)),
+            SummaryFormat::Json => {
+                let doc = serde_json::json!({
+                    "scenario": scenario.name,
+                    "run_dir": dir.display().to_string(),
+                    "passed": failed.is_empty(),
+                    "verdicts": result.verdicts,
+                    "end_time": result.summary.end_time,
+                    "stats": result.stats,
+                });
+                println!("{doc}");
+            }
+        }
+    }
+    for v in &failed {
+        eprintln!("expectation failed: {} (value {})", v.text, shown(v));
+    }
+    Ok(RunOutcome {
+        dir,
+        exit: if failed.is_empty() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(1)
+        },
+    })
+}
+
+/// A few lines for the terminal; the full report is `convc report`.
+fn short_summary(result: &conv_sim::SimResult, dir: &Path) -> String {
+    let s = &result.summary;
+    let mut out = format!(
+        "{}: simulated {} s ({} steps, {} s wall time)\n",
+        s.scenario,
+        sig(s.end_time, 4),
+        result.stats.steps,
+        sig(result.stats.wall_time_s, 2)
+    );
+    for name in ["speed", "output_speed", "tight_tension", "loose_tension"] {
+        for sig_sum in s
+            .signals
+            .iter()
+            .filter(|x| x.name.ends_with(&format!(".{name}")))
+        {
+            let (value, unit) = if sig_sum.unit == "rad/s" {
+                (sig_sum.final_value * 30.0 / std::f64::consts::PI, "rpm")
+            } else {
+                (sig_sum.final_value, sig_sum.unit)
+            };
+            out.push_str(&format!(
+                "  final {:<22} {} {unit}\n",
+                sig_sum.name,
+                sig(value, 5)
+            ));
+        }
+    }
+    if !result.verdicts.is_empty() {
+        out.push_str("  expectations:\n");
+        for v in &result.verdicts {
+            out.push_str(&format!(
+                "    {} {}  (value {})\n",
+                if v.passed { "PASS" } else { "FAIL" },
+                v.text,
+                shown(v)
+            ));
+        }
+    }
+    out.push_str(&format!(
+        "  wrote {}/trace.csv and summary.json\n",
+        dir.display()
+    ));
+    out
+}
+
+/// A verdict's deciding value in the unit its signal is written in
+/// (`output_speed` in rpm, not rad/s).
+fn shown(v: &conv_sim::Verdict) -> String {
+    let quantity = v.series.rsplit('.').next().unwrap_or("");
+    let unit = conv_sema::schema::PROBE_QUANTITIES
+        .iter()
+        .chain(conv_sema::schema::DRIVE_QUANTITIES)
+        .find(|(name, _)| *name == quantity)
+        .map_or("1", |(_, unit)| *unit);
+    conv_sema::fields::show(v.value, unit)
+}
