@@ -196,7 +196,6 @@ fn block(m: &Mat<f64>, rows: &[usize], cols: &[usize]) -> Mat<f64> {
 pub fn solve_modes(masses: &[f64], springs: &[Spring]) -> Modes {
     let n = masses.len();
     let k_full = assemble(n, springs, |s| s.stiffness);
-    let c_full = assemble(n, springs, |s| s.damping);
 
     let massive: Vec<usize> = (0..n).filter(|&i| masses[i] > 0.0).collect();
     // A massless degree of freedom that no spring touches does not move and
@@ -210,10 +209,9 @@ pub fn solve_modes(masses: &[f64], springs: &[Spring]) -> Modes {
     }
 
     let k_aa = block(&k_full, &massive, &massive);
-    let c_aa = block(&c_full, &massive, &massive);
     // x_b = -X x_a with X = K_bb^-1 K_ba (static condensation).
-    let (k_red, c_red, x) = if massless.is_empty() {
-        (k_aa, c_aa, Mat::<f64>::zeros(0, na))
+    let (k_red, x) = if massless.is_empty() {
+        (k_aa, Mat::<f64>::zeros(0, na))
     } else {
         let k_bb = block(&k_full, &massless, &massless);
         let k_ba = block(&k_full, &massless, &massive);
@@ -224,12 +222,8 @@ pub fn solve_modes(masses: &[f64], springs: &[Spring]) -> Modes {
             return Modes::default();
         }
         let k_ab = block(&k_full, &massive, &massless);
-        let c_ab = block(&c_full, &massive, &massless);
-        let c_ba = block(&c_full, &massless, &massive);
-        let c_bb = block(&c_full, &massless, &massless);
         let k_red = &k_aa - &k_ab * &x;
-        let c_red = &c_aa - &c_ab * &x - x.transpose() * &c_ba + x.transpose() * &c_bb * &x;
-        (k_red, c_red, x)
+        (k_red, x)
     };
 
     let inv_sqrt_m: Vec<f64> = massive.iter().map(|&i| 1.0 / masses[i].sqrt()).collect();
@@ -238,27 +232,43 @@ pub fn solve_modes(masses: &[f64], springs: &[Spring]) -> Modes {
         // self-adjoint solver would otherwise silently ignore on one side.
         0.5 * (k_red[(i, j)] + k_red[(j, i)]) * inv_sqrt_m[i] * inv_sqrt_m[j]
     });
-    let Ok(evd) = a.self_adjoint_eigen(Side::Lower) else {
-        return Modes::default();
+    // Eigenvalues of every mode; mode shapes (and so damping ratios) of the
+    // lowest ones. A small system gets all shapes from one full
+    // decomposition; a long belt gets the values only (a third of the work)
+    // and the shapes of its lowest modes by inverse iteration on the sparse
+    // matrix, which keeps `convc check` of a 2,000-line scenario fast.
+    let (lambdas, vectors): (Vec<f64>, Vec<Vec<f64>>) = if na <= FULL_DECOMPOSITION_MAX {
+        let Ok(evd) = a.self_adjoint_eigen(Side::Lower) else {
+            return Modes::default();
+        };
+        let values = evd.S().column_vector();
+        let u = evd.U();
+        (
+            (0..na).map(|i| values[i]).collect(),
+            (0..na)
+                .map(|i| (0..na).map(|r| u[(r, i)]).collect())
+                .collect(),
+        )
+    } else {
+        let Ok(values) = a.self_adjoint_eigenvalues(Side::Lower) else {
+            return Modes::default();
+        };
+        let vectors = lowest_vectors(&a, &values, DETAILED_MODES);
+        (values, vectors)
     };
-    let lambdas = evd.S().column_vector();
-    let u = evd.U();
-    let lambda_max = (0..na).map(|i| lambdas[i]).fold(0.0_f64, f64::max);
+    let lambda_max = lambdas.iter().copied().fold(0.0_f64, f64::max);
 
     let mut modes = Modes::default();
-    for i in 0..na {
-        let lambda = lambdas[i];
+    for (i, &lambda) in lambdas.iter().enumerate() {
         if lambda_max <= 0.0 || lambda <= RIGID_TOLERANCE * lambda_max {
             continue;
         }
         let omega = lambda.sqrt();
-        let phi_a: Vec<f64> = (0..na).map(|r| u[(r, i)] * inv_sqrt_m[r]).collect();
-        let mut c_modal = 0.0;
-        for r in 0..na {
-            for c in 0..na {
-                c_modal += phi_a[r] * c_red[(r, c)] * phi_a[c];
-            }
-        }
+        modes.omegas.push(omega);
+        let Some(u) = vectors.get(i).filter(|v| !v.is_empty()) else {
+            continue;
+        };
+        let phi_a: Vec<f64> = (0..na).map(|r| u[r] * inv_sqrt_m[r]).collect();
         let mut shape = vec![0.0; n];
         for (r, &dof) in massive.iter().enumerate() {
             shape[dof] = phi_a[r];
@@ -266,11 +276,82 @@ pub fn solve_modes(masses: &[f64], springs: &[Spring]) -> Modes {
         for (b, &dof) in massless.iter().enumerate() {
             shape[dof] = -(0..na).map(|c| x[(b, c)] * phi_a[c]).sum::<f64>();
         }
-        modes.omegas.push(omega);
+        // phi^T C phi summed spring by spring on the full shape: the same as
+        // phi_a^T C_red phi_a (the condensed massless DOFs follow x_b = -X x_a),
+        // but O(springs) per mode instead of O(n^2).
+        let c_modal: f64 = springs
+            .iter()
+            .map(|s| {
+                let stretch: f64 = s.dofs.iter().map(|&(dof, coef)| coef * shape[dof]).sum();
+                s.damping * stretch * stretch
+            })
+            .sum();
         modes.damping_ratios.push(c_modal / (2.0 * omega));
         modes.shapes.push(shape);
     }
     modes
+}
+
+/// Systems up to this size get every mode shape from a full decomposition.
+const FULL_DECOMPOSITION_MAX: usize = 64;
+/// Larger systems get shapes (and damping ratios) for this many of their
+/// lowest modes, rigid ones included; the design checks use the fundamental.
+const DETAILED_MODES: usize = 4;
+
+/// Unit eigenvectors of the symmetric matrix `a` for its `count` lowest
+/// eigenvalues (given, ascending), by shifted inverse iteration with a sparse
+/// LU: `a` comes from a chain of springs, so it has a few entries per row.
+/// Entries the iteration cannot produce are left empty.
+fn lowest_vectors(a: &Mat<f64>, values: &[f64], count: usize) -> Vec<Vec<f64>> {
+    use faer::sparse::{SparseColMat, Triplet};
+    let n = a.nrows();
+    let scale = values
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    let mut out = Vec::new();
+    for &lambda in values.iter().take(count) {
+        // Shift just below the eigenvalue so that A - sigma I is regular and
+        // the wanted mode dominates every solve.
+        let sigma = lambda - 1e-7 * scale.max(lambda.abs());
+        let mut triplets = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let v = a[(i, j)] - if i == j { sigma } else { 0.0 };
+                if v != 0.0 {
+                    triplets.push(Triplet::new(i, j, v));
+                }
+            }
+        }
+        let Ok(shifted) = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets) else {
+            out.push(Vec::new());
+            continue;
+        };
+        let Ok(lu) = shifted.sp_lu() else {
+            out.push(Vec::new());
+            continue;
+        };
+        // A deterministic, non-symmetric start so that no mode is missed by
+        // symmetry.
+        let mut v = Mat::from_fn(n, 1, |i, _| 1.0 + (i as f64 * 0.618_033_988_75).fract());
+        for _ in 0..4 {
+            v = faer::linalg::solvers::Solve::solve(&lu, &v);
+            let norm = v.norm_l2();
+            if !norm.is_finite() || norm == 0.0 {
+                break;
+            }
+            v = v * faer::Scale(1.0 / norm);
+        }
+        // Keep it only if it really is an eigenvector of this eigenvalue.
+        let av = a * &v;
+        let residual = (&av - &v * faer::Scale(lambda)).norm_l2();
+        if residual <= 1e-6 * scale {
+            out.push((0..n).map(|i| v[(i, 0)]).collect());
+        } else {
+            out.push(Vec::new());
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -338,6 +419,38 @@ mod tests {
             let e =
                 2.0 * (k / m).sqrt() * ((2.0 * jj - 1.0) * PI / (2.0 * (2 * n + 1) as f64)).sin();
             assert!(close(*w, e, 1e-10), "mode {jj}: {w} vs {e}");
+        }
+    }
+
+    #[test]
+    fn a_long_chain_gets_its_lowest_shapes_by_inverse_iteration() {
+        // Above FULL_DECOMPOSITION_MAX: values for every mode, shapes for the
+        // lowest. Free-free chain, w_j = 2 sqrt(k/m) sin(j pi / (2n)); with
+        // damping proportional to stiffness (c = beta k) every mode has
+        // zeta_j = beta w_j / 2.
+        let (n, m, k, beta) = (150usize, 3.0, 4.0e4, 0.01);
+        let springs: Vec<Spring> = (0..n - 1)
+            .map(|j| Spring::between(j, j + 1, k, beta * k))
+            .collect();
+        let modes = solve_modes(&vec![m; n], &springs);
+        assert_eq!(modes.omegas.len(), n - 1);
+        for (j, w) in modes.omegas.iter().enumerate() {
+            let e = 2.0 * (k / m).sqrt() * (((j + 1) as f64) * PI / (2.0 * n as f64)).sin();
+            assert!(close(*w, e, 1e-8), "mode {}: {w} vs {e}", j + 1);
+        }
+        assert_eq!(modes.shapes.len(), DETAILED_MODES - 1);
+        for (i, shape) in modes.shapes.iter().enumerate() {
+            let w = modes.omegas[i];
+            assert!(
+                close(modes.damping_ratios[i], beta * w / 2.0, 1e-6),
+                "zeta {i}"
+            );
+            // Rayleigh quotient of the shape is w^2.
+            let ke: f64 = (0..n - 1)
+                .map(|j| k * (shape[j] - shape[j + 1]).powi(2))
+                .sum();
+            let me: f64 = shape.iter().map(|x| m * x * x).sum();
+            assert!(close(ke / me, w * w, 1e-8), "rayleigh {i}");
         }
     }
 

@@ -12,7 +12,7 @@ pub fn big_scenario(lines: usize) -> String {
 drive head {\n  motor induction { synchronous_speed = 1500 rpm  rated_speed = 1485 rpm  breakdown_torque = 4456.67 N*m  critical_slip = 0.0416 }\n\
   clutch torque_controlled { capacity = 4000 N*m }\n\
   gearbox amt { input_inertia = 0.135 kg*m^2  output_inertia = 10 kg*m^2  input_damping = 0.03 N*m*s/rad  output_damping = 0.03 N*m*s/rad\n    gears = [14.28, 10.62, 7.87, 5.87, 4.375, 3.26, 2.43, 1.8] }\n\
-  reducer { ratio = 10  inertia = 31.5 kg*m^2 }\n  pulley { radius = 0.5 m  friction = 0.45 }\n}\n",
+  reducer { ratio = 10  inertia = 31.5 kg*m^2 }\n  pulley { radius = 0.5 m  friction = 0.6 }\n}\n",
     );
     // Each segment costs one `let` line and eight belt lines; about 30 lines
     // follow the segments.
