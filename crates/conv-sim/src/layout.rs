@@ -1,0 +1,189 @@
+//! The state vector's layout.
+//!
+//! ```text
+//! [ w_m, w_i, theta_o, w_o, (x_a) ]          drive block (x_a only with a dry clutch)
+//! [ x, v ] of belt nodes 1, n-1, 2, n-2, ...  the two strands interleaved from the head
+//! [ y, y' ]                                   gravity take-up carriage, placed right
+//!                                             after the later of its element's two nodes
+//! [ W_m, Q_c, D_drive, D_belt, W_res ]        energy quadratures (outside the Jacobian)
+//! ```
+//!
+//! Node 0 (the head drive pulley rim) has no states of its own: its
+//! displacement is `theta_o r_d / i_r`. Interleaving the strands keeps ring
+//! neighbours within two node slots of each other, so the Jacobian is banded
+//! with bandwidths that do not grow with the number of units.
+
+/// Number of energy quadrature states.
+pub const QUADRATURES: usize = 5;
+/// Motor work, J.
+pub const Q_MOTOR: usize = 0;
+/// Clutch slip heat, J.
+pub const Q_CLUTCH: usize = 1;
+/// Drive-chain damping and efficiency losses, J.
+pub const Q_DRIVE: usize = 2;
+/// Belt (Kelvin-Voigt damper) losses, J.
+pub const Q_BELT: usize = 3;
+/// Work done against the running resistance, J.
+pub const Q_RESISTANCE: usize = 4;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    pub nodes: usize,
+    pub motor_speed: usize,
+    pub input_speed: usize,
+    pub output_angle: usize,
+    pub output_speed: usize,
+    pub actuator: Option<usize>,
+    /// Index of node `i`'s displacement (unused for node 0).
+    pub node_x: Vec<usize>,
+    /// Index of node `i`'s speed (unused for node 0).
+    pub node_v: Vec<usize>,
+    /// `(y, y')` of a gravity take-up carriage.
+    pub carriage: Option<(usize, usize)>,
+    /// First quadrature state; also the size of the Jacobian's active block.
+    pub quadrature: usize,
+    pub len: usize,
+}
+
+impl Layout {
+    /// `carriage_nodes` are the two nodes of the take-up element when a
+    /// gravity take-up carriage is modelled.
+    pub fn new(nodes: usize, dry_clutch: bool, carriage_nodes: Option<(usize, usize)>) -> Layout {
+        let mut next = 0;
+        let mut take = |count: usize| {
+            let at = next;
+            next += count;
+            at
+        };
+        let motor_speed = take(1);
+        let input_speed = take(1);
+        let output_angle = take(1);
+        let output_speed = take(1);
+        let actuator = dry_clutch.then(|| take(1));
+        let mut node_x = vec![usize::MAX; nodes];
+        let mut node_v = vec![usize::MAX; nodes];
+        let order = interleaved_order(nodes);
+        // The carriage follows whichever of its element's nodes comes last in
+        // the order (node 0 is the drive block, which comes first of all).
+        let rank = |node: usize| {
+            if node == 0 {
+                0
+            } else {
+                1 + order.iter().position(|&n| n == node).unwrap_or(0)
+            }
+        };
+        let carriage_after = carriage_nodes.map(|(a, b)| rank(a).max(rank(b)));
+        let mut carriage = None;
+        if carriage_after == Some(0) {
+            let y = take(2);
+            carriage = Some((y, y + 1));
+        }
+        for (k, &node) in order.iter().enumerate() {
+            let x = take(2);
+            node_x[node] = x;
+            node_v[node] = x + 1;
+            if carriage_after == Some(k + 1) {
+                let y = take(2);
+                carriage = Some((y, y + 1));
+            }
+        }
+        let quadrature = take(QUADRATURES);
+        Layout {
+            nodes,
+            motor_speed,
+            input_speed,
+            output_angle,
+            output_speed,
+            actuator,
+            node_x,
+            node_v,
+            carriage,
+            quadrature,
+            len: next,
+        }
+    }
+
+    /// Human-readable name of state `i`, for messages and tests.
+    pub fn name(&self, i: usize, node_names: &[String]) -> String {
+        let fixed = [
+            (self.motor_speed, "motor speed"),
+            (self.input_speed, "input-shaft speed"),
+            (self.output_angle, "output-shaft angle"),
+            (self.output_speed, "output-shaft speed"),
+        ];
+        if let Some((_, name)) = fixed.iter().find(|(at, _)| *at == i) {
+            return (*name).to_string();
+        }
+        if self.actuator == Some(i) {
+            return "clutch actuator travel".into();
+        }
+        if let Some((y, yd)) = self.carriage {
+            if i == y {
+                return "take-up carriage position".into();
+            }
+            if i == yd {
+                return "take-up carriage speed".into();
+            }
+        }
+        for (node, name) in node_names.iter().enumerate().take(self.nodes).skip(1) {
+            if self.node_x[node] == i {
+                return format!("{name} displacement");
+            }
+            if self.node_v[node] == i {
+                return format!("{name} speed");
+            }
+        }
+        let names = [
+            "motor work",
+            "clutch heat",
+            "drive losses",
+            "belt damping",
+            "resistance work",
+        ];
+        names
+            .get(i.wrapping_sub(self.quadrature))
+            .map_or_else(|| format!("state {i}"), |n| (*n).to_string())
+    }
+}
+
+/// Belt nodes 1..n-1 in the order 1, n-1, 2, n-2, ...: alternately from the
+/// two sides of the head, so that each node's ring neighbours are at most two
+/// places away.
+pub fn interleaved_order(nodes: usize) -> Vec<usize> {
+    let mut order = Vec::with_capacity(nodes.saturating_sub(1));
+    let (mut low, mut high) = (1, nodes.saturating_sub(1));
+    while low <= high && high > 0 {
+        order.push(low);
+        if high != low {
+            order.push(high);
+        }
+        low += 1;
+        high -= 1;
+    }
+    order
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interleaving_covers_every_node_once() {
+        for n in 2..9 {
+            let mut order = interleaved_order(n);
+            order.sort_unstable();
+            assert_eq!(order, (1..n).collect::<Vec<_>>(), "n = {n}");
+        }
+        assert_eq!(interleaved_order(6), vec![1, 5, 2, 4, 3]);
+    }
+
+    #[test]
+    fn carriage_sits_after_its_later_node() {
+        // Take-up on the element from node 4 to node 0 (the loose side) of a
+        // 6-node ring: order 1, 5, 2, 4, 3, so the carriage follows node 4.
+        let l = Layout::new(6, false, Some((4, 0)));
+        let (y, _) = l.carriage.unwrap();
+        assert_eq!(y, l.node_v[4] + 1);
+        assert_eq!(l.len, 4 + 2 * 5 + 2 + QUADRATURES);
+    }
+}

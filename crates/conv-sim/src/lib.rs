@@ -1,0 +1,110 @@
+//! conv-sim: the start-up simulator. It assembles the ODE of one drive and
+//! the belt loop (state layout, right-hand side, analytic banded Jacobian),
+//! drives CVODE through the start programme phase by phase - applying the
+//! discontinuities of gear changes, the synchroniser and clutch lock-up
+//! between integrations - and records a trace, a summary and the verdicts of
+//! the scenario's expectations. The model is described in `docs/model.md`.
+
+mod dual;
+pub mod layout;
+pub mod model;
+mod output;
+mod run;
+pub mod summary;
+pub mod trace;
+pub mod verdict;
+
+pub use output::write_outputs;
+pub use run::simulate;
+pub use summary::Summary;
+pub use trace::Trace;
+pub use verdict::Verdict;
+
+use conv_cvode::CvodeError;
+
+/// Everything a run produces.
+#[derive(Clone, Debug)]
+pub struct SimResult {
+    pub trace: Trace,
+    pub summary: Summary,
+    pub verdicts: Vec<Verdict>,
+    pub stats: SolverStats,
+}
+
+/// Integrator counters summed over every re-initialisation, plus wall time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SolverStats {
+    pub steps: i64,
+    pub rhs_evals: i64,
+    pub jac_evals: i64,
+    pub lin_setups: i64,
+    pub err_test_fails: i64,
+    pub nonlin_conv_fails: i64,
+    pub root_evals: i64,
+    /// Times CVODE was re-initialised (phase boundaries and clutch events).
+    pub reinits: u64,
+    /// Clutch lock-up and break-away events.
+    pub clutch_events: u64,
+    /// Number of states, and the band widths used (0, 0 for dense).
+    pub states: usize,
+    pub band_upper: usize,
+    pub band_lower: usize,
+    pub wall_time_s: f64,
+}
+
+impl SolverStats {
+    fn add(&mut self, s: conv_cvode::Stats) {
+        self.steps += s.steps;
+        self.rhs_evals += s.rhs_evals;
+        self.jac_evals += s.jac_evals;
+        self.lin_setups += s.lin_setups;
+        self.err_test_fails += s.err_test_fails;
+        self.nonlin_conv_fails += s.nonlin_conv_fails;
+        self.root_evals += s.root_evals;
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The scenario passed the checker but cannot be simulated as given.
+    #[error("the scenario cannot be simulated: {0}")]
+    Invalid(String),
+    /// CVODE gave up.
+    #[error(
+        "the solver failed at t = {t:.4} s in the {phase} phase of gear step {step}: {source}"
+    )]
+    Solver {
+        t: f64,
+        phase: &'static str,
+        /// 1-based gear step.
+        step: usize,
+        #[source]
+        source: CvodeError,
+    },
+    /// The clutch locked and broke away again and again without the solver
+    /// making progress: the lock-up logic cannot settle.
+    #[error("the clutch chatters at t = {t:.4} s in the {phase} phase: {events} lock/break-away events within {window:.3e} s")]
+    ClutchChatter {
+        t: f64,
+        phase: &'static str,
+        events: usize,
+        window: f64,
+    },
+}
+
+impl SimError {
+    /// The likely cause of a solver failure, in plain words.
+    pub fn likely_cause(&self) -> Option<&str> {
+        match self {
+            SimError::Solver {
+                source: CvodeError::Solver { cause, .. },
+                ..
+            } => Some(cause),
+            SimError::Solver {
+                source: CvodeError::Callback { message, .. },
+                ..
+            } => Some(message),
+            _ => None,
+        }
+    }
+}

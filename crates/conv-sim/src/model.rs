@@ -1,0 +1,1046 @@
+//! The assembled ODE: belt ring, take-up, drive chain, clutch and TCU.
+//!
+//! The equations, symbols and modelling choices are written out in
+//! `docs/model.md`; the comments here say why the code is shaped as it is.
+
+use conv_cvode::{JacobianMut, OdeSystem, RhsError};
+use conv_model::drive::{ClutchModel, DriveParams, FeedForward, MotorModel};
+use conv_model::programme::{head_drive_index, Command, PhaseKind, Programme};
+use conv_model::ring::{self, Ring};
+use conv_sema::scenario::{DriveLocation, Scenario, Start, TakeUp};
+
+use crate::dual::{D, I_L, I_T, I_WI, I_WM, I_WO, I_XA};
+use crate::layout::{self, Layout};
+use crate::SimError;
+
+/// Root function indices.
+pub const ROOT_LOCK: usize = 0;
+pub const ROOT_BREAKAWAY: usize = 1;
+pub const ROOT_PULLEY_SLIP: usize = 2;
+const ROOTS: usize = 3;
+
+/// The discrete part of the state: what the phase, gear and clutch are doing.
+/// It only changes between integrations (the solver is re-initialised).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mode {
+    pub phase: PhaseKind,
+    pub phase_start: f64,
+    pub phase_end: f64,
+    /// Index into the programme's steps.
+    pub step: usize,
+    /// Engaged gear (0-based), `None` in neutral.
+    pub gear: Option<usize>,
+    /// Ratio of the engaged gear (of the last engaged one in neutral).
+    pub ratio: f64,
+    /// Clutch locked: motor and input shaft turn as one body.
+    pub locked: bool,
+    /// +1 while the motor runs faster than the input shaft, -1 otherwise.
+    pub slip_dir: f64,
+    /// Clutch torque at the start of a release, N*m.
+    pub release_torque: f64,
+    /// Factor on the programme's ramp acceleration (the TCU's re-plan from
+    /// the measured speed at the ramp start; 1 in gear 1).
+    pub accel_scale: f64,
+    /// Output-shaft acceleration the TCU asks for while it closes the
+    /// remaining clutch slip in a hold or run, rad/s^2.
+    pub closing_accel: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TakeUpModel {
+    Gravity {
+        element: usize,
+        force: f64,
+        mass: f64,
+        travel: f64,
+    },
+    Fixed {
+        element: usize,
+    },
+}
+
+/// Everything derived from one evaluation of the drive chain.
+#[derive(Clone, Copy, Debug)]
+pub struct DriveEval {
+    pub motor_dot: D,
+    pub input_dot: D,
+    pub output_dot: D,
+    pub actuator_dot: D,
+    pub motor_torque: D,
+    /// Torque the clutch passes from motor to input shaft (the internal
+    /// torque while locked), N*m.
+    pub clutch_torque: D,
+    /// Torque the clutch could pass without slipping (locked) or the torque
+    /// it is set to pass (slipping), N*m.
+    pub clutch_limit: f64,
+    /// Torque into the gear mesh at the input side, N*m (0 in neutral).
+    pub mesh_torque: f64,
+    /// Commanded output-shaft acceleration, rad/s^2 (for the trace).
+    pub commanded_output_accel: f64,
+    /// Motor speed, rad/s: the state, or for a motor without inertia behind
+    /// a slipping clutch the speed its curve gives for the clutch torque.
+    pub motor_speed: f64,
+}
+
+/// Observed quantities at one output time.
+#[derive(Clone, Debug, Default)]
+pub struct Observation {
+    pub tensions: Vec<f64>,
+    /// Node accelerations (node 0: the pulley rim), m/s^2.
+    pub node_accel: Vec<f64>,
+    /// Node jerks, m/s^3.
+    pub node_jerk: Vec<f64>,
+    pub motor_speed: f64,
+    pub motor_torque: f64,
+    pub clutch_torque: f64,
+    pub output_accel: f64,
+    pub output_jerk: f64,
+    pub commanded_belt_accel: f64,
+    pub commanded_belt_speed: f64,
+}
+
+pub struct Model {
+    pub drive: DriveParams,
+    pub feed_forward: FeedForward,
+    pub ring: Ring,
+    pub layout: Layout,
+    pub programme: Programme,
+    pub take_up: TakeUpModel,
+    pub mode: Mode,
+    /// Per element, N/m and N*s/m.
+    pub stiffness: Vec<f64>,
+    pub damping: Vec<f64>,
+    /// Initial (pre-tension) extension per element, m.
+    pub pre_extension: Vec<f64>,
+    /// Per node (node 0 unused).
+    pub mass: Vec<f64>,
+    pub resistance: Vec<f64>,
+    pub gravity: Vec<f64>,
+    /// v_s of the tanh resistance, m/s.
+    pub smoothing: f64,
+    /// Total running resistance F_f, N.
+    pub total_resistance: f64,
+    /// Net gravity force opposing travel, N.
+    pub total_gravity: f64,
+    /// TCU feedback gain (fraction of the feed-forward inertia term).
+    pub feedback_gain: f64,
+    /// Whether the VFD's speed reference follows the start curve.
+    vfd_follows_curve: bool,
+    /// `r_d / i_r`, m per rad of the output shaft.
+    pub rho: f64,
+    /// Take-up element extension factor on the carriage position (2: two strands).
+    tension_buf: Vec<f64>,
+    ydot_buf: Vec<f64>,
+    band_buf: Vec<f64>,
+    pub upper: usize,
+    pub lower: usize,
+}
+
+impl Model {
+    pub fn new(s: &Scenario) -> Result<Model, SimError> {
+        let invalid = |m: String| Err(SimError::Invalid(m));
+        if s.drives.len() != 1 {
+            return invalid(format!(
+                "the simulator handles one drive at the head pulley; the scenario has {}",
+                s.drives.len()
+            ));
+        }
+        let head = head_drive_index(s);
+        if s.drives[head].at != DriveLocation::Head {
+            return invalid("the simulator handles a drive at the head pulley only".into());
+        }
+        let drive = DriveParams::from_scenario(&s.drives[head])
+            .map_err(|e| SimError::Invalid(e.to_string()))?;
+        let programme =
+            Programme::from_scenario(s).map_err(|e| SimError::Invalid(e.to_string()))?;
+        if programme.phases.is_empty() {
+            return invalid("the run ends before it starts (simulate.until <= 0)".into());
+        }
+        if matches!(s.start, Start::Segmented(_)) && matches!(drive.clutch, ClutchModel::None) {
+            return invalid(
+                "a segmented start shifts gears, which needs a clutch in the drive".into(),
+            );
+        }
+        let ring = ring::discretise(s);
+        let n = ring.len();
+        if n < 3 {
+            return invalid("the belt needs at least two units besides the drive pulley".into());
+        }
+        for node in &ring.nodes[1..] {
+            if node.mass <= 0.0 {
+                return invalid(format!(
+                    "belt node `{}` has no mass; every unit and loop pulley needs a positive mass",
+                    node.name
+                ));
+            }
+        }
+        if ring
+            .elements
+            .iter()
+            .any(|e| e.stiffness <= 0.0 || e.damping < 0.0)
+        {
+            return invalid("belt stiffness must be positive and damping not negative".into());
+        }
+        let ratio0 = drive.gearbox.ratios[programme.phases[0].gear.unwrap_or(0)];
+        let eta = drive.gearbox.efficiency;
+        let slipping_inertia =
+            drive.output_side_inertia() + eta * ratio0 * ratio0 * drive.gearbox.input_inertia;
+        if slipping_inertia <= 0.0 {
+            return invalid(
+                "the drive side has no inertia (gearbox output, reducer and pulley are all zero)"
+                    .into(),
+            );
+        }
+        if drive.gearbox.present && drive.gearbox.input_inertia <= 0.0 {
+            return invalid(
+                "the AMT input shaft needs a positive inertia (it turns freely in neutral)".into(),
+            );
+        }
+        if drive.output_side_inertia() <= 0.0 && drive.gearbox.present {
+            return invalid(
+                "the AMT output side needs a positive inertia (it turns freely in neutral)".into(),
+            );
+        }
+        let take_up_element = ring.take_up_element.unwrap_or(n - 1);
+        let take_up = match &s.take_up {
+            TakeUp::Gravity {
+                force,
+                mass,
+                travel,
+                ..
+            } => {
+                if mass.si <= 0.0 || force.si <= 0.0 {
+                    return invalid(
+                        "a gravity take-up needs a positive force and carriage mass".into(),
+                    );
+                }
+                TakeUpModel::Gravity {
+                    element: take_up_element,
+                    force: force.si,
+                    mass: mass.si,
+                    travel: travel.si,
+                }
+            }
+            TakeUp::Fixed { pretension, .. } => {
+                if pretension.si <= 0.0 {
+                    return invalid("a fixed take-up needs a positive pretension".into());
+                }
+                TakeUpModel::Fixed {
+                    element: take_up_element,
+                }
+            }
+        };
+        let carriage_nodes = match take_up {
+            TakeUpModel::Gravity { element, .. } => Some((element, (element + 1) % n)),
+            TakeUpModel::Fixed { .. } => None,
+        };
+        let dry = matches!(drive.clutch, ClutchModel::Dry(_));
+        let layout = Layout::new(n, dry, carriage_nodes);
+
+        let stiffness: Vec<f64> = ring.elements.iter().map(|e| e.stiffness).collect();
+        let damping: Vec<f64> = ring.elements.iter().map(|e| e.damping).collect();
+        let mass: Vec<f64> = ring.nodes.iter().map(|n| n.mass).collect();
+        let resistance: Vec<f64> = ring.nodes.iter().map(|n| n.resistance).collect();
+        let gravity: Vec<f64> = ring.nodes.iter().map(|n| n.gravity_force).collect();
+
+        // Static tensions at rest: the take-up element carries the strand
+        // tension; walking away from it in both directions up to the drive
+        // pulley, each node's equilibrium T_{i-1} = T_i + G_i fixes the next.
+        let mut tension = vec![0.0; n];
+        tension[take_up_element] = s.take_up.strand_tension();
+        for j in take_up_element + 1..n {
+            tension[j] = tension[j - 1] - gravity[j];
+        }
+        for j in (0..take_up_element).rev() {
+            tension[j] = tension[j + 1] + gravity[j + 1];
+        }
+        let pre_extension: Vec<f64> = tension.iter().zip(&stiffness).map(|(t, k)| t / k).collect();
+
+        let belt_mass = ring.total_mass();
+        let feed_forward = drive.feed_forward(belt_mass);
+        let feedback_gain = match &s.start {
+            Start::Segmented(seg) => seg.feedback_gain.si,
+            Start::Curve(_) => 1.0,
+        };
+        let vfd_follows_curve = matches!(s.start, Start::Curve(_));
+        let first = programme.phases[0];
+        // The motor is started unloaded behind an open clutch and waits at its
+        // no-load speed; without a clutch (or with a VFD that performs the
+        // curve itself) it starts from rest, coupled to the belt.
+        let locked = matches!(drive.clutch, ClutchModel::None)
+            || (vfd_follows_curve && matches!(drive.motor, MotorModel::Vfd(_)));
+        let rho = drive.rim_per_output_radian();
+        let mode = Mode {
+            phase: first.kind,
+            phase_start: first.start,
+            phase_end: first.end,
+            step: first.step,
+            gear: first.gear,
+            ratio: ratio0,
+            locked,
+            slip_dir: 1.0,
+            release_torque: 0.0,
+            accel_scale: 1.0,
+            closing_accel: 0.0,
+        };
+        let mut model = Model {
+            total_resistance: ring.total_resistance(),
+            total_gravity: gravity.iter().sum(),
+            drive,
+            feed_forward,
+            ring,
+            layout,
+            programme,
+            take_up,
+            mode,
+            stiffness,
+            damping,
+            pre_extension,
+            mass,
+            resistance,
+            gravity,
+            smoothing: s.belt.resistance_smoothing.si.max(f64::MIN_POSITIVE),
+            feedback_gain,
+            vfd_follows_curve,
+            rho,
+            tension_buf: vec![0.0; n],
+            ydot_buf: Vec::new(),
+            band_buf: Vec::new(),
+            upper: 0,
+            lower: 0,
+        };
+        let (upper, lower) = model.bandwidths();
+        model.upper = upper;
+        model.lower = lower;
+        model.ydot_buf = vec![0.0; model.layout.len];
+        model.band_buf = vec![0.0; JacobianMut::band_buffer_len(model.layout.len, upper, lower)];
+        Ok(model)
+    }
+
+    /// The state at t = 0: belt at rest in static equilibrium with the
+    /// take-up (the pre-extensions carry the tension), drive at rest, motor at
+    /// its no-load speed when a clutch separates it from the belt.
+    pub fn initial_state(&self) -> Vec<f64> {
+        let mut y = vec![0.0; self.layout.len];
+        if !self.mode.locked {
+            y[self.layout.motor_speed] = self.drive.motor.no_load_speed();
+        }
+        y
+    }
+
+    pub fn take_up_element(&self) -> usize {
+        match self.take_up {
+            TakeUpModel::Gravity { element, .. } | TakeUpModel::Fixed { element } => element,
+        }
+    }
+
+    fn node_x(&self, y: &[f64], i: usize) -> f64 {
+        if i == 0 {
+            self.rho * y[self.layout.output_angle]
+        } else {
+            y[self.layout.node_x[i]]
+        }
+    }
+
+    fn node_v(&self, y: &[f64], i: usize) -> f64 {
+        if i == 0 {
+            self.rho * y[self.layout.output_speed]
+        } else {
+            y[self.layout.node_v[i]]
+        }
+    }
+
+    /// Stretch of element `j` (m) and its rate (m/s); the take-up element's
+    /// path is lengthened by twice the carriage travel.
+    pub fn stretch(&self, y: &[f64], j: usize) -> (f64, f64) {
+        let n = self.layout.nodes;
+        let next = (j + 1) % n;
+        let mut s = self.node_x(y, j) - self.node_x(y, next) + self.pre_extension[j];
+        let mut r = self.node_v(y, j) - self.node_v(y, next);
+        if let (Some((cy, cv)), TakeUpModel::Gravity { element, .. }) =
+            (self.layout.carriage, self.take_up)
+        {
+            if element == j {
+                s += 2.0 * y[cy];
+                r += 2.0 * y[cv];
+            }
+        }
+        (s, r)
+    }
+
+    fn tension(&self, y: &[f64], j: usize) -> f64 {
+        let (s, r) = self.stretch(y, j);
+        self.stiffness[j] * s + self.damping[j] * r
+    }
+
+    /// The state columns element `j`'s tension depends on, with the partial
+    /// derivative of the tension for each.
+    fn tension_gradient(&self, j: usize) -> Vec<(usize, f64)> {
+        let n = self.layout.nodes;
+        let next = (j + 1) % n;
+        let (k, c) = (self.stiffness[j], self.damping[j]);
+        let mut out = Vec::with_capacity(6);
+        for (node, sign) in [(j, 1.0), (next, -1.0)] {
+            if node == 0 {
+                out.push((self.layout.output_angle, sign * k * self.rho));
+                out.push((self.layout.output_speed, sign * c * self.rho));
+            } else {
+                out.push((self.layout.node_x[node], sign * k));
+                out.push((self.layout.node_v[node], sign * c));
+            }
+        }
+        if let (Some((cy, cv)), TakeUpModel::Gravity { element, .. }) =
+            (self.layout.carriage, self.take_up)
+        {
+            if element == j {
+                out.push((cy, 2.0 * k));
+                out.push((cv, 2.0 * c));
+            }
+        }
+        out
+    }
+
+    /// Belt load torque at the AMT output shaft, `(T_0 - T_{n-1}) r_d / (i_r eta_r)`.
+    fn load_torque(&self, tight: f64, loose: f64) -> f64 {
+        (tight - loose) * self.rho / self.drive.reducer.efficiency
+    }
+
+    fn resistance_force(&self, i: usize, v: f64) -> (f64, f64) {
+        let th = (v / self.smoothing).tanh();
+        (
+            self.resistance[i] * th,
+            self.resistance[i] * (1.0 - th * th) / self.smoothing,
+        )
+    }
+
+    /// The VFD's speed reference at `t`, rad/s.
+    fn motor_reference(&self, t: f64) -> f64 {
+        match &self.drive.motor {
+            MotorModel::Vfd(v) if self.vfd_follows_curve => {
+                let target = self.programme.final_speed();
+                if target > 0.0 {
+                    v.rated_speed * self.programme.speed(t) / target
+                } else {
+                    0.0
+                }
+            }
+            MotorModel::Vfd(v) => v.rated_speed,
+            MotorModel::Kloss(k) => k.synchronous_speed,
+        }
+    }
+
+    /// Motor torque as a dual in time and motor speed.
+    fn motor_torque(&self, t: D, wm: D) -> D {
+        match &self.drive.motor {
+            MotorModel::Kloss(k) => wm.map(k.torque(wm.v), k.torque_slope(wm.v)),
+            MotorModel::Vfd(v) => {
+                let reference = if self.vfd_follows_curve {
+                    let target = self.programme.final_speed();
+                    let scale = if target > 0.0 {
+                        v.rated_speed / target
+                    } else {
+                        0.0
+                    };
+                    t.map(
+                        scale * self.programme.speed(t.v),
+                        scale * self.programme.accel(t.v),
+                    )
+                } else {
+                    D::c(v.rated_speed)
+                };
+                let error = reference - wm;
+                let (torque, slope) = v.torque(reference.v, wm.v);
+                error.map(torque, slope)
+            }
+        }
+    }
+
+    /// The TCU's estimate of the belt resistance from the output-shaft speed,
+    /// with the same tanh smoothing the plant uses, so that the request is
+    /// zero at rest and the start has no torque jump.
+    fn estimated_resistance(&self, wo: D) -> D {
+        (wo * (self.rho / self.smoothing)).tanh() * self.total_resistance + self.total_gravity
+    }
+
+    /// Eq. 23 at output-shaft acceleration `alpha` and speed `wo`.
+    fn feed_forward_torque(&self, alpha: D, wo: D) -> D {
+        let g = self.mode.ratio;
+        let ff = &self.feed_forward;
+        alpha * ff.inertia_term(g)
+            + wo * ff.damping_term(g)
+            + self.estimated_resistance(wo) * ff.resistance_term(g)
+    }
+
+    /// Commanded output-shaft acceleration in the current phase (eq. 20/21:
+    /// `w_o_dot = a_b i_r / r_d`), as a dual in time.
+    fn commanded_output_accel(&self, t: D) -> D {
+        match self.mode.phase {
+            PhaseKind::Ramp => {
+                let scale = self.mode.accel_scale / self.rho;
+                t.map(
+                    scale * self.programme.accel(t.v),
+                    scale * self.programme.jerk(t.v),
+                )
+            }
+            PhaseKind::Hold | PhaseKind::Run => D::c(self.mode.closing_accel),
+            _ => D::c(0.0),
+        }
+    }
+
+    /// The clutch torque the TCU asks for (before the clutch's capacity).
+    /// `accel_at` gives the output-shaft acceleration the plant would have
+    /// for a given clutch torque (for the feedback on measured acceleration);
+    /// `None` means the clutch torque does not follow the request at once
+    /// (dry clutch), and `measured` is used instead.
+    fn clutch_request(&self, t: D, wo: D, load: D, measured: Option<D>) -> D {
+        let phase = self.mode.phase;
+        let tau = |t: D| {
+            (t - self.mode.phase_start) / (self.mode.phase_end - self.mode.phase_start).max(1e-12)
+        };
+        // The control law (feed-forward plus feedback) scaled by `share`:
+        // 1 while accelerating or holding, rising from 0 to 1 over the touch
+        // phase so that the torque reaches the law's value at the ramp start
+        // without a step.
+        let law = |share: D| -> D {
+            let alpha = self.commanded_output_accel(t);
+            let ff = self.feed_forward_torque(alpha, wo);
+            let g = self.mode.ratio;
+            let k = self.feedback_gain * self.feed_forward.inertia_term(g);
+            match measured {
+                Some(acc) => share * (ff + (alpha - acc) * k),
+                None => {
+                    // Ideal clutch: the transmitted torque is the request,
+                    // and the measured acceleration depends on it. Solving
+                    // T = s [FF + k (alpha - (eta g T - C w_o - L) / J)] for T
+                    // closes the algebraic loop exactly.
+                    let p = &self.drive;
+                    let eta = p.gearbox.efficiency;
+                    let j_a = p.output_side_inertia() + eta * g * g * p.gearbox.input_inertia;
+                    let c_eff = p.gearbox.output_damping + eta * g * g * p.gearbox.input_damping;
+                    let numerator = share * (ff + alpha * k + (wo * c_eff + load) * (k / j_a));
+                    numerator / (share * (k * eta * g / j_a) + 1.0)
+                }
+            }
+        };
+        match phase {
+            PhaseKind::Ramp | PhaseKind::Hold | PhaseKind::Run => law(D::c(1.0)),
+            PhaseKind::Touch => law(tau(t)),
+            PhaseKind::Release => (D::c(1.0) - tau(t)) * self.mode.release_torque,
+            _ => D::c(0.0),
+        }
+    }
+
+    /// Evaluates the drive chain. `load` is the belt torque at the output shaft.
+    pub fn drive_eval(&self, t: f64, y: &[f64], load: f64) -> DriveEval {
+        let l = &self.layout;
+        let p = &self.drive;
+        let t = D::var(t, I_T);
+        let wm = D::var(y[l.motor_speed], I_WM);
+        let wi = D::var(y[l.input_speed], I_WI);
+        let wo = D::var(y[l.output_speed], I_WO);
+        let xa = D::var(l.actuator.map_or(0.0, |i| y[i]), I_XA);
+        let load = D::var(load, I_L);
+        let motor_torque = self.motor_torque(t, wm);
+        let g = self.mode.ratio;
+        let eta = p.gearbox.efficiency;
+        let (jm, ji, ci, co) = (
+            p.motor_inertia,
+            p.gearbox.input_inertia,
+            p.gearbox.input_damping,
+            p.gearbox.output_damping,
+        );
+        let jout = p.output_side_inertia();
+        let j_a = jout + eta * g * g * ji;
+        let c_eff = co + eta * g * g * ci;
+        let in_gear = self.mode.gear.is_some();
+        let commanded_output_accel = self.commanded_output_accel(t).v;
+        let zero = D::c(0.0);
+
+        // Actuator travel of a dry clutch follows its command with a first-order lag.
+        let actuator = |command: D| -> D {
+            match &p.clutch {
+                ClutchModel::Dry(d) => (command - xa) / d.actuator_time,
+                _ => zero,
+            }
+        };
+        let dry_travel_for = |torque: D| -> D {
+            match &p.clutch {
+                ClutchModel::Dry(d) => {
+                    let x = d.travel_for(torque.v);
+                    let slope = d.torque_slope(x);
+                    let inside = torque.v > 0.0 && x < d.max_travel && slope > 0.0;
+                    torque.map(x, if inside { 1.0 / slope } else { 0.0 })
+                }
+                _ => zero,
+            }
+        };
+
+        if self.mode.locked {
+            let (motor_dot, input_dot, output_dot, clutch_torque, mesh);
+            if in_gear {
+                let j_l = j_a + eta * g * g * jm;
+                output_dot = (motor_torque * (eta * g) - wo * c_eff - load) / j_l;
+                motor_dot = output_dot * g;
+                input_dot = motor_dot;
+                clutch_torque = motor_torque - output_dot * (jm * g);
+                mesh = (clutch_torque - output_dot * (ji * g) - wo * (ci * g)).v;
+            } else {
+                motor_dot = (motor_torque - wi * ci) / (jm + ji);
+                input_dot = motor_dot;
+                output_dot = (-(wo * co) - load) / jout;
+                clutch_torque = motor_torque - motor_dot * jm;
+                mesh = 0.0;
+            }
+            let (limit, actuator_dot) = match &p.clutch {
+                ClutchModel::None => (f64::INFINITY, zero),
+                ClutchModel::TorqueControlled { capacity } => (*capacity, zero),
+                ClutchModel::Dry(d) => {
+                    let command = if self.mode.phase == PhaseKind::Release {
+                        dry_travel_for(self.clutch_request(t, wo, load, Some(zero)))
+                    } else {
+                        D::c(d.max_travel)
+                    };
+                    (d.torque_at(xa.v), actuator(command))
+                }
+            };
+            return DriveEval {
+                motor_dot,
+                input_dot,
+                output_dot,
+                actuator_dot,
+                motor_torque,
+                clutch_torque,
+                clutch_limit: limit,
+                mesh_torque: mesh,
+                commanded_output_accel,
+                motor_speed: wm.v,
+            };
+        }
+
+        // Slipping: the clutch passes its torque in the direction of slip.
+        let plant_accel = |tc: D| (tc * (eta * g) - wo * c_eff - load) / j_a;
+        let (clutch_torque, limit, actuator_dot) = match &p.clutch {
+            ClutchModel::TorqueControlled { capacity } => {
+                let request = if in_gear {
+                    self.clutch_request(t, wo, load, None)
+                } else {
+                    zero
+                };
+                let tc = request.clamp(0.0, *capacity);
+                (tc * self.mode.slip_dir, tc.v, zero)
+            }
+            ClutchModel::Dry(d) => {
+                let capacity = xa.map(d.torque_at(xa.v), d.torque_slope(xa.v));
+                let tc = capacity * self.mode.slip_dir;
+                let request = if in_gear {
+                    self.clutch_request(t, wo, load, Some(plant_accel(tc)))
+                } else {
+                    zero
+                };
+                let command = dry_travel_for(request.clamp(0.0, f64::INFINITY));
+                (tc, capacity.v, actuator(command))
+            }
+            ClutchModel::None => (zero, f64::INFINITY, zero),
+        };
+        // A motor without rotor inertia cannot turn on its own: its speed is
+        // set by the torque the clutch draws (the inverse of its curve), its
+        // state is not integrated, and it cannot give more than its maximum.
+        let (motor_torque, clutch_torque, motor_dot, motor_speed) = if jm <= 0.0 {
+            let cap = p.motor.max_torque();
+            let tc = clutch_torque.clamp(-cap, cap);
+            let speed = match &p.motor {
+                MotorModel::Kloss(k) => k.speed_for_torque(tc.v),
+                MotorModel::Vfd(v) => v.speed_for_torque(self.motor_reference(t.v), tc.v),
+            };
+            (tc, tc, zero, speed)
+        } else {
+            (
+                motor_torque,
+                clutch_torque,
+                (motor_torque - clutch_torque) / jm,
+                wm.v,
+            )
+        };
+        let (input_dot, output_dot, mesh) = if in_gear {
+            let output_dot = plant_accel(clutch_torque);
+            let mesh = (clutch_torque - output_dot * (ji * g) - wo * (ci * g)).v;
+            (output_dot * g, output_dot, mesh)
+        } else {
+            (
+                (clutch_torque - wi * ci) / ji,
+                (-(wo * co) - load) / jout,
+                0.0,
+            )
+        };
+        DriveEval {
+            motor_dot,
+            input_dot,
+            output_dot,
+            actuator_dot,
+            motor_torque,
+            clutch_torque,
+            clutch_limit: limit,
+            mesh_torque: mesh,
+            commanded_output_accel,
+            motor_speed,
+        }
+    }
+
+    fn fill_tensions(&mut self, y: &[f64]) {
+        let n = self.layout.nodes;
+        let mut buf = std::mem::take(&mut self.tension_buf);
+        for (j, slot) in buf.iter_mut().enumerate().take(n) {
+            *slot = self.tension(y, j);
+        }
+        self.tension_buf = buf;
+    }
+
+    /// The right-hand side, also usable outside CVODE.
+    pub fn eval_rhs(&mut self, t: f64, y: &[f64], ydot: &mut [f64]) -> DriveEval {
+        let n = self.layout.nodes;
+        self.fill_tensions(y);
+        let tensions = &self.tension_buf;
+        let l = &self.layout;
+        let tight = tensions[0];
+        let loose = tensions[n - 1];
+        let load = self.load_torque(tight, loose);
+        let d = self.drive_eval(t, y, load);
+        ydot[l.motor_speed] = d.motor_dot.v;
+        ydot[l.input_speed] = d.input_dot.v;
+        ydot[l.output_angle] = y[l.output_speed];
+        ydot[l.output_speed] = d.output_dot.v;
+        if let Some(a) = l.actuator {
+            ydot[a] = d.actuator_dot.v;
+        }
+        let mut belt_damping = 0.0;
+        for j in 0..n {
+            let (_, rate) = self.stretch(y, j);
+            belt_damping += self.damping[j] * rate * rate;
+        }
+        let mut resistance_power = 0.0;
+        for i in 1..n {
+            let v = y[l.node_v[i]];
+            let (friction, _) = self.resistance_force(i, v);
+            resistance_power += friction * v;
+            ydot[l.node_x[i]] = v;
+            ydot[l.node_v[i]] =
+                (tensions[i - 1] - tensions[i] - friction - self.gravity[i]) / self.mass[i];
+        }
+        if let (
+            Some((cy, cv)),
+            TakeUpModel::Gravity {
+                element,
+                force,
+                mass,
+                ..
+            },
+        ) = (l.carriage, self.take_up)
+        {
+            ydot[cy] = y[cv];
+            ydot[cv] = (force - 2.0 * tensions[element]) / mass;
+        }
+        let p = &self.drive;
+        let (wm, wi, wo) = (d.motor_speed, y[l.input_speed], y[l.output_speed]);
+        let q = l.quadrature;
+        ydot[q + layout::Q_MOTOR] = d.motor_torque.v * wm;
+        ydot[q + layout::Q_CLUTCH] = if self.mode.locked {
+            0.0
+        } else {
+            d.clutch_torque.v * (wm - wi)
+        };
+        let mesh_loss = if self.mode.gear.is_some() {
+            (1.0 - p.gearbox.efficiency) * self.mode.ratio * wo * d.mesh_torque
+        } else {
+            0.0
+        };
+        ydot[q + layout::Q_DRIVE] = p.gearbox.input_damping * wi * wi
+            + p.gearbox.output_damping * wo * wo
+            + mesh_loss
+            + (1.0 - p.reducer.efficiency) * load * wo;
+        ydot[q + layout::Q_BELT] = belt_damping;
+        ydot[q + layout::Q_RESISTANCE] = resistance_power;
+        d
+    }
+
+    /// The analytic Jacobian of the non-quadrature states. The quadrature
+    /// rows are left out on purpose: they depend on every speed and would
+    /// fill the band, and since nothing depends on them, Newton's iteration
+    /// converges for them without their rows (their columns are zero).
+    pub fn eval_jacobian(&mut self, t: f64, y: &[f64], jac: &mut JacobianMut<'_>) {
+        let n = self.layout.nodes;
+        self.fill_tensions(y);
+        let l = self.layout.clone();
+        let grads: Vec<Vec<(usize, f64)>> = (0..n).map(|j| self.tension_gradient(j)).collect();
+        for i in 1..n {
+            let row = l.node_v[i];
+            jac.add(l.node_x[i], l.node_v[i], 1.0);
+            let inv_m = 1.0 / self.mass[i];
+            for &(col, dv) in &grads[i - 1] {
+                jac.add(row, col, dv * inv_m);
+            }
+            for &(col, dv) in &grads[i] {
+                jac.add(row, col, -dv * inv_m);
+            }
+            let (_, dfriction) = self.resistance_force(i, y[l.node_v[i]]);
+            jac.add(row, l.node_v[i], -dfriction * inv_m);
+        }
+        if let (Some((cy, cv)), TakeUpModel::Gravity { element, mass, .. }) =
+            (l.carriage, self.take_up)
+        {
+            jac.add(cy, cv, 1.0);
+            for &(col, dv) in &grads[element] {
+                jac.add(cv, col, -2.0 * dv / mass);
+            }
+        }
+        let tensions = &self.tension_buf;
+        let load = self.load_torque(tensions[0], tensions[n - 1]);
+        let d = self.drive_eval(t, y, load);
+        jac.add(l.output_angle, l.output_speed, 1.0);
+        let load_factor = self.rho / self.drive.reducer.efficiency;
+        let mut rows = vec![
+            (l.motor_speed, d.motor_dot),
+            (l.input_speed, d.input_dot),
+            (l.output_speed, d.output_dot),
+        ];
+        if let Some(a) = l.actuator {
+            rows.push((a, d.actuator_dot));
+        }
+        for (row, value) in rows {
+            jac.add(row, l.motor_speed, value.d[I_WM]);
+            jac.add(row, l.input_speed, value.d[I_WI]);
+            jac.add(row, l.output_speed, value.d[I_WO]);
+            if let Some(a) = l.actuator {
+                jac.add(row, a, value.d[I_XA]);
+            }
+            let dl = value.d[I_L] * load_factor;
+            if dl != 0.0 {
+                for &(col, dv) in &grads[0] {
+                    jac.add(row, col, dl * dv);
+                }
+                for &(col, dv) in &grads[n - 1] {
+                    jac.add(row, col, -dl * dv);
+                }
+            }
+        }
+    }
+
+    /// Every `(row, col)` the Jacobian may fill, from the layout alone.
+    pub fn pattern(&self) -> Vec<(usize, usize)> {
+        let n = self.layout.nodes;
+        let l = &self.layout;
+        let mut out = Vec::new();
+        let grads: Vec<Vec<usize>> = (0..n)
+            .map(|j| {
+                self.tension_gradient(j)
+                    .into_iter()
+                    .map(|(c, _)| c)
+                    .collect()
+            })
+            .collect();
+        for i in 1..n {
+            out.push((l.node_x[i], l.node_v[i]));
+            out.push((l.node_v[i], l.node_v[i]));
+            for &c in grads[i - 1].iter().chain(&grads[i]) {
+                out.push((l.node_v[i], c));
+            }
+        }
+        if let Some((cy, cv)) = l.carriage {
+            out.push((cy, cv));
+            for &c in &grads[self.take_up_element()] {
+                out.push((cv, c));
+            }
+        }
+        out.push((l.output_angle, l.output_speed));
+        let mut drive_cols = vec![l.motor_speed, l.input_speed, l.output_speed];
+        drive_cols.extend(l.actuator);
+        drive_cols.extend(grads[0].iter().chain(&grads[n - 1]).copied());
+        let mut drive_rows = vec![l.motor_speed, l.input_speed, l.output_speed];
+        drive_rows.extend(l.actuator);
+        for &r in &drive_rows {
+            for &c in &drive_cols {
+                out.push((r, c));
+            }
+        }
+        out
+    }
+
+    /// Upper and lower bandwidths of [`pattern`](Model::pattern).
+    pub fn bandwidths(&self) -> (usize, usize) {
+        let mut upper = 0;
+        let mut lower = 0;
+        for (r, c) in self.pattern() {
+            if c > r {
+                upper = upper.max(c - r);
+            } else {
+                lower = lower.max(r - c);
+            }
+        }
+        (upper, lower)
+    }
+
+    /// Everything recorded at one output time, from the model's own
+    /// right-hand side: accelerations are `f(t, y)`, jerks are
+    /// `d f / dt = J f + df/dt` with the analytic Jacobian (belt rows have no
+    /// explicit time dependence; the drive's comes from the dual numbers).
+    pub fn observe(&mut self, t: f64, y: &[f64]) -> Observation {
+        let len = self.layout.len;
+        let mut ydot = std::mem::take(&mut self.ydot_buf);
+        ydot.iter_mut().for_each(|v| *v = 0.0);
+        let d = self.eval_rhs(t, y, &mut ydot);
+        let mut band = std::mem::take(&mut self.band_buf);
+        band.iter_mut().for_each(|v| *v = 0.0);
+        {
+            let mut jac = JacobianMut::from_band(&mut band, len, self.upper, self.lower);
+            self.eval_jacobian(t, y, &mut jac);
+        }
+        let jac = JacobianMut::from_band(&mut band, len, self.upper, self.lower);
+        let jf = |row: usize| -> f64 {
+            let start = row.saturating_sub(self.lower);
+            let end = (row + self.upper + 1).min(self.layout.quadrature);
+            (start..end).map(|c| jac.get(row, c) * ydot[c]).sum()
+        };
+        let n = self.layout.nodes;
+        let l = &self.layout;
+        let mut node_accel = vec![0.0; n];
+        let mut node_jerk = vec![0.0; n];
+        for i in 1..n {
+            node_accel[i] = ydot[l.node_v[i]];
+            node_jerk[i] = jf(l.node_v[i]);
+        }
+        let output_jerk = jf(l.output_speed) + d.output_dot.d[I_T];
+        node_accel[0] = self.rho * ydot[l.output_speed];
+        node_jerk[0] = self.rho * output_jerk;
+        let obs = Observation {
+            tensions: self.tension_buf.clone(),
+            node_accel,
+            node_jerk,
+            motor_speed: d.motor_speed,
+            motor_torque: d.motor_torque.v,
+            clutch_torque: d.clutch_torque.v,
+            output_accel: ydot[l.output_speed],
+            output_jerk,
+            commanded_belt_accel: d.commanded_output_accel * self.rho,
+            commanded_belt_speed: self.programme.speed(t),
+        };
+        self.band_buf = band;
+        self.ydot_buf = ydot;
+        obs
+    }
+
+    /// Kinetic plus potential energy of the whole system, J (spring energy
+    /// of the pre-tensioned belt included, counterweight and lift potential
+    /// measured from the initial position).
+    pub fn stored_energy(&self, y: &[f64]) -> f64 {
+        let l = &self.layout;
+        let p = &self.drive;
+        let n = l.nodes;
+        let (wm, wi, wo) = (y[l.motor_speed], y[l.input_speed], y[l.output_speed]);
+        let mut e = 0.5 * p.motor_inertia * wm * wm
+            + 0.5 * p.gearbox.input_inertia * wi * wi
+            + 0.5 * p.output_side_inertia() * wo * wo;
+        for i in 1..n {
+            let v = y[l.node_v[i]];
+            e += 0.5 * self.mass[i] * v * v + self.gravity[i] * y[l.node_x[i]];
+        }
+        for j in 0..n {
+            let (s, _) = self.stretch(y, j);
+            e += 0.5 * self.stiffness[j] * s * s;
+        }
+        if let (Some((cy, cv)), TakeUpModel::Gravity { force, mass, .. }) =
+            (l.carriage, self.take_up)
+        {
+            e += 0.5 * mass * y[cv] * y[cv] - force * y[cy];
+        }
+        e
+    }
+
+    /// Tight-side and loose-side tension of the head drive, N.
+    pub fn drive_tensions(&self, y: &[f64]) -> (f64, f64) {
+        (self.tension(y, 0), self.tension(y, self.layout.nodes - 1))
+    }
+
+    /// The drive chain evaluated at a state, the belt load included.
+    pub fn drive_now(&self, t: f64, y: &[f64]) -> DriveEval {
+        let (tight, loose) = self.drive_tensions(y);
+        self.drive_eval(t, y, self.load_torque(tight, loose))
+    }
+
+    /// Slip margin root function: positive while the pulley holds.
+    fn pulley_slip_root(&self, tight: f64, loose: f64) -> f64 {
+        let e = self.drive.pulley.euler_factor() - 1.0;
+        tight.min(loose) * e - (tight - loose).abs()
+    }
+}
+
+impl OdeSystem for Model {
+    fn len(&self) -> usize {
+        self.layout.len
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], ydot: &mut [f64]) -> Result<(), RhsError> {
+        self.eval_rhs(t, y, ydot);
+        if ydot.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(RhsError::Recoverable)
+        }
+    }
+
+    fn has_jacobian(&self) -> bool {
+        true
+    }
+
+    fn jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        _fy: &[f64],
+        jac: &mut JacobianMut<'_>,
+    ) -> Result<(), RhsError> {
+        self.eval_jacobian(t, y, jac);
+        Ok(())
+    }
+
+    fn num_roots(&self) -> usize {
+        ROOTS
+    }
+
+    fn roots(&mut self, t: f64, y: &[f64], g: &mut [f64]) -> Result<(), RhsError> {
+        let n = self.layout.nodes;
+        let l = &self.layout;
+        let tight = self.tension(y, 0);
+        let loose = self.tension(y, n - 1);
+        let load = self.load_torque(tight, loose);
+        let d = self.drive_eval(t, y, load);
+        if self.mode.locked {
+            g[ROOT_LOCK] = 1.0;
+            g[ROOT_BREAKAWAY] = if d.clutch_limit.is_finite() {
+                d.clutch_limit - d.clutch_torque.v.abs()
+            } else {
+                1.0
+            };
+        } else {
+            g[ROOT_LOCK] = self.mode.slip_dir * (d.motor_speed - y[l.input_speed]);
+            g[ROOT_BREAKAWAY] = 1.0;
+        }
+        g[ROOT_PULLEY_SLIP] = self.pulley_slip_root(tight, loose);
+        Ok(())
+    }
+}
+
+/// The designed accel scale for a ramp that starts at measured belt speed
+/// `speed`: the TCU re-plans the plateau so that the ramp ends at the
+/// designed speed in spite of the speed lost during the shift.
+pub fn ramp_scale(programme: &Programme, step: usize, speed: f64) -> f64 {
+    let Some(plan) = programme.steps.get(step) else {
+        return 1.0;
+    };
+    if plan.a_max_given || !matches!(programme.command, Command::Segmented(_)) {
+        return 1.0;
+    }
+    let gain = 0.75 * plan.a_max * plan.ramp;
+    if gain <= 0.0 {
+        return 1.0;
+    }
+    ((plan.designed_speed - speed) / gain).max(0.0)
+}

@@ -1,0 +1,349 @@
+//! Drives CVODE through the programme: one integration per phase, stops at
+//! every output time, root-found clutch events, and the discontinuities
+//! (gear change with synchroniser, clutch lock-up and break-away) applied
+//! between integrations followed by a re-initialisation.
+
+use std::time::Instant;
+
+use conv_cvode::{LinearSolver, Options, Solver, Step, Tolerance};
+use conv_model::drive::ClutchModel;
+use conv_model::programme::{Phase, PhaseKind};
+use conv_sema::scenario::{Scenario, TakeUp};
+
+use crate::model::{ramp_scale, Model, ROOT_BREAKAWAY, ROOT_LOCK, ROOT_PULLEY_SLIP};
+use crate::summary::Recorder;
+use crate::{verdict, SimError, SimResult, SolverStats};
+
+/// How many clutch events may fall within one output interval before the
+/// run is declared to chatter.
+const CHATTER_EVENTS: usize = 50;
+
+/// The highest BDF order CVODE may use (see the comment at its use).
+const MAX_BDF_ORDER: i32 = 2;
+
+pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<SimResult, SimError> {
+    let started = Instant::now();
+    let mut model = Model::new(scenario)?;
+    let phases: Vec<Phase> = model.programme.phases.clone();
+    let dt = scenario.simulate.output_every.si;
+    if dt <= 0.0 {
+        return Err(SimError::Invalid(
+            "simulate.output_every must be positive".into(),
+        ));
+    }
+    let mut y = model.initial_state();
+    let stored_start = model.stored_energy(&y);
+    let mut event_energy = enter_phase(&mut model, &phases[0], &mut y);
+    let mut recorder = Recorder::new(scenario, &model);
+
+    let (upper, lower) = (model.upper, model.lower);
+    let len = model.layout.len;
+    // The band solver pays off once the band is clearly narrower than the
+    // matrix; tiny systems use the dense one.
+    let banded = len > 2 * (upper + lower + 1);
+    let linear_solver = if banded {
+        LinearSolver::Band { upper, lower }
+    } else {
+        LinearSolver::Dense
+    };
+    let options = Options {
+        rtol: scenario.simulate.rtol.si,
+        atol: Tolerance::Vector(absolute_tolerances(&model, scenario)),
+        linear_solver,
+        max_steps: 200_000,
+        max_step: scenario.simulate.max_step.si.max(0.0),
+        init_step: 0.0,
+        // BDF of order 3 to 5 is not A-stable: near the imaginary axis it
+        // amplifies lightly damped oscillations, and the belt's Kelvin-Voigt
+        // modes have damping ratios of a few per mille when the belt is
+        // stiff. Order 2 is A-stable and keeps spurious ringing out of the
+        // accelerations and jerks (docs/model.md, "Integrator").
+        max_order: Some(MAX_BDF_ORDER),
+    };
+    let mut stats = SolverStats {
+        states: len,
+        band_upper: if banded { upper } else { 0 },
+        band_lower: if banded { lower } else { 0 },
+        ..SolverStats::default()
+    };
+    recorder.record(0.0, &y, &mut model);
+    progress(0.0);
+    let mut solver = Solver::new(model, 0.0, &y, options).map_err(|source| SimError::Solver {
+        t: 0.0,
+        phase: phases[0].kind.name(),
+        step: 1,
+        source,
+    })?;
+    let mut next_output = 1usize;
+    let mut clutch_event_times: Vec<f64> = Vec::new();
+
+    for (index, phase) in phases.iter().enumerate() {
+        let fail = |source| SimError::Solver {
+            t: phase.start,
+            phase: phase.kind.name(),
+            step: phase.step + 1,
+            source,
+        };
+        if index > 0 {
+            let mut y = solver.y().to_vec();
+            event_energy += enter_phase(solver.system_mut(), phase, &mut y);
+            stats.add(solver.stats());
+            stats.reinits += 1;
+            solver.reinit(phase.start, &y).map_err(fail)?;
+        }
+        solver.set_stop_time(phase.end).map_err(fail)?;
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(1.0);
+        loop {
+            let t_now = solver.t();
+            if t_now >= phase.end || close(t_now, phase.end) {
+                break;
+            }
+            let output_time = next_output as f64 * dt;
+            let (target, is_output) = if close(output_time, phase.end) {
+                (phase.end, true)
+            } else if output_time < phase.end {
+                (output_time, true)
+            } else {
+                (phase.end, false)
+            };
+            let step = solver.step_to(target).map_err(|source| SimError::Solver {
+                t: solver.t(),
+                phase: phase.kind.name(),
+                step: phase.step + 1,
+                source,
+            })?;
+            match step {
+                Step::Reached(t) | Step::StopTime(t) => {
+                    if is_output && close(t, target) {
+                        let y = solver.y().to_vec();
+                        recorder.record(t, &y, solver.system_mut());
+                        next_output += 1;
+                        progress(t);
+                    }
+                }
+                Step::Root { t, roots } => {
+                    let mut y = solver.y().to_vec();
+                    let model = solver.system_mut();
+                    if roots[ROOT_PULLEY_SLIP] != 0 {
+                        recorder.note_pulley_slip_crossing(t, roots[ROOT_PULLEY_SLIP] < 0);
+                    }
+                    let mut changed = false;
+                    if roots[ROOT_LOCK] != 0 && !model.mode.locked {
+                        let (energy, locked) = lock_clutch(model, t, &mut y);
+                        event_energy += energy;
+                        if locked {
+                            recorder.note_lock(t, model.mode.step);
+                        }
+                        changed = true;
+                    } else if roots[ROOT_BREAKAWAY] != 0 && model.mode.locked {
+                        let d = model.drive_now(t, &y);
+                        model.mode.locked = false;
+                        model.mode.slip_dir = if d.clutch_torque.v < 0.0 { -1.0 } else { 1.0 };
+                        changed = true;
+                    }
+                    if changed {
+                        clutch_event_times.push(t);
+                        stats.clutch_events += 1;
+                        if clutch_event_times.len() > CHATTER_EVENTS {
+                            let first =
+                                clutch_event_times[clutch_event_times.len() - CHATTER_EVENTS];
+                            if t - first < dt {
+                                return Err(SimError::ClutchChatter {
+                                    t,
+                                    phase: phase.kind.name(),
+                                    events: CHATTER_EVENTS,
+                                    window: t - first,
+                                });
+                            }
+                        }
+                        stats.add(solver.stats());
+                        stats.reinits += 1;
+                        solver.reinit(t, &y).map_err(fail)?;
+                        solver.set_stop_time(phase.end).map_err(fail)?;
+                    }
+                }
+            }
+        }
+    }
+    stats.add(solver.stats());
+    let y_end = solver.y().to_vec();
+    let t_end = solver.t();
+    let model = solver.into_system();
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    let stored_change = model.stored_energy(&y_end) - stored_start;
+    let (trace, summary) = recorder.finish(
+        scenario,
+        &model,
+        t_end,
+        &y_end,
+        stored_change,
+        event_energy,
+        stats,
+    );
+    let verdicts = verdict::evaluate(scenario, &trace);
+    let mut summary = summary;
+    summary.verdicts = verdicts.clone();
+    Ok(SimResult {
+        trace,
+        summary,
+        verdicts,
+        stats,
+    })
+}
+
+/// Absolute tolerances per state. The scenario's `atol` is for belt
+/// displacements; speeds get `atol / output_every` (a displacement error of
+/// one tolerance per output interval), shaft angles and speeds the same
+/// belt-rim values converted through `r_d / i_r` (and the largest gear ratio
+/// for the motor and input shaft), the clutch actuator `rtol` of its full
+/// travel, and the energy integrals the work of the strand tension over one
+/// displacement tolerance.
+fn absolute_tolerances(model: &Model, s: &Scenario) -> Vec<f64> {
+    let l = &model.layout;
+    let atol_x = s.simulate.atol.si;
+    let atol_v = atol_x / s.simulate.output_every.si;
+    let rho = model.rho;
+    let g_max = model
+        .drive
+        .gearbox
+        .ratios
+        .iter()
+        .copied()
+        .fold(1.0, f64::max);
+    let mut atol = vec![atol_x; l.len];
+    atol[l.motor_speed] = atol_v / rho * g_max;
+    atol[l.input_speed] = atol_v / rho * g_max;
+    atol[l.output_angle] = atol_x / rho;
+    atol[l.output_speed] = atol_v / rho;
+    if let (Some(a), ClutchModel::Dry(d)) = (l.actuator, &model.drive.clutch) {
+        atol[a] = s.simulate.rtol.si * d.max_travel;
+    }
+    for i in 1..l.nodes {
+        atol[l.node_x[i]] = atol_x;
+        atol[l.node_v[i]] = atol_v;
+    }
+    if let Some((cy, cv)) = l.carriage {
+        atol[cy] = atol_x;
+        atol[cv] = atol_v;
+    }
+    let strand = match &s.take_up {
+        TakeUp::Gravity { force, .. } => force.si / 2.0,
+        TakeUp::Fixed { pretension, .. } => pretension.si,
+    };
+    for slot in atol.iter_mut().skip(l.quadrature) {
+        *slot = strand * atol_x;
+    }
+    atol
+}
+
+/// Switches the model into `phase` at its start and applies the phase's
+/// discontinuities to the state `y`. Returns the kinetic energy the
+/// synchroniser removes (positive) or adds (negative), J.
+fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
+    let l = model.layout.clone();
+    let t = phase.start;
+    // The clutch torque at the end of the previous phase, for a release.
+    let before = model.drive_now(t, y);
+    let mut energy = 0.0;
+    let old_gear = model.mode.gear;
+    model.mode.phase = phase.kind;
+    model.mode.phase_start = phase.start;
+    model.mode.phase_end = phase.end;
+    model.mode.step = phase.step;
+    model.mode.gear = phase.gear;
+    if let Some(g) = phase.gear {
+        let ratio = model.drive.gearbox.ratios[g];
+        model.mode.ratio = ratio;
+        if old_gear != Some(g) {
+            // The synchroniser has matched the input shaft to the new gear:
+            // its speed jumps to i_g w_o, and its kinetic energy changes by
+            // what the synchroniser cone dissipated.
+            let ji = model.drive.gearbox.input_inertia;
+            let new_speed = ratio * y[l.output_speed];
+            let old_speed = y[l.input_speed];
+            energy += 0.5 * ji * (old_speed * old_speed - new_speed * new_speed);
+            y[l.input_speed] = new_speed;
+            if model.mode.locked {
+                let jm = model.drive.motor_inertia;
+                let wm = y[l.motor_speed];
+                energy += 0.5 * jm * (wm * wm - new_speed * new_speed);
+                y[l.motor_speed] = new_speed;
+            }
+        }
+    }
+    match phase.kind {
+        PhaseKind::Ramp => {
+            let speed = model.rho * y[l.output_speed];
+            model.mode.accel_scale = ramp_scale(&model.programme, phase.step, speed);
+            model.mode.closing_accel = 0.0;
+        }
+        PhaseKind::Hold | PhaseKind::Run => {
+            model.mode.closing_accel = 0.0;
+            if !model.mode.locked && model.mode.gear.is_some() {
+                // Close the remaining slip at a constant output acceleration
+                // over half the hold (a quarter of the ramp when there is no
+                // hold), so that the clutch locks gently.
+                let plan = model.programme.steps[phase.step.min(model.programme.steps.len() - 1)];
+                let hold = plan.hold_end - (plan.ramp_start + plan.ramp);
+                let closing_time = if hold > 0.0 {
+                    hold / 2.0
+                } else {
+                    plan.ramp / 4.0
+                };
+                let slip = (before.motor_speed - y[l.input_speed]) / model.mode.ratio;
+                model.mode.closing_accel = slip.max(0.0) / closing_time;
+            }
+        }
+        PhaseKind::Release => {
+            model.mode.release_torque = before.clutch_torque.v.abs();
+            if model.mode.locked
+                && matches!(model.drive.clutch, ClutchModel::TorqueControlled { .. })
+            {
+                // The ideal clutch opens on command: it starts to slip
+                // carrying the torque it held.
+                model.mode.locked = false;
+                model.mode.slip_dir = if before.clutch_torque.v < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                };
+            }
+        }
+        _ => {}
+    }
+    energy
+}
+
+/// Handles a zero crossing of the clutch slip. The bodies lock if the clutch
+/// can hold the torque the locked system needs; otherwise they pass through
+/// and the slip changes sign. Returns the energy of the speed alignment and
+/// whether the clutch locked.
+fn lock_clutch(model: &mut Model, t: f64, y: &mut [f64]) -> (f64, bool) {
+    let l = model.layout.clone();
+    let slipping = model.drive_now(t, y);
+    if slipping.clutch_limit <= 0.0 {
+        model.mode.slip_dir = -model.mode.slip_dir;
+        return (0.0, false);
+    }
+    let mut trial = y.to_vec();
+    let jm = model.drive.motor_inertia;
+    let ji = model.drive.gearbox.input_inertia;
+    let (wm, wi) = (slipping.motor_speed, y[l.input_speed]);
+    let common = if model.mode.gear.is_some() {
+        wi
+    } else {
+        (jm * wm + ji * wi) / (jm + ji)
+    };
+    trial[l.motor_speed] = common;
+    trial[l.input_speed] = common;
+    model.mode.locked = true;
+    let locked = model.drive_now(t, &trial);
+    if locked.clutch_torque.v.abs() > locked.clutch_limit {
+        model.mode.locked = false;
+        model.mode.slip_dir = -model.mode.slip_dir;
+        return (0.0, false);
+    }
+    let energy = 0.5 * jm * (wm * wm - common * common) + 0.5 * ji * (wi * wi - common * common);
+    y.copy_from_slice(&trial);
+    (energy, true)
+}

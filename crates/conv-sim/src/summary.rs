@@ -1,0 +1,506 @@
+//! The run's summary: final values, extremes with their times, one row per
+//! gear step, the tension envelope of every belt element, pulley slip, the
+//! take-up's travel, the energy balance and solver statistics. The recorder
+//! builds it while the run goes, so that nothing but the trace is kept.
+
+use conv_model::programme::PhaseKind;
+use conv_sema::scenario::{ProbeTarget, Scenario};
+use serde::Serialize;
+
+use crate::layout;
+use crate::model::{Model, TakeUpModel};
+use crate::trace::{DriveSeries, ProbeSeries, Trace};
+use crate::verdict::Verdict;
+use crate::SolverStats;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub scenario: String,
+    /// s.
+    pub end_time: f64,
+    /// s.
+    pub end_of_start: f64,
+    pub signals: Vec<SignalSummary>,
+    pub gears: Vec<GearSummary>,
+    pub envelope: Vec<ElementEnvelope>,
+    pub slip: SlipSummary,
+    pub take_up: Option<TakeUpSummary>,
+    pub energy: EnergyBalance,
+    pub stats: SolverStats,
+    pub verdicts: Vec<Verdict>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SignalSummary {
+    pub name: String,
+    pub unit: &'static str,
+    pub final_value: f64,
+    pub max: f64,
+    pub max_time: f64,
+    pub min: f64,
+    pub min_time: f64,
+}
+
+/// A peak value and when it happened.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Peak {
+    pub value: f64,
+    pub time: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct NamedPeak {
+    pub name: String,
+    pub value: f64,
+    pub time: f64,
+}
+
+/// One gear step, from its ramp start to the end of its hold (the shift
+/// that leads into it is not part of it).
+#[derive(Clone, Debug, Serialize)]
+pub struct GearSummary {
+    /// 1-based gear number.
+    pub gear: usize,
+    pub start: f64,
+    pub end: f64,
+    /// m/s.
+    pub designed_speed: f64,
+    /// Head pulley rim speed at the end of the window, m/s.
+    pub achieved_speed: f64,
+    /// Largest |belt acceleration| over the probes, m/s^2.
+    pub peak_acceleration: Peak,
+    /// Largest |belt jerk| over the probes, m/s^3.
+    pub peak_jerk: Peak,
+    /// Largest |AMT output-shaft jerk|, rad/s^3.
+    pub peak_output_jerk: Peak,
+    /// The tight side and every probe.
+    pub peak_tensions: Vec<NamedPeak>,
+    pub least_slip_margin: Peak,
+    /// Slip heat generated inside the window, J.
+    pub clutch_heat: f64,
+    pub motor_peak_torque: Peak,
+    /// When the clutch locked in this window, if it did.
+    pub lock_time: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ElementEnvelope {
+    pub element: usize,
+    /// Names of the nodes it joins (downstream first).
+    pub from: String,
+    pub to: String,
+    pub max: Peak,
+    pub min: Peak,
+    /// Tension at the end of the run, N.
+    pub final_value: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SlipSummary {
+    /// e^(mu alpha).
+    pub euler_factor: f64,
+    /// First time the tight/loose ratio exceeded e^(mu alpha): the drive
+    /// pulley would slip from here on (the model keeps it stuck; see
+    /// docs/model.md).
+    pub first_slip_time: Option<f64>,
+    /// Outputs at which the margin was below 1.
+    pub samples_slipping: usize,
+    pub least_margin: Peak,
+    /// The least friction coefficient that would have avoided slip over
+    /// the whole run: ln(F_1 / F_2) / alpha at its largest.
+    pub required_friction: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct TakeUpSummary {
+    pub min_position: Peak,
+    pub max_position: Peak,
+    /// Available travel either way, m.
+    pub travel: f64,
+    pub travel_exceeded: bool,
+}
+
+/// Motor work against where it went, J. `residual = motor_work - (stored
+/// change + losses)`; it closes to the solver tolerance because every power
+/// is integrated as a quadrature state.
+#[derive(Clone, Debug, Serialize)]
+pub struct EnergyBalance {
+    pub motor_work: f64,
+    pub stored_change: f64,
+    pub clutch_heat: f64,
+    pub drive_losses: f64,
+    pub belt_damping: f64,
+    pub resistance_work: f64,
+    /// Energy the synchroniser and clutch lock-ups removed at the speed jumps.
+    pub events: f64,
+    pub residual: f64,
+    pub relative_residual: f64,
+}
+
+struct GearAcc {
+    summary: GearSummary,
+    heat_start: Option<f64>,
+    heat_end: f64,
+}
+
+/// Builds the trace and the running extremes.
+pub struct Recorder {
+    trace: Trace,
+    gears: Vec<GearAcc>,
+    envelope: Vec<(Peak, Peak)>,
+    slip: SlipSummary,
+    take_up: Option<(Peak, Peak)>,
+    slip_start: Option<f64>,
+    last_tensions: Vec<f64>,
+}
+
+fn bigger(p: &mut Peak, value: f64, time: f64) {
+    if value > p.value {
+        *p = Peak { value, time };
+    }
+}
+
+fn smaller(p: &mut Peak, value: f64, time: f64) {
+    if value < p.value {
+        *p = Peak { value, time };
+    }
+}
+
+impl Recorder {
+    pub fn new(s: &Scenario, model: &Model) -> Recorder {
+        let probes = s
+            .probes
+            .iter()
+            .map(|p| {
+                let node = match p.target {
+                    ProbeTarget::Unit { element, unit } => model.ring.unit_node(element, unit),
+                    ProbeTarget::Pulley { element } => model.ring.pulley_node(element),
+                }
+                .unwrap_or(0);
+                ProbeSeries {
+                    name: p.name.clone(),
+                    node,
+                    ..ProbeSeries::default()
+                }
+            })
+            .collect();
+        let drives = vec![DriveSeries {
+            name: model.drive.name.clone(),
+            ..DriveSeries::default()
+        }];
+        let peak_names: Vec<String> =
+            std::iter::once(format!("{}.tight_tension", model.drive.name))
+                .chain(s.probes.iter().map(|p| format!("{}.tension", p.name)))
+                .collect();
+        let gears = model
+            .programme
+            .steps
+            .iter()
+            .map(|plan| GearAcc {
+                summary: GearSummary {
+                    gear: plan.gear_number,
+                    start: plan.ramp_start,
+                    end: plan.hold_end,
+                    designed_speed: plan.designed_speed,
+                    achieved_speed: 0.0,
+                    peak_acceleration: Peak::default(),
+                    peak_jerk: Peak::default(),
+                    peak_output_jerk: Peak::default(),
+                    peak_tensions: peak_names
+                        .iter()
+                        .map(|name| NamedPeak {
+                            name: name.clone(),
+                            value: f64::NEG_INFINITY,
+                            time: 0.0,
+                        })
+                        .collect(),
+                    least_slip_margin: Peak {
+                        value: f64::INFINITY,
+                        time: 0.0,
+                    },
+                    clutch_heat: 0.0,
+                    motor_peak_torque: Peak::default(),
+                    lock_time: None,
+                },
+                heat_start: None,
+                heat_end: 0.0,
+            })
+            .collect();
+        let n = model.layout.nodes;
+        Recorder {
+            trace: Trace {
+                probes,
+                drives,
+                ..Trace::default()
+            },
+            gears,
+            envelope: vec![
+                (
+                    Peak {
+                        value: f64::NEG_INFINITY,
+                        time: 0.0
+                    },
+                    Peak {
+                        value: f64::INFINITY,
+                        time: 0.0
+                    }
+                );
+                n
+            ],
+            slip: SlipSummary {
+                euler_factor: model.drive.pulley.euler_factor(),
+                first_slip_time: None,
+                samples_slipping: 0,
+                least_margin: Peak {
+                    value: f64::INFINITY,
+                    time: 0.0,
+                },
+                required_friction: 0.0,
+            },
+            take_up: model.layout.carriage.map(|_| {
+                (
+                    Peak {
+                        value: f64::INFINITY,
+                        time: 0.0,
+                    },
+                    Peak {
+                        value: f64::NEG_INFINITY,
+                        time: 0.0,
+                    },
+                )
+            }),
+            slip_start: None,
+            last_tensions: vec![0.0; n],
+        }
+    }
+
+    /// A zero crossing of the slip root: `starts` when the margin fell below 1.
+    pub fn note_pulley_slip_crossing(&mut self, t: f64, starts: bool) {
+        if starts {
+            self.slip_start.get_or_insert(t);
+            if self.slip.first_slip_time.is_none() {
+                self.slip.first_slip_time = Some(t);
+            }
+        }
+    }
+
+    pub fn note_lock(&mut self, t: f64, step: usize) {
+        if let Some(g) = self.gears.get_mut(step) {
+            let s = &mut g.summary;
+            if s.lock_time.is_none() && t >= s.start && t <= s.end {
+                s.lock_time = Some(t);
+            }
+        }
+    }
+
+    pub fn record(&mut self, t: f64, y: &[f64], model: &mut Model) {
+        let obs = model.observe(t, y);
+        let l = model.layout.clone();
+        let n = l.nodes;
+        let tr = &mut self.trace;
+        tr.time.push(t);
+        tr.phase.push(model.mode.phase);
+        tr.gear.push(model.mode.gear.map_or(0, |g| g as u32 + 1));
+        tr.commanded_acceleration.push(obs.commanded_belt_accel);
+        tr.commanded_speed.push(obs.commanded_belt_speed);
+        let node_speed = |i: usize| {
+            if i == 0 {
+                model.rho * y[l.output_speed]
+            } else {
+                y[l.node_v[i]]
+            }
+        };
+        let node_pos = |i: usize| {
+            if i == 0 {
+                model.rho * y[l.output_angle]
+            } else {
+                y[l.node_x[i]]
+            }
+        };
+        for p in &mut tr.probes {
+            p.speed.push(node_speed(p.node));
+            p.acceleration.push(obs.node_accel[p.node]);
+            p.jerk.push(obs.node_jerk[p.node]);
+            p.tension.push(obs.tensions[(p.node + n - 1) % n]);
+            p.position.push(node_pos(p.node));
+        }
+        let tight = obs.tensions[0];
+        let loose = obs.tensions[n - 1];
+        let margin = model.drive.pulley.slip_margin(tight, loose);
+        let heat = y[l.quadrature + layout::Q_CLUTCH];
+        {
+            let d = &mut tr.drives[0];
+            d.tight_tension.push(tight);
+            d.loose_tension.push(loose);
+            d.slip_margin.push(margin);
+            d.motor_speed.push(obs.motor_speed);
+            d.motor_torque.push(obs.motor_torque);
+            d.clutch_torque.push(obs.clutch_torque);
+            d.clutch_slip.push(obs.motor_speed - y[l.input_speed]);
+            d.clutch_heat.push(heat);
+            d.output_speed.push(y[l.output_speed]);
+            d.output_acceleration.push(obs.output_accel);
+            d.output_jerk.push(obs.output_jerk);
+        }
+        if let Some((cy, _)) = l.carriage {
+            tr.take_up_position.push(y[cy]);
+            if let Some((lo, hi)) = &mut self.take_up {
+                smaller(lo, y[cy], t);
+                bigger(hi, y[cy], t);
+            }
+        }
+        self.last_tensions.clone_from(&obs.tensions);
+        for (j, (hi, lo)) in self.envelope.iter_mut().enumerate() {
+            bigger(hi, obs.tensions[j], t);
+            smaller(lo, obs.tensions[j], t);
+        }
+        smaller(&mut self.slip.least_margin, margin, t);
+        if margin < 1.0 {
+            self.slip.samples_slipping += 1;
+            if self.slip.first_slip_time.is_none() {
+                self.slip.first_slip_time = Some(t);
+            }
+        }
+        if tight > 0.0 && loose > 0.0 {
+            let required = (tight.max(loose) / tight.min(loose)).ln() / model.drive.pulley.wrap;
+            self.slip.required_friction = self.slip.required_friction.max(required);
+        }
+
+        let phase = model.mode.phase;
+        if matches!(phase, PhaseKind::Ramp | PhaseKind::Hold) {
+            if let Some(g) = self.gears.get_mut(model.mode.step) {
+                let s = &mut g.summary;
+                s.achieved_speed = model.rho * y[l.output_speed];
+                let probe_nodes: Vec<usize> = if tr.probes.is_empty() {
+                    vec![0]
+                } else {
+                    tr.probes.iter().map(|p| p.node).collect()
+                };
+                for &node in &probe_nodes {
+                    bigger(&mut s.peak_acceleration, obs.node_accel[node].abs(), t);
+                    bigger(&mut s.peak_jerk, obs.node_jerk[node].abs(), t);
+                }
+                bigger(&mut s.peak_output_jerk, obs.output_jerk.abs(), t);
+                let tensions = std::iter::once(tight)
+                    .chain(tr.probes.iter().map(|p| obs.tensions[(p.node + n - 1) % n]));
+                for (peak, value) in s.peak_tensions.iter_mut().zip(tensions) {
+                    if value > peak.value {
+                        peak.value = value;
+                        peak.time = t;
+                    }
+                }
+                smaller(&mut s.least_slip_margin, margin, t);
+                bigger(&mut s.motor_peak_torque, obs.motor_torque.abs(), t);
+                g.heat_start.get_or_insert(heat);
+                g.heat_end = heat;
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub fn finish(
+        mut self,
+        s: &Scenario,
+        model: &Model,
+        t_end: f64,
+        y_end: &[f64],
+        stored_change: f64,
+        events: f64,
+        stats: SolverStats,
+    ) -> (Trace, Summary) {
+        let signals = self
+            .trace
+            .columns()
+            .into_iter()
+            .filter(|c| !c.values.is_empty())
+            .map(|c| {
+                let mut max = Peak {
+                    value: f64::NEG_INFINITY,
+                    time: 0.0,
+                };
+                let mut min = Peak {
+                    value: f64::INFINITY,
+                    time: 0.0,
+                };
+                for (&v, &t) in c.values.iter().zip(&self.trace.time) {
+                    bigger(&mut max, v, t);
+                    smaller(&mut min, v, t);
+                }
+                SignalSummary {
+                    name: c.name,
+                    unit: c.unit,
+                    final_value: *c.values.last().unwrap_or(&f64::NAN),
+                    max: max.value,
+                    max_time: max.time,
+                    min: min.value,
+                    min_time: min.time,
+                }
+            })
+            .collect();
+        let node_name = |i: usize| model.ring.nodes[i].name.clone();
+        let n = model.layout.nodes;
+        let envelope = self
+            .envelope
+            .iter()
+            .enumerate()
+            .map(|(j, (hi, lo))| ElementEnvelope {
+                element: j,
+                from: node_name(j),
+                to: node_name((j + 1) % n),
+                max: *hi,
+                min: *lo,
+                final_value: self.last_tensions[j],
+            })
+            .collect();
+        for g in &mut self.gears {
+            g.summary.clutch_heat = g.heat_end - g.heat_start.unwrap_or(g.heat_end);
+        }
+        let q = model.layout.quadrature;
+        let motor_work = y_end[q + layout::Q_MOTOR];
+        let clutch_heat = y_end[q + layout::Q_CLUTCH];
+        let drive_losses = y_end[q + layout::Q_DRIVE];
+        let belt_damping = y_end[q + layout::Q_BELT];
+        let resistance_work = y_end[q + layout::Q_RESISTANCE];
+        let residual = motor_work
+            - (stored_change
+                + clutch_heat
+                + drive_losses
+                + belt_damping
+                + resistance_work
+                + events);
+        let scale = motor_work.abs().max(f64::MIN_POSITIVE);
+        let take_up = match (self.take_up, model.take_up) {
+            (Some((lo, hi)), TakeUpModel::Gravity { travel, .. }) => Some(TakeUpSummary {
+                min_position: lo,
+                max_position: hi,
+                travel,
+                travel_exceeded: travel > 0.0 && (lo.value < -travel || hi.value > travel),
+            }),
+            _ => None,
+        };
+        let summary = Summary {
+            scenario: s.name.clone(),
+            end_time: t_end,
+            end_of_start: model.programme.end_of_start,
+            signals,
+            gears: self.gears.into_iter().map(|g| g.summary).collect(),
+            envelope,
+            slip: self.slip,
+            take_up,
+            energy: EnergyBalance {
+                motor_work,
+                stored_change,
+                clutch_heat,
+                drive_losses,
+                belt_damping,
+                resistance_work,
+                events,
+                residual,
+                relative_residual: residual / scale,
+            },
+            stats,
+            verdicts: Vec::new(),
+        };
+        (self.trace, summary)
+    }
+}

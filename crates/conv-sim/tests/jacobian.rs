@@ -1,0 +1,185 @@
+//! The analytic Jacobian against central finite differences of the
+//! right-hand side, at pseudo-random states in every clutch and gear mode.
+
+mod common;
+
+use conv_cvode::JacobianMut;
+use conv_model::programme::PhaseKind;
+use conv_sema::scenario::*;
+use conv_sim::model::Model;
+
+/// A small deterministic generator, so the test is reproducible.
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+/// Odd trials put the belt inside the resistance smoothing band (|v| < v_s),
+/// where the tanh's slope is large; even trials run it at speed.
+fn random_state(model: &Model, rng: &mut Lcg, slow: bool) -> Vec<f64> {
+    let l = &model.layout;
+    let mut y = model.initial_state();
+    y[l.motor_speed] = 150.0 + 5.0 * rng.next();
+    y[l.output_speed] = 8.0 + 2.0 * rng.next();
+    y[l.input_speed] = y[l.output_speed] * model.mode.ratio;
+    y[l.output_angle] = 3.0 * rng.next();
+    if let Some(a) = l.actuator {
+        y[a] = 0.006 + 0.003 * rng.next();
+    }
+    for i in 1..l.nodes {
+        y[l.node_x[i]] = 0.01 * rng.next() + y[l.output_angle] * model.rho;
+        y[l.node_v[i]] = if slow {
+            0.5 * model.smoothing * rng.next()
+        } else {
+            0.4 + 0.05 * rng.next()
+        };
+    }
+    if let Some((cy, cv)) = l.carriage {
+        y[cy] = 0.01 * rng.next();
+        y[cv] = 0.01 * rng.next();
+    }
+    y
+}
+
+fn check(model: &mut Model, label: &str) {
+    let n = model.layout.len;
+    let active = model.layout.quadrature;
+    let mut rng = Lcg(0x5eed);
+    for trial in 0..4 {
+        let y = random_state(model, &mut rng, trial % 2 == 1);
+        let t = model.mode.phase_start + 0.3 * (model.mode.phase_end - model.mode.phase_start);
+        let mut dense = vec![0.0; n * n];
+        {
+            let mut jac = JacobianMut::from_dense(&mut dense, n);
+            model.eval_jacobian(t, &y, &mut jac);
+        }
+        // The entries must also fit the band the solver is given.
+        let mut band = vec![0.0; JacobianMut::band_buffer_len(n, model.upper, model.lower)];
+        {
+            let mut jac = JacobianMut::from_band(&mut band, n, model.upper, model.lower);
+            model.eval_jacobian(t, &y, &mut jac);
+        }
+        for col in 0..n {
+            let h = 1e-6 * y[col].abs().max(1e-3);
+            let mut plus = y.clone();
+            let mut minus = y.clone();
+            plus[col] += h;
+            minus[col] -= h;
+            let mut fp = vec![0.0; n];
+            let mut fm = vec![0.0; n];
+            model.eval_rhs(t, &plus, &mut fp);
+            model.eval_rhs(t, &minus, &mut fm);
+            for row in 0..active {
+                let fd = (fp[row] - fm[row]) / (2.0 * h);
+                let an = dense[col * n + row];
+                let scale = fd.abs().max(an.abs()).max(1e-6);
+                assert!(
+                    (fd - an).abs() <= 1e-5 * scale + 1e-7,
+                    "{label}, trial {trial}: d({})/d({}) analytic {an} vs difference {fd}",
+                    model.layout.name(row, &names(model)),
+                    model.layout.name(col, &names(model)),
+                );
+            }
+        }
+        // Nothing depends on the quadratures: their columns are zero.
+        for col in active..n {
+            for row in 0..n {
+                assert_eq!(dense[col * n + row], 0.0);
+            }
+        }
+    }
+}
+
+fn names(model: &Model) -> Vec<String> {
+    model.ring.nodes.iter().map(|n| n.name.clone()).collect()
+}
+
+fn enter(model: &mut Model, kind: PhaseKind, gear: Option<usize>, locked: bool) {
+    let phase = *model
+        .programme
+        .phases
+        .iter()
+        .find(|p| p.kind == kind)
+        .expect("phase exists");
+    model.mode.phase = kind;
+    model.mode.phase_start = phase.start;
+    model.mode.phase_end = phase.end;
+    model.mode.gear = gear;
+    model.mode.ratio = model.drive.gearbox.ratios[gear.unwrap_or(0)];
+    model.mode.locked = locked;
+    model.mode.release_torque = 800.0;
+    model.mode.closing_accel = 0.5;
+}
+
+#[test]
+fn torque_controlled_clutch_in_every_mode() {
+    let mut s = common::small_scenario(20.0);
+    // A rotor inertia, so that the motor speed is a state of its own.
+    if let Motor::Induction(m) = &mut s.drives[0].motor {
+        m.rotor_inertia = common::v(4.5);
+    }
+    let mut model = Model::new(&s).unwrap();
+    for (kind, gear, locked) in [
+        (PhaseKind::Ramp, Some(0), false),
+        (PhaseKind::Ramp, Some(0), true),
+        (PhaseKind::Hold, Some(0), false),
+        (PhaseKind::Release, Some(0), false),
+        (PhaseKind::Neutral, None, false),
+        (PhaseKind::Touch, Some(1), false),
+    ] {
+        enter(&mut model, kind, gear, locked);
+        check(&mut model, &format!("{kind:?} locked={locked}"));
+    }
+}
+
+#[test]
+fn massless_motor_and_paper_belt() {
+    let s = common::li2022_scenario();
+    let mut model = Model::new(&s).unwrap();
+    enter(&mut model, PhaseKind::Ramp, Some(0), false);
+    check(&mut model, "paper ramp");
+    enter(&mut model, PhaseKind::Hold, Some(0), true);
+    check(&mut model, "paper hold locked");
+}
+
+#[test]
+fn dry_clutch_with_actuator() {
+    let mut s = common::small_scenario(20.0);
+    s.drives[0].clutch = Some(Clutch::Dry(DryClutch {
+        span: Default::default(),
+        facing_friction: common::v(0.3),
+        k1: common::v(6.0e5),
+        k2: common::v(2.0e7),
+        k3: common::v(0.0),
+        touch_point: common::v(0.002),
+        max_travel: common::v(0.012),
+        actuator_time: common::v(0.05),
+    }));
+    if let Motor::Induction(m) = &mut s.drives[0].motor {
+        m.rotor_inertia = common::v(4.5);
+    }
+    let mut model = Model::new(&s).unwrap();
+    for (kind, gear, locked) in [
+        (PhaseKind::Ramp, Some(0), false),
+        (PhaseKind::Hold, Some(0), true),
+        (PhaseKind::Release, Some(0), true),
+    ] {
+        enter(&mut model, kind, gear, locked);
+        check(&mut model, &format!("dry {kind:?} locked={locked}"));
+    }
+}
+
+#[test]
+fn band_is_narrow_and_independent_of_belt_length() {
+    let short = Model::new(&common::small_scenario(5.0)).unwrap();
+    let long = Model::new(&common::li2022_scenario()).unwrap();
+    assert_eq!((short.upper, short.lower), (long.upper, long.lower));
+    assert!(long.upper + long.lower + 1 < long.layout.len / 2);
+}

@@ -1,0 +1,181 @@
+//! Physics invariants of the simulator, each derived from first principles
+//! (statics, kinematics, energy), not from earlier output.
+
+mod common;
+
+use common::*;
+use conv_sema::scenario::*;
+
+fn run(s: &Scenario) -> conv_sim::SimResult {
+    conv_sim::simulate(s, &mut |_| {}).expect("simulation runs")
+}
+
+fn last(v: &[f64]) -> f64 {
+    *v.last().unwrap()
+}
+
+/// The small conveyor, left to settle for 45 s after its 14.9 s programme.
+fn settled() -> (Scenario, conv_sim::SimResult) {
+    let s = small_scenario(60.0);
+    let r = run(&s);
+    (s, r)
+}
+
+#[test]
+fn settled_run_obeys_statics_and_kinematics() {
+    let (_, r) = settled();
+    let d = &r.trace.drives[0];
+    let (tight, loose) = (last(&d.tight_tension), last(&d.loose_tension));
+    // At constant speed the drive force balances the total resistance.
+    let resistance = 50_819.0;
+    assert!(
+        ((tight - loose) - resistance).abs() < 0.01 * resistance,
+        "F1 - F2 = {} vs F_f = {resistance}",
+        tight - loose
+    );
+    // The gravity take-up carries two strands: the loose side sits at F_t / 2.
+    let half = 66_540.0 / 2.0;
+    assert!(
+        (loose - half).abs() < 0.01 * half,
+        "loose side {loose} vs {half}"
+    );
+    // Clutch locked, gear 2 (7.87) engaged: belt speed = w_m / (i_g i_r) r_d.
+    let wm = last(&d.motor_speed);
+    let expected = wm / (7.87 * 10.0) * 0.5;
+    let front = last(&r.trace.probes[0].speed);
+    assert!(
+        (front - expected).abs() < 1e-4 * expected,
+        "belt {front} vs motor-derived {expected}"
+    );
+    assert!(last(&d.clutch_slip).abs() < 1e-6 * wm, "clutch still slips");
+}
+
+#[test]
+fn energy_balance_closes() {
+    let (_, r) = settled();
+    let e = &r.summary.energy;
+    // Motor work = change of kinetic and potential energy + every loss
+    // (clutch heat, drive damping, belt damping, resistance, synchroniser).
+    assert!(e.motor_work > 1e6, "the motor did work: {e:?}");
+    assert!(e.clutch_heat > 0.0 && e.resistance_work > 0.0 && e.belt_damping > 0.0);
+    assert!(
+        e.relative_residual.abs() < 1e-3,
+        "energy residual {} of {} J",
+        e.residual,
+        e.motor_work
+    );
+}
+
+/// Largest |head acceleration - commanded acceleration| during gear 1's ramp
+/// relative to its plateau, for a belt stiffness factor.
+fn tracking_error(stiffness_factor: f64) -> f64 {
+    let mut s = small_scenario(4.0);
+    s.belt.stiffness.value.si *= stiffness_factor;
+    let r = run(&s);
+    let t = &r.trace;
+    let a_max = 0.7321508302857569_f64.min(1485.0 * RPM / 142.8 * 0.5) / 3.0;
+    let mut worst: f64 = 0.0;
+    // The head pulley rim is the probe-less node 0: its acceleration is the
+    // output-shaft acceleration times r_d / i_r.
+    for (i, &time) in t.time.iter().enumerate() {
+        if time > 0.0 && time < 4.0 {
+            let head = t.drives[0].output_acceleration[i] * 0.05;
+            worst = worst.max((head - t.commanded_acceleration[i]).abs());
+        }
+    }
+    worst / a_max
+}
+
+#[test]
+fn stiff_belt_makes_the_head_follow_the_command() {
+    let nominal = tracking_error(1.0);
+    let stiff = tracking_error(100.0);
+    // A rigid belt is exactly the plant eq. 23 assumes, so the feed-forward
+    // plus feedback tracks the curve; elasticity is what makes it deviate.
+    assert!(stiff < 0.05, "stiff belt tracking error {stiff} of a_max");
+    assert!(stiff < nominal / 3.0, "stiff {stiff} vs nominal {nominal}");
+}
+
+#[test]
+fn vfd_sine_start_reaches_its_target() {
+    let target = 2.0;
+    let gain = 5000.0;
+    // Rated speed chosen so that the belt runs at the target: w = v i_r / r_d.
+    let rated = target * 10.0 / 0.5;
+    let mut s = small_scenario(40.0);
+    s.drives[0] = drive(
+        Motor::Vfd(VfdMotor {
+            span: Default::default(),
+            rated_speed: v(rated),
+            max_torque: v(20_000.0),
+            rotor_inertia: v(2.0),
+            speed_gain: v(gain),
+        }),
+        None,
+        None,
+        0.45,
+    );
+    s.start = Start::Curve(CurveStart {
+        span: Default::default(),
+        kind: CurveKind::Sine,
+        kind_span: Default::default(),
+        target_speed: v(target),
+        time: v(20.0),
+    });
+    let r = run(&s);
+    // A proportional speed loop settles below its reference by the load
+    // torque over its gain; the load at the motor is F_f r_d / i_r.
+    let load = 50_819.0 * 0.5 / 10.0;
+    let expected = (rated - load / gain) * 0.5 / 10.0;
+    let front = last(&r.trace.probes[0].speed);
+    assert!(
+        (front - expected).abs() < 0.005 * expected,
+        "front {front} vs {expected}"
+    );
+    assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+}
+
+#[test]
+fn paper_run_reproduces_the_settled_end_state() {
+    let s = li2022_scenario();
+    let r = run(&s);
+    let d = &r.trace.drives[0];
+    let front = last(&r.trace.probes[0].speed);
+    // Statics (reference section 8): the final tight side is loose + F_f,
+    // the loose side F_t / 2, the speed set by the motor's Kloss curve in
+    // gear 8.
+    assert!((front - 4.32).abs() < 0.01 * 4.32, "final speed {front}");
+    let rpm = last(&d.output_speed) / RPM;
+    assert!((rpm - 827.06).abs() < 0.005 * 827.06, "output {rpm} rpm");
+    assert!((last(&d.tight_tension) - 84_033.0).abs() < 0.01 * 84_033.0);
+    assert!((last(&d.loose_tension) - 33_214.0).abs() < 0.01 * 33_214.0);
+    assert_eq!(r.verdicts.len(), 2);
+    assert!(r.verdicts[0].passed, "{:?}", r.verdicts[0]);
+    // The whole-loop belt overshoots 0.3 m/s^2 (reference section 10).
+    assert!(!r.verdicts[1].passed);
+    assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+    // mu = 0.35 is not enough for this start (reference section 9.2).
+    assert!(r.summary.slip.first_slip_time.is_some());
+}
+
+#[test]
+fn outputs_are_written() {
+    let s = small_scenario(3.0);
+    let r = run(&s);
+    let dir = tempfile::tempdir().unwrap();
+    let files = conv_sim::write_outputs(&r, &s, dir.path()).unwrap();
+    assert_eq!(files.len(), 2);
+    let csv = std::fs::read_to_string(&files[0]).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("time[s],phase,gear,"));
+    let columns = header.split(',').count();
+    assert_eq!(lines.clone().count(), r.trace.len());
+    assert!(lines.all(|l| l.split(',').count() == columns));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&files[1]).unwrap()).unwrap();
+    assert_eq!(json["scenario"], "small");
+    assert!(json["gears"].as_array().unwrap().len() == 2);
+    // Nothing but the two outputs is left in the directory.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+}
