@@ -340,7 +340,7 @@ fn lowest_vectors(a: &Mat<f64>, values: &[f64], count: usize) -> Vec<Vec<f64>> {
             if !norm.is_finite() || norm == 0.0 {
                 break;
             }
-            v = v * faer::Scale(1.0 / norm);
+            v *= faer::Scale(1.0 / norm);
         }
         // Keep it only if it really is an eigenvector of this eigenvalue.
         let av = a * &v;

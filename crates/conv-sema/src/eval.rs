@@ -473,11 +473,9 @@ impl<'a> Evaluator<'a> {
         span: Span,
     ) -> Option<Value> {
         if root.name == "end_of_start" && rest.is_empty() {
-            return match self.end_of_start {
-                Some(t) => Some(q(t, Dimension::TIME)),
-                // The programme could not be computed: that was reported where it failed.
-                None => None,
-            };
+            // `None`: the programme could not be computed, which was
+            // reported where it failed.
+            return self.end_of_start.map(|t| q(t, Dimension::TIME));
         }
         let mut dotted = root.name.clone();
         for seg in rest {

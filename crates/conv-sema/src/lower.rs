@@ -398,7 +398,7 @@ impl Cx<'_> {
                         if m.rated_speed.si >= m.synchronous_speed.si {
                             self.diags.push(
                                 Diagnostic::error(codes::RANGE_OUT_OF_RANGE, "an induction motor's rated speed must be below its synchronous speed")
-                                    .with_primary(m.rated_speed.span, format!("{}", show(m.rated_speed.si, "rpm")))
+                                    .with_primary(m.rated_speed.span, show(m.rated_speed.si, "rpm"))
                                     .with_secondary(m.synchronous_speed.span, format!("synchronous: {}", show(m.synchronous_speed.si, "rpm")))
                                     .with_help("an induction motor needs slip to make torque; check the two speeds"),
                             );

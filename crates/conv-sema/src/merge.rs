@@ -116,7 +116,7 @@ fn merge_depth(
             .map(|l| format!(" {}", l.text()))
             .unwrap_or_default()
     };
-    if !same_type && !(tblock.kind.name == block.kind.name && block.labels.is_empty()) {
+    if !(same_type || (tblock.kind.name == block.kind.name && block.labels.is_empty())) {
         diags.push(
             Diagnostic::error(
                 codes::TEMPLATE_KIND,

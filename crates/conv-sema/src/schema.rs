@@ -924,7 +924,7 @@ pub static TOP_LEVEL: &[&BlockSpec] = &[
 ];
 
 /// Specs among `candidates` with this kind.
-pub fn of_kind<'a>(candidates: &'a [&'static BlockSpec], kind: &str) -> Vec<&'static BlockSpec> {
+pub fn of_kind(candidates: &[&'static BlockSpec], kind: &str) -> Vec<&'static BlockSpec> {
     candidates
         .iter()
         .copied()

@@ -43,7 +43,9 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
             return Err(ExitCode::from(2));
         }
     };
-    if !report.diagnostics.is_empty() && !(args.quiet && report.errors() == 0) {
+    // With --quiet, warnings are not repeated; errors always are.
+    let show_diagnostics = report.errors() > 0 || !args.quiet;
+    if !report.diagnostics.is_empty() && show_diagnostics {
         eprint!(
             "{}",
             output::human(&report.diagnostics, &report.sources, colour)

@@ -103,7 +103,7 @@ pub fn github(diags: &[Diagnostic], sources: &SourceMap) -> String {
         }
         let mut message = d.message.clone();
         if let Some(help) = d.help_text() {
-            message.push_str("\n");
+            message.push('\n');
             message.push_str(&help);
         }
         out.push_str(&format!(

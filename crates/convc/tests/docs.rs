@@ -89,6 +89,34 @@ fn heading(spec: &BlockSpec, parent: Option<&BlockSpec>) -> String {
     }
 }
 
+/// The line under a block's heading that states its label rule and whether
+/// it is required and may repeat.
+fn block_facts(spec: &BlockSpec) -> String {
+    let label = match spec.label {
+        schema::LabelRule::None => "no label".to_string(),
+        schema::LabelRule::Name => format!("a name (`{} NAME {{ ... }}`)", spec.kind),
+        schema::LabelRule::Text => format!("a string (`{} \"id\" {{ ... }}`)", spec.kind),
+        schema::LabelRule::Number => format!("a whole number (`{} 1 {{ ... }}`)", spec.kind),
+        schema::LabelRule::Type => format!("its type (`{} {{ ... }}`)", block_title(spec)),
+    };
+    let mut facts = vec![format!("Label: {label}")];
+    facts.push(
+        if spec.required {
+            "required"
+        } else {
+            "optional"
+        }
+        .to_string(),
+    );
+    if spec.repeated {
+        facts.push("may repeat".to_string());
+    }
+    if spec.assertions {
+        facts.push("holds comparisons, not fields".to_string());
+    }
+    format!("*{}.*", facts.join("; "))
+}
+
 /// Every block with its parent, in schema order.
 fn blocks() -> Vec<(&'static BlockSpec, Option<&'static BlockSpec>)> {
     fn walk(
@@ -126,7 +154,8 @@ fn language_md_has_every_field_of_every_block() {
     let mut failures = Vec::new();
     for (spec, parent) in blocks() {
         let h = heading(spec, parent);
-        expected_text.push_str(&format!("{h}\n\n{}\n\n", spec.doc));
+        let meta = block_facts(spec);
+        expected_text.push_str(&format!("{h}\n\n{}\n\n{meta}\n\n", spec.doc));
         if !spec.fields.is_empty() {
             expected_text
                 .push_str("| field | dimension (unit) | default | range (SI) | meaning |\n");
@@ -142,6 +171,11 @@ fn language_md_has_every_field_of_every_block() {
             failures.push(format!("no heading `{h}`"));
             continue;
         };
+        if !lines.iter().any(|l| l.trim_end() == meta) {
+            failures.push(format!(
+                "under `{h}`: missing or different line\n    {meta}"
+            ));
+        }
         for r in rows {
             if !lines.iter().any(|l| l.trim_end() == r) {
                 failures.push(format!("under `{h}`: missing or different row\n    {r}"));

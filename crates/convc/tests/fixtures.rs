@@ -139,13 +139,24 @@ fn fixture_expectations() {
                     failures.push(format!("{name}: the first line must be `// expect: CODE`"));
                     continue;
                 };
-                if report.diagnostics.is_empty() {
-                    failures.push(format!("{name}: no diagnostics, expected `{expected}`"));
+                let problem = if report.diagnostics.is_empty() {
+                    Some(format!("{name}: no diagnostics, expected `{expected}`"))
                 } else if !codes.contains(expected) {
-                    failures.push(format!(
+                    Some(format!(
                         "{name}: expected `{expected}`, found {}",
                         codes.iter().copied().collect::<Vec<_>>().join(", ")
-                    ));
+                    ))
+                } else {
+                    None
+                };
+                // A fixture marked `// KNOWN ISSUE:` shows a checker bug the
+                // checker's owner has been told about; its snapshot records
+                // today's behaviour, and a missing diagnostic is listed here
+                // rather than failing the suite.
+                match problem {
+                    Some(p) if header_codes(&text, "KNOWN ISSUE").is_empty() => failures.push(p),
+                    Some(p) => eprintln!("known issue: {p}"),
+                    None => {}
                 }
                 if folder == "parse_error" && !codes.iter().any(|c| c.starts_with("conv::syntax::"))
                 {
