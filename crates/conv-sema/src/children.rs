@@ -33,6 +33,9 @@ pub fn match_blocks<'b>(
     report_missing: bool,
 ) -> Vec<(&'static BlockSpec, &'b MBlock)> {
     let mut out: Vec<(&'static BlockSpec, &'b MBlock)> = Vec::new();
+    // Kinds that were written but rejected (bad label or type): already
+    // reported, so not "missing" as well.
+    let mut attempted: Vec<String> = Vec::new();
     let kinds: Vec<&str> = {
         let mut k: Vec<&str> = allowed.iter().map(|s| s.kind).collect();
         k.dedup();
@@ -73,6 +76,7 @@ pub fn match_blocks<'b>(
             diags.push(d.with_help(help));
             continue;
         }
+        attempted.push(b.kind.name.clone());
         let spec = if candidates[0].label == LabelRule::Type {
             let types: Vec<&str> = candidates.iter().filter_map(|s| s.type_name).collect();
             let label = b.labels.first();
@@ -143,7 +147,7 @@ pub fn match_blocks<'b>(
             .collect();
         required_kinds.dedup();
         for kind in required_kinds {
-            if !out.iter().any(|(s, _)| s.kind == kind) {
+            if !out.iter().any(|(s, _)| s.kind == kind) && !attempted.iter().any(|k| k == kind) {
                 let specs: Vec<&BlockSpec> =
                     allowed.iter().copied().filter(|s| s.kind == kind).collect();
                 let example = match specs[0].label {

@@ -60,6 +60,9 @@ pub struct Evaluator<'a> {
     in_progress: Vec<(String, Span)>,
     /// The end of the start programme, once known (for `end_of_start`).
     pub end_of_start: Option<f64>,
+    /// True while the `simulate` block is evaluated: the only place where
+    /// `end_of_start` means something.
+    pub in_simulate: bool,
     /// Names that may appear but have no value in this context (reported by the caller).
     pub unit_names: &'a dyn Fn(&str) -> bool,
 }
@@ -105,6 +108,7 @@ impl<'a> Evaluator<'a> {
             memo: HashMap::new(),
             in_progress: Vec::new(),
             end_of_start: None,
+            in_simulate: false,
             unit_names,
         }
     }
@@ -473,6 +477,13 @@ impl<'a> Evaluator<'a> {
         span: Span,
     ) -> Option<Value> {
         if root.name == "end_of_start" && rest.is_empty() {
+            if !self.in_simulate {
+                return self.err(
+                    Diagnostic::error(codes::NAME_UNKNOWN, "`end_of_start` is only defined inside `simulate`")
+                        .with_primary(span, "not known here")
+                        .with_help("use it in `simulate { until = end_of_start + 5 s }`; elsewhere write the time itself"),
+                );
+            }
             // `None`: the programme could not be computed, which was
             // reported where it failed.
             return self.end_of_start.map(|t| q(t, Dimension::TIME));

@@ -211,7 +211,14 @@ impl Loader<'_> {
         }
         match self.fs.read(&path) {
             Ok(text) => {
-                let display = joined.display().to_string();
+                // Name the file as the user would: relative to the importer's
+                // name as given, not by its canonical absolute path.
+                let importer_name = std::path::PathBuf::from(&self.out.sources.get(importer).name);
+                let display = importer_name
+                    .parent()
+                    .map_or_else(|| PathBuf::from(rel), |p| p.join(rel))
+                    .display()
+                    .to_string();
                 let id = self.add(SourceFile::new(display, Some(path), text));
                 self.process(id);
                 self.check_library_content(id);

@@ -305,9 +305,12 @@ impl Cx<'_> {
         self.ev.end_of_start = start
             .as_ref()
             .map(|s| end_of_start(s, head_gearbox.as_ref()));
-        let simulate = of(matched, "simulate")
-            .next()
-            .and_then(|(spec, b)| self.simulate(spec, b));
+        let simulate = of(matched, "simulate").next().and_then(|(spec, b)| {
+            self.ev.in_simulate = true;
+            let simulate = self.simulate(spec, b);
+            self.ev.in_simulate = false;
+            simulate
+        });
         let limits = match of(matched, "limits").next() {
             Some((spec, b)) => self.limits(spec, b),
             None => self.limits_default(),

@@ -150,8 +150,51 @@ fn evaluate_one(e: &Expectation, trace: &Trace) -> Verdict {
 }
 
 pub fn evaluate(s: &Scenario, trace: &Trace) -> Vec<Verdict> {
-    s.expectations
+    let mut out: Vec<Verdict> = s
+        .expectations
         .iter()
         .map(|e| evaluate_one(e, trace))
-        .collect()
+        .collect();
+    out.extend(trace.drives.iter().map(|d| slip_verdict(s, d, &trace.time)));
+    out
+}
+
+/// The model keeps the belt stuck to the drive pulley (docs/model.md), so a
+/// run in which the Euler-Eytelwein limit is exceeded fails with this
+/// verdict, deciding value the least margin, time the first moment the
+/// margin fell below `limits.min_slip_margin`.
+fn slip_verdict(s: &Scenario, d: &crate::trace::DriveSeries, time: &[f64]) -> Verdict {
+    let limit = s.limits.min_slip_margin.si;
+    let first_below = d
+        .slip_margin
+        .iter()
+        .zip(time)
+        .find(|(m, _)| **m < limit)
+        .map(|(_, t)| *t);
+    let (least, least_time) = d
+        .slip_margin
+        .iter()
+        .zip(time)
+        .filter(|(m, _)| m.is_finite())
+        .fold((f64::INFINITY, 0.0), |acc, (m, t)| {
+            if *m < acc.0 {
+                (*m, *t)
+            } else {
+                acc
+            }
+        });
+    Verdict {
+        text: format!(
+            "no slip on the drive pulley of `{}` (slip margin >= {})",
+            d.name, limit
+        ),
+        passed: first_below.is_none(),
+        value: least,
+        time: first_below.unwrap_or(least_time),
+        series: format!("{}.slip_margin", d.name),
+        compare: ">=",
+        target: limit,
+        tolerance: 0.0,
+        margin: least - limit,
+    }
 }

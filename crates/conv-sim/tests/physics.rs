@@ -149,13 +149,20 @@ fn paper_run_reproduces_the_settled_end_state() {
     assert!((rpm - 827.06).abs() < 0.005 * 827.06, "output {rpm} rpm");
     assert!((last(&d.tight_tension) - 84_033.0).abs() < 0.01 * 84_033.0);
     assert!((last(&d.loose_tension) - 33_214.0).abs() < 0.01 * 33_214.0);
-    assert_eq!(r.verdicts.len(), 2);
+    // Two expectations plus the built-in slip verdict of the one drive.
+    assert_eq!(r.verdicts.len(), 3);
     assert!(r.verdicts[0].passed, "{:?}", r.verdicts[0]);
     // The whole-loop belt overshoots 0.3 m/s^2 (reference section 10).
     assert!(!r.verdicts[1].passed);
     assert!(r.summary.energy.relative_residual.abs() < 1e-3);
-    // mu = 0.35 is not enough for this start (reference section 9.2).
+    // mu = 0.35 is not enough for this start (reference section 9.2), so
+    // the run fails its slip verdict at the first slip.
     assert!(r.summary.slip.first_slip_time.is_some());
+    assert!(!r.verdicts[2].passed);
+    // The verdict is decided on the output grid, the summary's first slip by
+    // root finding: they agree to one output interval.
+    let first = r.summary.slip.first_slip_time.unwrap_or(f64::NAN);
+    assert!((r.verdicts[2].time - first).abs() <= s.simulate.output_every.si + 1e-9);
 }
 
 #[test]

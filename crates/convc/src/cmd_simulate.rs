@@ -21,6 +21,10 @@ pub struct Args {
     /// The short summary on stdout as text (default) or JSON.
     #[arg(long, value_enum, default_value_t = SummaryFormat::Text)]
     pub format: SummaryFormat,
+    /// Also write reports into the run directory: `html` (with SVG and PNG
+    /// figures), `md`, `text` or `json`; may be repeated.
+    #[arg(long, value_name = "FORMAT")]
+    pub report: Vec<String>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -94,6 +98,35 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
     if let Err(e) = conv_sim::write_outputs(&result, scenario, &dir) {
         eprintln!("error: cannot write the run to `{}`: {e}", dir.display());
         return Err(ExitCode::from(2));
+    }
+    let mut formats = Vec::new();
+    for name in &args.report {
+        match conv_report::Format::parse(name) {
+            Some(f) => {
+                formats.push(f);
+                if f == conv_report::Format::Html {
+                    formats.extend([conv_report::Format::Svg, conv_report::Format::Png]);
+                }
+            }
+            None => {
+                eprintln!("error: unknown report format `{name}` (html, md, text, json, svg, png)");
+                return Err(ExitCode::from(2));
+            }
+        }
+    }
+    if !formats.is_empty() {
+        match conv_report::render_dir(&dir, &formats) {
+            Ok(paths) if !args.quiet => {
+                for p in paths {
+                    eprintln!("wrote {}", p.display());
+                }
+            }
+            Ok(_) => {}
+            Err(e) => {
+                eprintln!("error: cannot write the reports: {e}");
+                return Err(ExitCode::from(2));
+            }
+        }
     }
     let failed: Vec<_> = result.verdicts.iter().filter(|v| !v.passed).collect();
     if !args.quiet {

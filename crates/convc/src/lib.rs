@@ -3,6 +3,8 @@
 //! output formats.
 
 pub mod catalog;
+pub mod cmd_curves;
+pub mod cmd_report;
 pub mod cmd_simulate;
 pub mod output;
 

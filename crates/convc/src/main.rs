@@ -38,6 +38,10 @@ enum Command {
     /// Exit status: 0 every expectation held, 1 errors in the scenario or a
     /// failed expectation, 2 usage or I/O problem, 3 the solver failed.
     Simulate(convc::cmd_simulate::Args),
+    /// Write the reports of a run directory (text, Markdown, JSON, HTML, figures).
+    Report(convc::cmd_report::Args),
+    /// Compare the classical start curves (eq. 1-4) and a scenario's programme.
+    Curves(convc::cmd_curves::Args),
     /// Print the catalogue entry of a diagnostic code, e.g. `conv::units::mismatch`.
     Explain {
         /// The code; `list` prints every code.
@@ -62,6 +66,8 @@ fn main() -> ExitCode {
             Ok(outcome) => outcome.exit,
             Err(code) => code,
         },
+        Command::Report(args) => convc::cmd_report::run(&args),
+        Command::Curves(args) => convc::cmd_curves::run(&args),
         Command::Explain { code } => explain(&code),
     }
 }
