@@ -431,12 +431,21 @@ pub fn report_mismatch(
     {
         Some(h)
     } else {
+        // Say what is missing as a unit factor, which is what the user has
+        // to add or remove ("a factor of 1/s"), when that factor is simple
+        // enough to be the likely slip; otherwise just name the unit.
         let ratio = first.div(found);
-        conv_units::dimension_name(ratio).map(|name| {
+        let weight: i32 = ratio
+            .exponents()
+            .iter()
+            .map(|e| e.num().abs() * if e.den() == 1 { 1 } else { 2 })
+            .sum();
+        (weight <= 2).then(|| {
             format!(
-                "the value is off by {name} [{}]; did you mean a value in {}?",
-                conv_units::display_unit(ratio),
-                units[0]
+                "the value is in {} but `{field}` needs {}: a factor of {} is missing (or extra)",
+                conv_units::display_unit(found),
+                units[0],
+                ratio.base_symbol()
             )
         })
     };
