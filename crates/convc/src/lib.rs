@@ -47,7 +47,15 @@ pub fn check_path(path: &Path) -> std::io::Result<CheckReport> {
 fn finish(checked: conv_sema::Checked) -> CheckReport {
     let mut diagnostics = checked.diagnostics;
     if let Some(s) = &checked.scenario {
-        diagnostics.extend(conv_model::design::check(s));
+        let mut design = conv_model::design::check(s);
+        // A defaulted limit has no text to point at (its span is empty at
+        // the start of the file); a secondary label there would underline
+        // nothing useful, so it goes. The limit's value is in the note.
+        for d in &mut design {
+            d.labels
+                .retain(|l| l.primary || l.span != conv_syntax::Span::default());
+        }
+        diagnostics.extend(design);
     }
     conv_sema::sort_diagnostics(&mut diagnostics);
     CheckReport {
