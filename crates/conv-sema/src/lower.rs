@@ -488,13 +488,14 @@ impl Cx<'_> {
                 _ => {}
             }
         }
-        let has = |k: &str| children.iter().any(|(s, _)| s.kind == k);
-        if has("clutch") && !has("gearbox") {
-            let span = children
+        // The header of the child block of this kind, if there is one.
+        let header_of = |k: &str| {
+            children
                 .iter()
-                .find(|(s, _)| s.kind == "clutch")
-                .map(|(_, b)| b.header_span)
-                .unwrap_or(b.header_span);
+                .find(|(s, _)| s.kind == k)
+                .map(|(_, c)| c.header_span)
+        };
+        if let (Some(span), None) = (header_of("clutch"), header_of("gearbox")) {
             self.diags.push(
                 Diagnostic::error(codes::SCHEMA_MISSING_BLOCK, "a clutch needs a gearbox after it")
                     .with_primary(span, "this clutch drives nothing")
@@ -502,12 +503,7 @@ impl Cx<'_> {
             );
             ok = false;
         }
-        if has("gearbox") && !has("clutch") {
-            let span = children
-                .iter()
-                .find(|(s, _)| s.kind == "gearbox")
-                .map(|(_, b)| b.header_span)
-                .unwrap_or(b.header_span);
+        if let (Some(span), None) = (header_of("gearbox"), header_of("clutch")) {
             self.diags.push(
                 Diagnostic::error(codes::SCHEMA_MISSING_BLOCK, "an AMT needs a clutch before it")
                     .with_primary(span, "nothing can interrupt power for the shifts")
