@@ -234,7 +234,7 @@ impl Loader<'_> {
                         .with_primary(path_span, err.to_string())
                         .with_help(format!(
                             "the path is relative to the importing file's folder: {}",
-                            base.display()
+                            shown_folder(&self.out.sources.get(importer).name)
                         )),
                 );
             }
@@ -267,6 +267,15 @@ impl Loader<'_> {
                 ),
             );
         }
+    }
+}
+
+/// The folder of a file as the user named it (`examples/li2022`), never the
+/// canonical absolute path, so messages read the same on every machine.
+fn shown_folder(name: &str) -> String {
+    match Path::new(name).parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.display().to_string(),
+        _ => ".".to_string(),
     }
 }
 
