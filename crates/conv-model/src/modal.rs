@@ -195,6 +195,9 @@ fn block(m: &Mat<f64>, rows: &[usize], cols: &[usize]) -> Mat<f64> {
 /// cannot be condensed (a massless part that no spring holds).
 pub fn solve_modes(masses: &[f64], springs: &[Spring]) -> Modes {
     let n = masses.len();
+    if n > DENSE_MAX {
+        return sparse_lowest_modes(masses, springs);
+    }
     let k_full = assemble(n, springs, |s| s.stiffness);
 
     let massive: Vec<usize> = (0..n).filter(|&i| masses[i] > 0.0).collect();
@@ -286,6 +289,116 @@ pub fn solve_modes(masses: &[f64], springs: &[Spring]) -> Modes {
                 s.damping * stretch * stretch
             })
             .sum();
+        modes.damping_ratios.push(c_modal / (2.0 * omega));
+        modes.shapes.push(shape);
+    }
+    modes
+}
+
+/// Above this many degrees of freedom a dense matrix (n^2 memory, n^3 work)
+/// is out of the question for an editor's check: 20,000 belt units would need
+/// gigabytes. Such systems get their lowest modes from the sparse matrix.
+const DENSE_MAX: usize = 1500;
+
+/// How many of the lowest modes (rigid ones included) the sparse path finds.
+const SPARSE_MODES: usize = 3;
+
+/// The lowest modes of a large system without ever forming a dense matrix:
+/// `A = M^-1/2 K M^-1/2` is assembled sparse from the springs, factorised
+/// once with a small positive shift (so that it is regular despite the
+/// rigid-body mode), and inverse iteration with deflation against the modes
+/// already found gives the lowest eigenpairs in turn. A massless degree of
+/// freedom gets a tiny mass: that adds a very high mode and leaves the low
+/// ones, which are all the design checks need, unchanged to round-off.
+/// `omegas` then holds only the modes found.
+fn sparse_lowest_modes(masses: &[f64], springs: &[Spring]) -> Modes {
+    use faer::sparse::{SparseColMat, Triplet};
+    let n = masses.len();
+    let mean = masses.iter().filter(|m| **m > 0.0).sum::<f64>() / n as f64;
+    if mean <= 0.0 {
+        return Modes::default();
+    }
+    let inv_sqrt_m: Vec<f64> = masses
+        .iter()
+        .map(|&m| 1.0 / m.max(1e-9 * mean).sqrt())
+        .collect();
+    let mut triplets = Vec::new();
+    let mut row_sums = vec![0.0; n];
+    for spring in springs {
+        for &(a, ca) in &spring.dofs {
+            for &(b, cb) in &spring.dofs {
+                if a < n && b < n {
+                    let v = spring.stiffness * ca * cb * inv_sqrt_m[a] * inv_sqrt_m[b];
+                    triplets.push(Triplet::new(a, b, v));
+                    row_sums[a] += v.abs();
+                }
+            }
+        }
+    }
+    // Gershgorin: no eigenvalue exceeds the largest absolute row sum.
+    let lambda_bound = row_sums.iter().copied().fold(0.0_f64, f64::max);
+    if lambda_bound <= 0.0 {
+        return Modes::default();
+    }
+    let shift = 1e-9 * lambda_bound;
+    let mut shifted = triplets.clone();
+    shifted.extend((0..n).map(|i| Triplet::new(i, i, shift)));
+    let (Ok(a), Ok(a_shifted)) = (
+        SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets),
+        SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &shifted),
+    ) else {
+        return Modes::default();
+    };
+    let Ok(lu) = a_shifted.sp_lu() else {
+        return Modes::default();
+    };
+    let mut found: Vec<(f64, Mat<f64>)> = Vec::new();
+    for k in 0..SPARSE_MODES {
+        let mut v = Mat::from_fn(n, 1, |i, _| {
+            1.0 + ((i + 7 * k) as f64 * 0.618_033_988_75).fract()
+        });
+        let mut lambda = 0.0;
+        for _ in 0..200 {
+            for (_, u) in &found {
+                let proj = (u.transpose() * &v)[(0, 0)];
+                v -= u * faer::Scale(proj);
+            }
+            let norm = v.norm_l2();
+            if !norm.is_finite() || norm == 0.0 {
+                return Modes::default();
+            }
+            v *= faer::Scale(1.0 / norm);
+            let next = (&a * &v).transpose() * &v;
+            let converged =
+                (next[(0, 0)] - lambda).abs() <= 1e-12 * next[(0, 0)].abs() + 1e-15 * lambda_bound;
+            lambda = next[(0, 0)];
+            if converged {
+                break;
+            }
+            v = faer::linalg::solvers::Solve::solve(&lu, &v);
+        }
+        found.push((lambda, v));
+    }
+    let mut modes = Modes::default();
+    for (lambda, u) in found {
+        if lambda <= RIGID_TOLERANCE * lambda_bound {
+            continue;
+        }
+        let omega = lambda.sqrt();
+        let shape: Vec<f64> = (0..n).map(|i| u[(i, 0)] * inv_sqrt_m[i]).collect();
+        let c_modal: f64 = springs
+            .iter()
+            .map(|s| {
+                let stretch: f64 = s
+                    .dofs
+                    .iter()
+                    .filter(|(d, _)| *d < n)
+                    .map(|&(d, c)| c * shape[d])
+                    .sum();
+                s.damping * stretch * stretch
+            })
+            .sum();
+        modes.omegas.push(omega);
         modes.damping_ratios.push(c_modal / (2.0 * omega));
         modes.shapes.push(shape);
     }
@@ -451,6 +564,28 @@ mod tests {
                 .sum();
             let me: f64 = shape.iter().map(|x| m * x * x).sum();
             assert!(close(ke / me, w * w, 1e-8), "rayleigh {i}");
+        }
+    }
+
+    #[test]
+    fn a_very_long_chain_takes_the_sparse_path() {
+        // Above DENSE_MAX: only the lowest modes, from sparse inverse
+        // iteration. Free-free chain: w_j = 2 sqrt(k/m) sin(j pi / (2n)),
+        // zeta_j = beta w_j / 2 for stiffness-proportional damping.
+        let (n, m, k, beta) = (4000usize, 2.0, 1.0e8, 1e-3);
+        let springs: Vec<Spring> = (0..n - 1)
+            .map(|j| Spring::between(j, j + 1, k, beta * k))
+            .collect();
+        let modes = solve_modes(&vec![m; n], &springs);
+        assert_eq!(modes.omegas.len(), SPARSE_MODES - 1);
+        for (j, w) in modes.omegas.iter().enumerate() {
+            let e = 2.0 * (k / m).sqrt() * (((j + 1) as f64) * PI / (2.0 * n as f64)).sin();
+            assert!(close(*w, e, 1e-6), "mode {}: {w} vs {e}", j + 1);
+            assert!(
+                close(modes.damping_ratios[j], beta * w / 2.0, 1e-6),
+                "zeta {}",
+                j + 1
+            );
         }
     }
 
