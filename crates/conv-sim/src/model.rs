@@ -131,7 +131,8 @@ pub struct Model {
     /// Take-up element extension factor on the carriage position (2: two strands).
     tension_buf: Vec<f64>,
     ydot_buf: Vec<f64>,
-    band_buf: Vec<f64>,
+    /// `J f` at an output (the jerks), one entry per state.
+    jf_buf: Vec<f64>,
     pub upper: usize,
     pub lower: usize,
 }
@@ -305,7 +306,7 @@ impl Model {
             rho,
             tension_buf: vec![0.0; n],
             ydot_buf: Vec::new(),
-            band_buf: Vec::new(),
+            jf_buf: Vec::new(),
             upper: 0,
             lower: 0,
         };
@@ -313,7 +314,7 @@ impl Model {
         model.upper = upper;
         model.lower = lower;
         model.ydot_buf = vec![0.0; model.layout.len];
-        model.band_buf = vec![0.0; JacobianMut::band_buffer_len(model.layout.len, upper, lower)];
+        model.jf_buf = vec![0.0; model.layout.len];
         Ok(model)
     }
 
@@ -374,27 +375,30 @@ impl Model {
     }
 
     /// The state columns element `j`'s tension depends on, with the partial
-    /// derivative of the tension for each.
-    fn tension_gradient(&self, j: usize) -> Vec<(usize, f64)> {
+    /// derivative of the tension for each. A fixed-size value rather than a
+    /// `Vec`, because the Jacobian asks for two gradients per node at every
+    /// evaluation and at every output, and a heap allocation each time cost
+    /// more than the arithmetic.
+    fn tension_gradient(&self, j: usize) -> Gradient {
         let n = self.layout.nodes;
         let next = (j + 1) % n;
         let (k, c) = (self.stiffness[j], self.damping[j]);
-        let mut out = Vec::with_capacity(6);
+        let mut out = Gradient::default();
         for (node, sign) in [(j, 1.0), (next, -1.0)] {
             if node == 0 {
-                out.push((self.layout.output_angle, sign * k * self.rho));
-                out.push((self.layout.output_speed, sign * c * self.rho));
+                out.push(self.layout.output_angle, sign * k * self.rho);
+                out.push(self.layout.output_speed, sign * c * self.rho);
             } else {
-                out.push((self.layout.node_x[node], sign * k));
-                out.push((self.layout.node_v[node], sign * c));
+                out.push(self.layout.node_x[node], sign * k);
+                out.push(self.layout.node_v[node], sign * c);
             }
         }
         if let (Some((cy, cv)), TakeUpModel::Gravity { element, .. }) =
             (self.layout.carriage, self.take_up)
         {
             if element == j {
-                out.push((cy, 2.0 * k));
-                out.push((cv, 2.0 * c));
+                out.push(cy, 2.0 * k);
+                out.push(cv, 2.0 * c);
             }
         }
         out
@@ -767,61 +771,74 @@ impl Model {
     /// fill the band, and since nothing depends on them, Newton's iteration
     /// converges for them without their rows (their columns are zero).
     pub fn eval_jacobian(&mut self, t: f64, y: &[f64], jac: &mut JacobianMut<'_>) {
+        self.jacobian_entries(t, y, |row, col, v| jac.add(row, col, v));
+    }
+
+    /// Walks every Jacobian entry `(row, col, value)` (an entry may come more
+    /// than once; the values add up), for the band matrix CVODE factors and
+    /// for the product `J f` of the jerks in [`observe`](Model::observe),
+    /// which then needs no matrix at all. Returns the drive evaluation.
+    fn jacobian_entries(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        mut put: impl FnMut(usize, usize, f64),
+    ) -> DriveEval {
         let n = self.layout.nodes;
         self.fill_tensions(y);
-        let l = self.layout.clone();
-        let grads: Vec<Vec<(usize, f64)>> = (0..n).map(|j| self.tension_gradient(j)).collect();
+        let l = &self.layout;
         for i in 1..n {
             let row = l.node_v[i];
-            jac.add(l.node_x[i], l.node_v[i], 1.0);
+            put(l.node_x[i], l.node_v[i], 1.0);
             let inv_m = 1.0 / self.mass[i];
-            for &(col, dv) in &grads[i - 1] {
-                jac.add(row, col, dv * inv_m);
+            for &(col, dv) in self.tension_gradient(i - 1).entries() {
+                put(row, col, dv * inv_m);
             }
-            for &(col, dv) in &grads[i] {
-                jac.add(row, col, -dv * inv_m);
+            for &(col, dv) in self.tension_gradient(i).entries() {
+                put(row, col, -dv * inv_m);
             }
             let (_, dfriction) = self.resistance_force(i, y[l.node_v[i]]);
-            jac.add(row, l.node_v[i], -dfriction * inv_m);
+            put(row, l.node_v[i], -dfriction * inv_m);
         }
         if let (Some((cy, cv)), TakeUpModel::Gravity { element, mass, .. }) =
             (l.carriage, self.take_up)
         {
-            jac.add(cy, cv, 1.0);
-            for &(col, dv) in &grads[element] {
-                jac.add(cv, col, -2.0 * dv / mass);
+            put(cy, cv, 1.0);
+            for &(col, dv) in self.tension_gradient(element).entries() {
+                put(cv, col, -2.0 * dv / mass);
             }
         }
         let tensions = &self.tension_buf;
         let load = self.load_torque(tensions[0], tensions[n - 1]);
         let d = self.drive_eval(t, y, load);
-        jac.add(l.output_angle, l.output_speed, 1.0);
+        put(l.output_angle, l.output_speed, 1.0);
         let load_factor = self.rho / self.drive.reducer.efficiency;
-        let mut rows = vec![
-            (l.motor_speed, d.motor_dot),
-            (l.input_speed, d.input_dot),
-            (l.output_speed, d.output_dot),
+        let (tight, loose) = (self.tension_gradient(0), self.tension_gradient(n - 1));
+        let rows = [
+            (Some(l.motor_speed), d.motor_dot),
+            (Some(l.input_speed), d.input_dot),
+            (Some(l.output_speed), d.output_dot),
+            (l.actuator, d.actuator_dot),
         ];
-        if let Some(a) = l.actuator {
-            rows.push((a, d.actuator_dot));
-        }
         for (row, value) in rows {
-            jac.add(row, l.motor_speed, value.d[I_WM]);
-            jac.add(row, l.input_speed, value.d[I_WI]);
-            jac.add(row, l.output_speed, value.d[I_WO]);
+            let Some(row) = row else { continue };
+            put(row, l.motor_speed, value.d[I_WM]);
+            put(row, l.input_speed, value.d[I_WI]);
+            put(row, l.output_speed, value.d[I_WO]);
             if let Some(a) = l.actuator {
-                jac.add(row, a, value.d[I_XA]);
+                put(row, a, value.d[I_XA]);
             }
             let dl = value.d[I_L] * load_factor;
             if dl != 0.0 {
-                for &(col, dv) in &grads[0] {
-                    jac.add(row, col, dl * dv);
+                for &(col, dv) in tight.entries() {
+                    put(row, col, dl * dv);
                 }
-                for &(col, dv) in &grads[n - 1] {
-                    jac.add(row, col, -dl * dv);
+                for &(col, dv) in loose.entries() {
+                    put(row, col, -dl * dv);
                 }
             }
         }
+        d
     }
 
     /// Every `(row, col)` the Jacobian may fill, from the layout alone.
@@ -832,8 +849,9 @@ impl Model {
         let grads: Vec<Vec<usize>> = (0..n)
             .map(|j| {
                 self.tension_gradient(j)
-                    .into_iter()
-                    .map(|(c, _)| c)
+                    .entries()
+                    .iter()
+                    .map(|&(c, _)| c)
                     .collect()
             })
             .collect();
@@ -883,22 +901,22 @@ impl Model {
     /// `d f / dt = J f + df/dt` with the analytic Jacobian (belt rows have no
     /// explicit time dependence; the drive's comes from the dual numbers).
     pub fn observe(&mut self, t: f64, y: &[f64]) -> Observation {
-        let len = self.layout.len;
         let mut ydot = std::mem::take(&mut self.ydot_buf);
         ydot.iter_mut().for_each(|v| *v = 0.0);
         let d = self.eval_rhs(t, y, &mut ydot);
-        let mut band = std::mem::take(&mut self.band_buf);
-        band.iter_mut().for_each(|v| *v = 0.0);
-        {
-            let mut jac = JacobianMut::from_band(&mut band, len, self.upper, self.lower);
-            self.eval_jacobian(t, y, &mut jac);
-        }
-        let jac = JacobianMut::from_band(&mut band, len, self.upper, self.lower);
-        let jf = |row: usize| -> f64 {
-            let start = row.saturating_sub(self.lower);
-            let end = (row + self.upper + 1).min(self.layout.quadrature);
-            (start..end).map(|c| jac.get(row, c) * ydot[c]).sum()
-        };
+        // `J f` accumulated entry by entry, without assembling the band
+        // matrix: building and zeroing the matrix and reading it back was most
+        // of the cost of a run (docs/performance.md). The quadrature columns
+        // are left out, as the Jacobian leaves them out.
+        let mut product = std::mem::take(&mut self.jf_buf);
+        product.iter_mut().for_each(|v| *v = 0.0);
+        let quadrature = self.layout.quadrature;
+        self.jacobian_entries(t, y, |row, col, v| {
+            if col < quadrature {
+                product[row] += v * ydot[col];
+            }
+        });
+        let jf = |row: usize| product[row];
         let n = self.layout.nodes;
         let l = &self.layout;
         let mut node_accel = vec![0.0; n];
@@ -922,7 +940,7 @@ impl Model {
             commanded_belt_accel: d.commanded_output_accel * self.rho,
             commanded_belt_speed: self.programme.speed(t),
         };
-        self.band_buf = band;
+        self.jf_buf = product;
         self.ydot_buf = ydot;
         obs
     }
@@ -1025,6 +1043,25 @@ impl OdeSystem for Model {
         }
         g[ROOT_PULLEY_SLIP] = self.pulley_slip_root(tight, loose);
         Ok(())
+    }
+}
+
+/// The partial derivatives of one element's tension: at most two nodes with
+/// a displacement and a speed each, and the take-up carriage's two states.
+#[derive(Clone, Copy, Debug, Default)]
+struct Gradient {
+    entries: [(usize, f64); 6],
+    len: usize,
+}
+
+impl Gradient {
+    fn push(&mut self, col: usize, value: f64) {
+        self.entries[self.len] = (col, value);
+        self.len += 1;
+    }
+
+    fn entries(&self) -> &[(usize, f64)] {
+        &self.entries[..self.len]
     }
 }
 

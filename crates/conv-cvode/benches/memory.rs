@@ -1,12 +1,19 @@
 //! Issue 3, section 6, fourth target: peak memory at 20,000 units under
 //! 300 MB. This is a measurement, not a timing: a counting global allocator
 //! records the peak of live heap bytes while one long conveyor (20,000 units,
-//! `common::long_conveyor`) is checked, simulated and written. The scenario
-//! text is also written next to the run so that the built `convc simulate`
-//! binary can be measured on the same input with `/usr/bin/time -v`.
-//! Run with `cargo bench -p conv-sim --bench memory`; set
+//! `common::long_conveyor`) is checked, simulated and written. The whole
+//! process, CVODE's C allocations included, is measured by running this
+//! benchmark's executable under `/usr/bin/time -v` (maximum resident set).
+//! The check is `convc check`'s, design checks included. The scenario text
+//! is written next to the run.
+//! Run with `cargo bench -p conv-cvode --bench memory`; set
 //! `CONV_BENCH_UNITS` to a number of units per strand for another size.
+//!
+//! It lives in conv-cvode, not next to the other simulator benchmarks,
+//! because a global allocator needs `unsafe` and conv-cvode is the one crate
+//! that may contain it. The scenario generator is conv-sim's.
 
+#[path = "../../conv-sim/benches/common/mod.rs"]
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -27,9 +34,8 @@ fn grew(bytes: usize) {
     PEAK.fetch_max(now, Ordering::Relaxed);
 }
 
-// SAFETY is not at stake here: this only forwards to `System` and counts;
-// the trait is `unsafe` to implement because callers rely on its contract,
-// which `System` fulfils.
+// SAFETY: every method forwards its arguments unchanged to `System`, which
+// fulfils the `GlobalAlloc` contract; the counters never touch the memory.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         // SAFETY: forwarded unchanged to the system allocator.
