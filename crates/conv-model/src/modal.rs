@@ -296,9 +296,10 @@ pub fn solve_modes(masses: &[f64], springs: &[Spring]) -> Modes {
 }
 
 /// Above this many degrees of freedom a dense matrix (n^2 memory, n^3 work)
-/// is out of the question for an editor's check: 20,000 belt units would need
-/// gigabytes. Such systems get their lowest modes from the sparse matrix.
-const DENSE_MAX: usize = 1500;
+/// costs more than an editor's check can spend (a 456-node belt took 30 ms
+/// for its eigenvalues alone, 20,000 units would need gigabytes). Such
+/// systems get their lowest modes from the sparse matrix.
+const DENSE_MAX: usize = 256;
 
 /// How many of the lowest modes (rigid ones included) the sparse path finds.
 const SPARSE_MODES: usize = 3;

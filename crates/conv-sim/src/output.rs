@@ -39,8 +39,11 @@ fn write_atomically(
         let file = fs::File::create(&temp)?;
         let mut w = BufWriter::new(file);
         write(&mut w)?;
-        let file = w.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
+        // Flush and close before the rename, so a write error is reported.
+        drop(w.into_inner().map_err(|e| e.into_error())?);
+        // No fsync: the rename is what makes the file appear whole to a
+        // reader; surviving a power cut is not this tool's promise, and the
+        // sync cost up to 10 ms per file.
         fs::rename(&temp, path)
     })();
     if result.is_err() {
@@ -59,12 +62,16 @@ fn write_csv(result: &SimResult, w: &mut dyn Write) -> io::Result<()> {
         write!(w, ",{}[{}]", c.name, c.unit)?;
     }
     writeln!(w)?;
+    // Shortest round-trip formatting (ryu): exact values, and four times
+    // faster than `{:.9e}`, which dominated the whole process's time.
+    let mut number = ryu::Buffer::new();
     for (i, t) in trace.time.iter().enumerate() {
         write!(w, "{t:.6},{},{}", trace.phase[i].name(), trace.gear[i])?;
         for c in &columns {
             let v = c.values[i];
             if v.is_finite() {
-                write!(w, ",{v:.9e}")?;
+                w.write_all(b",")?;
+                w.write_all(number.format_finite(v).as_bytes())?;
             } else if v.is_nan() {
                 write!(w, ",nan")?;
             } else if v > 0.0 {
