@@ -133,6 +133,11 @@ pub struct Model {
     ydot_buf: Vec<f64>,
     /// `J f` at an output (the jerks), one entry per state.
     jf_buf: Vec<f64>,
+    /// Belt nodes whose acceleration and jerk are recorded (the probes and
+    /// the head); `observe` evaluates `J f` for these rows only, so the cost
+    /// of an output does not grow with the number of units beyond the
+    /// tensions. Empty means every node.
+    recorded_nodes: Vec<bool>,
     pub upper: usize,
     pub lower: usize,
 }
@@ -307,6 +312,7 @@ impl Model {
             tension_buf: vec![0.0; n],
             ydot_buf: Vec::new(),
             jf_buf: Vec::new(),
+            recorded_nodes: Vec::new(),
             upper: 0,
             lower: 0,
         };
@@ -771,23 +777,30 @@ impl Model {
     /// fill the band, and since nothing depends on them, Newton's iteration
     /// converges for them without their rows (their columns are zero).
     pub fn eval_jacobian(&mut self, t: f64, y: &[f64], jac: &mut JacobianMut<'_>) {
-        self.jacobian_entries(t, y, |row, col, v| jac.add(row, col, v));
+        self.jacobian_entries(t, y, None, |row, col, v| jac.add(row, col, v));
     }
 
     /// Walks every Jacobian entry `(row, col, value)` (an entry may come more
     /// than once; the values add up), for the band matrix CVODE factors and
     /// for the product `J f` of the jerks in [`observe`](Model::observe),
     /// which then needs no matrix at all. Returns the drive evaluation.
+    /// Walks the Jacobian's entries. `belt_rows`, when given, limits the
+    /// belt rows (and drops the carriage's) to the marked nodes: what
+    /// `observe` needs for the recorded jerks.
     fn jacobian_entries(
         &mut self,
         t: f64,
         y: &[f64],
+        belt_rows: Option<&[bool]>,
         mut put: impl FnMut(usize, usize, f64),
     ) -> DriveEval {
         let n = self.layout.nodes;
         self.fill_tensions(y);
         let l = &self.layout;
         for i in 1..n {
+            if belt_rows.is_some_and(|rows| !rows.get(i).copied().unwrap_or(true)) {
+                continue;
+            }
             let row = l.node_v[i];
             put(l.node_x[i], l.node_v[i], 1.0);
             let inv_m = 1.0 / self.mass[i];
@@ -800,8 +813,8 @@ impl Model {
             let (_, dfriction) = self.resistance_force(i, y[l.node_v[i]]);
             put(row, l.node_v[i], -dfriction * inv_m);
         }
-        if let (Some((cy, cv)), TakeUpModel::Gravity { element, mass, .. }) =
-            (l.carriage, self.take_up)
+        if let (Some((cy, cv)), TakeUpModel::Gravity { element, mass, .. }, None) =
+            (l.carriage, self.take_up, belt_rows)
         {
             put(cy, cv, 1.0);
             for &(col, dv) in self.tension_gradient(element).entries() {
@@ -911,11 +924,14 @@ impl Model {
         let mut product = std::mem::take(&mut self.jf_buf);
         product.iter_mut().for_each(|v| *v = 0.0);
         let quadrature = self.layout.quadrature;
-        self.jacobian_entries(t, y, |row, col, v| {
+        let recorded = std::mem::take(&mut self.recorded_nodes);
+        let rows = (!recorded.is_empty()).then_some(recorded.as_slice());
+        self.jacobian_entries(t, y, rows, |row, col, v| {
             if col < quadrature {
                 product[row] += v * ydot[col];
             }
         });
+        self.recorded_nodes = recorded;
         let jf = |row: usize| product[row];
         let n = self.layout.nodes;
         let l = &self.layout;
@@ -943,6 +959,19 @@ impl Model {
         self.jf_buf = product;
         self.ydot_buf = ydot;
         obs
+    }
+
+    /// Limits the recorded accelerations and jerks to these belt nodes (node
+    /// 0, the head, is always recorded through the drive). Nodes not listed
+    /// read 0 in `Observation::node_jerk`.
+    pub fn record_only(&mut self, nodes: &[usize]) {
+        let mut mask = vec![false; self.layout.nodes];
+        for &i in nodes {
+            if let Some(m) = mask.get_mut(i) {
+                *m = true;
+            }
+        }
+        self.recorded_nodes = mask;
     }
 
     /// Kinetic plus potential energy of the whole system, J (spring energy

@@ -35,6 +35,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     let stored_start = model.stored_energy(&y);
     let mut event_energy = enter_phase(&mut model, &phases[0], &mut y);
     let mut recorder = Recorder::new(scenario, &model);
+    model.record_only(&recorder.recorded_nodes());
 
     let (upper, lower) = (model.upper, model.lower);
     let len = model.layout.len;

@@ -167,6 +167,16 @@ fn smaller(p: &mut Peak, value: f64, time: f64) {
 }
 
 impl Recorder {
+    /// The belt nodes whose accelerations and jerks the trace and summary
+    /// read: the probes', or the head's when there is no probe.
+    pub fn recorded_nodes(&self) -> Vec<usize> {
+        if self.trace.probes.is_empty() {
+            vec![0]
+        } else {
+            self.trace.probes.iter().map(|p| p.node).collect()
+        }
+    }
+
     pub fn new(s: &Scenario, model: &Model) -> Recorder {
         let probes = s
             .probes
