@@ -696,19 +696,25 @@ impl Model {
         }
     }
 
-    fn fill_tensions(&mut self, y: &[f64]) {
+    /// Fills every element's tension and returns the power its damping
+    /// dissipates, sum c r^2, from one stretch evaluation per element.
+    fn fill_tensions(&mut self, y: &[f64]) -> f64 {
         let n = self.layout.nodes;
         let mut buf = std::mem::take(&mut self.tension_buf);
+        let mut damping_power = 0.0;
         for (j, slot) in buf.iter_mut().enumerate().take(n) {
-            *slot = self.tension(y, j);
+            let (s, r) = self.stretch(y, j);
+            *slot = self.stiffness[j] * s + self.damping[j] * r;
+            damping_power += self.damping[j] * r * r;
         }
         self.tension_buf = buf;
+        damping_power
     }
 
     /// The right-hand side, also usable outside CVODE.
     pub fn eval_rhs(&mut self, t: f64, y: &[f64], ydot: &mut [f64]) -> DriveEval {
         let n = self.layout.nodes;
-        self.fill_tensions(y);
+        let belt_damping = self.fill_tensions(y);
         let tensions = &self.tension_buf;
         let l = &self.layout;
         let tight = tensions[0];
@@ -721,11 +727,6 @@ impl Model {
         ydot[l.output_speed] = d.output_dot.v;
         if let Some(a) = l.actuator {
             ydot[a] = d.actuator_dot.v;
-        }
-        let mut belt_damping = 0.0;
-        for j in 0..n {
-            let (_, rate) = self.stretch(y, j);
-            belt_damping += self.damping[j] * rate * rate;
         }
         let mut resistance_power = 0.0;
         for i in 1..n {
@@ -784,9 +785,10 @@ impl Model {
     /// than once; the values add up), for the band matrix CVODE factors and
     /// for the product `J f` of the jerks in [`observe`](Model::observe),
     /// which then needs no matrix at all. Returns the drive evaluation.
-    /// Walks the Jacobian's entries. `belt_rows`, when given, limits the
-    /// belt rows (and drops the carriage's) to the marked nodes: what
-    /// `observe` needs for the recorded jerks.
+    /// `belt_rows`, when given, limits the belt rows (and drops the
+    /// carriage's) to the marked nodes - what `observe` needs for the
+    /// recorded jerks - and reuses the tensions `eval_rhs` just filled for
+    /// the same state.
     fn jacobian_entries(
         &mut self,
         t: f64,
@@ -795,7 +797,9 @@ impl Model {
         mut put: impl FnMut(usize, usize, f64),
     ) -> DriveEval {
         let n = self.layout.nodes;
-        self.fill_tensions(y);
+        if belt_rows.is_none() {
+            self.fill_tensions(y);
+        }
         let l = &self.layout;
         for i in 1..n {
             if belt_rows.is_some_and(|rows| !rows.get(i).copied().unwrap_or(true)) {
