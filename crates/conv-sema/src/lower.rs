@@ -1292,7 +1292,14 @@ fn drive_quantity(name: &str) -> DriveQuantity {
 pub fn end_of_start(start: &Start, gearbox: Option<&Gearbox>) -> f64 {
     match start {
         Start::Segmented(s) => {
-            let steps: f64 = s.gears.iter().map(|g| g.ramp.si + g.hold.si).sum();
+            // A negative ramp or hold is reported by the programme check; it
+            // must not also shorten the programme here (which would make the
+            // horizon check see a programme shorter than it is).
+            let steps: f64 = s
+                .gears
+                .iter()
+                .map(|g| g.ramp.si.max(0.0) + g.hold.si.max(0.0))
+                .sum();
             let shifts = s.gears.len().saturating_sub(1) as f64;
             steps + shifts * gearbox.map_or(0.0, |g| g.shift.total())
         }
