@@ -773,17 +773,7 @@ impl Cx<'_> {
             return bad_form(self);
         };
         let root = path[0];
-        let Some(element) = belt.find(&root.name) else {
-            self.diags.push(
-                Diagnostic::error(
-                    codes::REF_UNKNOWN,
-                    format!("the belt has no element `{}`", root.name),
-                )
-                .with_primary(root.span, "not in the loop")
-                .with_help(suggest::help_for(&root.name, &names, "belt element")),
-            );
-            return None;
-        };
+        let element = self.belt_element(belt, root)?;
         let is_pulley = matches!(belt.elements[element], BeltElement::Pulley(_));
         match (path.len(), is_pulley, pulley_only) {
             (1, true, _) => Some((element, End::End)),
@@ -819,6 +809,24 @@ impl Cx<'_> {
             },
             _ => bad_form(self),
         }
+    }
+
+    /// The index of the belt element `name` names, or a diagnostic with the
+    /// closest name.
+    fn belt_element(&mut self, belt: &Belt, name: &conv_syntax::ast::Ident) -> Option<usize> {
+        let found = belt.find(&name.name);
+        if found.is_none() {
+            let names: Vec<&str> = belt.elements.iter().map(|e| e.name()).collect();
+            self.diags.push(
+                Diagnostic::error(
+                    codes::REF_UNKNOWN,
+                    format!("the belt has no element `{}`", name.name),
+                )
+                .with_primary(name.span, "not in the loop")
+                .with_help(suggest::help_for(&name.name, &names, "belt element")),
+            );
+        }
+        found
     }
 
     fn take_up(
@@ -983,7 +991,6 @@ impl Cx<'_> {
     }
 
     fn probe_target(&mut self, expr: &Expr, belt: &Belt) -> Option<ProbeTarget> {
-        let names: Vec<&str> = belt.elements.iter().map(|e| e.name()).collect();
         let form_help = "a probe names a belt unit, `SEGMENT.unit[N]` (1 is the unit nearest the head), or a pulley";
         let ExprKind::Path { root, rest } = &expr.peeled().kind else {
             self.diags.push(
@@ -993,17 +1000,7 @@ impl Cx<'_> {
             );
             return None;
         };
-        let Some(element) = belt.find(&root.name) else {
-            self.diags.push(
-                Diagnostic::error(
-                    codes::REF_UNKNOWN,
-                    format!("the belt has no element `{}`", root.name),
-                )
-                .with_primary(root.span, "not in the loop")
-                .with_help(suggest::help_for(&root.name, &names, "belt element")),
-            );
-            return None;
-        };
+        let element = self.belt_element(belt, root)?;
         match (&belt.elements[element], rest.as_slice()) {
             (BeltElement::Pulley(_), []) => Some(ProbeTarget::Pulley { element }),
             (BeltElement::Segment(seg), [PathSeg::Member(m), PathSeg::Index(i)])
