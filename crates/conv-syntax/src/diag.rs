@@ -143,7 +143,7 @@ pub struct Rendered {
     severity: Severity,
     message: String,
     help: Option<String>,
-    source: Option<miette::NamedSource<String>>,
+    source: Option<CharColumns>,
     labels: Vec<miette::LabeledSpan>,
     related: Vec<Rendered>,
 }
@@ -163,7 +163,7 @@ impl Rendered {
                     severity: Severity::Advice,
                     message: label.message.clone().unwrap_or_else(|| "related".into()),
                     help: None,
-                    source: Some(miette::NamedSource::new(&file.name, file.text.clone())),
+                    source: Some(CharColumns::new(&file.name, &file.text)),
                     labels: vec![miette_label(&Label {
                         message: None,
                         ..label.clone()
@@ -174,7 +174,7 @@ impl Rendered {
         }
         let source = primary_file.map(|f| {
             let file = sources.get(f);
-            miette::NamedSource::new(&file.name, file.text.clone())
+            CharColumns::new(&file.name, &file.text)
         });
         Rendered {
             code: diag.code,
@@ -185,6 +185,55 @@ impl Rendered {
             labels,
             related,
         }
+    }
+}
+
+/// Source text for miette whose reported columns count characters, not
+/// bytes: miette's own `str` source counts bytes, so the `file:line:col`
+/// header after non-ASCII text would disagree with what an editor, the
+/// GitHub annotations and SARIF (all character-based) say.
+#[derive(Debug)]
+struct CharColumns {
+    name: String,
+    text: String,
+}
+
+impl CharColumns {
+    fn new(name: &str, text: &str) -> CharColumns {
+        CharColumns {
+            name: name.to_string(),
+            text: text.to_string(),
+        }
+    }
+}
+
+impl miette::SourceCode for CharColumns {
+    fn read_span<'a>(
+        &'a self,
+        span: &miette::SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
+        let inner = self
+            .text
+            .read_span(span, context_lines_before, context_lines_after)?;
+        let start = inner.span().offset().min(self.text.len());
+        let column = if inner.column() == 0 {
+            0
+        } else {
+            let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
+            self.text
+                .get(line_start..start)
+                .map_or(inner.column(), |s| s.chars().count())
+        };
+        Ok(Box::new(miette::MietteSpanContents::new_named(
+            self.name.clone(),
+            inner.data(),
+            *inner.span(),
+            inner.line(),
+            column,
+            inner.line_count(),
+        )))
     }
 }
 
