@@ -3,7 +3,7 @@
 //! Otherwise the TCU follows a curve that ends the ramp at another speed than
 //! the gear's designed speed, and the clutch locks up with a speed jump.
 
-use super::{accel, gear_plan, head_drive, rated_speed, rpm, secs, speed};
+use super::{accel, gear_plan, gear_step_inputs, head_drive, rated_speed, rpm, secs, speed};
 use conv_sema::scenario::Scenario;
 use conv_syntax::Diagnostic;
 use conv_units::sig;
@@ -61,15 +61,8 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
                 speed(p.v_end)
             ))
             .with_note(format!(
-                "inputs: rated speed {}, gear {} ratio {}, reducer ratio {}, pulley radius {} m, speed step {} -> {}, ramp {}, a_max = step / (0.75 ramp) = {}, written {}",
-                rpm(rated_speed(d).si),
-                p.gear,
-                sig(p.ratio.si, 4),
-                sig(d.reducer.ratio.si, 4),
-                sig(d.pulley.radius.si, 3),
-                speed(p.v_start),
-                speed(p.v_end),
-                secs(p.ramp.si),
+                "inputs: {}, a_max = step / (0.75 ramp) = {}, written {}",
+                gear_step_inputs(d, &p),
                 accel(designed),
                 accel(written.si)
             )),

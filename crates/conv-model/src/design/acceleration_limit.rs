@@ -9,7 +9,7 @@
 //! disagrees with the speed step is `conv::design::a_max_mismatch`).
 //! Curve start: the classical curve's peak acceleration (`peak_accel`).
 
-use super::{accel, gear_plan, head_drive, rated_speed, rpm, secs, speed};
+use super::{accel, gear_plan, gear_step_inputs, head_drive, rated_speed, rpm, secs, speed};
 use crate::curves::peak_accel_at;
 use conv_sema::scenario::{Scenario, Start};
 use conv_syntax::Diagnostic;
@@ -86,15 +86,8 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
                     )
                 };
                 out.push(diag.with_help(help).with_note(format!(
-                    "inputs: rated speed {}, gear {} ratio {}, reducer ratio {}, pulley radius {} m, speed step {} -> {}, ramp {}, a_max = {} ({source}), limit {}",
-                    rpm(rated_speed(d).si),
-                    p.gear,
-                    sig(p.ratio.si, 4),
-                    sig(d.reducer.ratio.si, 4),
-                    sig(d.pulley.radius.si, 3),
-                    speed(p.v_start),
-                    speed(p.v_end),
-                    secs(p.ramp.si),
+                    "inputs: {}, a_max = {} ({source}), limit {}",
+                    gear_step_inputs(d, &p),
                     accel(p.a_max),
                     accel(limit.si)
                 )));

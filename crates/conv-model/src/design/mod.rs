@@ -276,3 +276,19 @@ pub(crate) fn rot_damping(c: f64) -> String {
 pub(crate) fn num(x: f64, digits: usize) -> String {
     sig(x, digits)
 }
+
+/// The inputs behind a gear's designed speed step and ramp, as the notes of
+/// the acceleration checks list them.
+pub(crate) fn gear_step_inputs(d: &Drive, p: &GearPlan) -> String {
+    format!(
+        "rated speed {}, gear {} ratio {}, reducer ratio {}, pulley radius {} m, speed step {} -> {}, ramp {}",
+        rpm(rated_speed(d).si),
+        p.gear,
+        conv_units::sig(p.ratio.si, 4),
+        conv_units::sig(d.reducer.ratio.si, 4),
+        conv_units::sig(d.pulley.radius.si, 3),
+        speed(p.v_start),
+        speed(p.v_end),
+        secs(p.ramp.si)
+    )
+}
