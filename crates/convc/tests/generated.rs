@@ -1,0 +1,231 @@
+//! Generated scenarios and mesh convergence (issue 7): at least 100 seeded
+//! cases in every `cargo test`, more with `CONVC_GENERATED_CASES=2000`; one
+//! seed replayed with `CONVC_GENERATED_SEED=123` (prints its text). Every
+//! failure the generator found is a fixture under tests/fixtures/generated.
+//! docs/validation.md, "Generated scenarios", describes the invariants.
+
+#[path = "generated/mod.rs"]
+mod generator;
+
+use generator::{conveyor, invariants, run_seed, run_text};
+use std::path::{Path, PathBuf};
+
+/// The first seed of the CI set; case i uses seed FIRST_SEED + i.
+const FIRST_SEED: u64 = 7_000;
+const CI_CASES: u64 = 100;
+
+fn case_count() -> u64 {
+    std::env::var("CONVC_GENERATED_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(CI_CASES)
+}
+
+fn report(outcomes: &[generator::Outcome]) -> String {
+    let mut text = String::new();
+    for o in outcomes.iter().filter(|o| !o.violations.is_empty()) {
+        text.push_str(&format!("\n=== seed {} ===\n", o.seed));
+        for v in &o.violations {
+            text.push_str(&format!("  [{}] {}\n", v.invariant, v.detail));
+        }
+    }
+    if let Some(o) = outcomes.iter().find(|o| !o.violations.is_empty()) {
+        text.push_str(&format!(
+            "\nfirst failing case (seed {}), replay with CONVC_GENERATED_SEED={}:\n{}",
+            o.seed, o.seed, o.text
+        ));
+    }
+    text
+}
+
+#[test]
+fn generated_scenarios_satisfy_every_invariant() {
+    let seeds: Vec<u64> = match std::env::var("CONVC_GENERATED_SEED") {
+        Ok(s) => vec![s.parse().expect("CONVC_GENERATED_SEED is a number")],
+        Err(_) => (FIRST_SEED..FIRST_SEED + case_count()).collect(),
+    };
+    let mut outcomes = Vec::new();
+    for &seed in &seeds {
+        let started = std::time::Instant::now();
+        let o = run_seed(seed);
+        if seeds.len() == 1 {
+            println!("{}", o.text);
+            // CONVC_GENERATED_OUT=DIR writes the case and its run (trace.csv,
+            // summary.json) for a closer look.
+            if let (Ok(dir), Some(result)) = (std::env::var("CONVC_GENERATED_OUT"), &o.result) {
+                let dir = PathBuf::from(dir);
+                std::fs::create_dir_all(&dir).expect("output folder");
+                std::fs::write(dir.join("case.conv"), &o.text).expect("writable");
+                let (scenario, _) = run_text("case.conv", &o.text).expect("the case runs");
+                conv_sim::write_outputs(result, &scenario, &dir).expect("writable run");
+            }
+        }
+        println!(
+            "seed {seed}: {} violation(s), {:.2} s",
+            o.violations.len(),
+            started.elapsed().as_secs_f64()
+        );
+        outcomes.push(o);
+    }
+    let failing: Vec<u64> = outcomes
+        .iter()
+        .filter(|o| !o.violations.is_empty())
+        .map(|o| o.seed)
+        .collect();
+    assert!(
+        failing.is_empty(),
+        "{} of {} generated cases break an invariant: {failing:?}\n{}",
+        failing.len(),
+        outcomes.len(),
+        report(&outcomes)
+    );
+}
+
+/// The peak tight-side tension of N and 2N units may differ by this much.
+/// The peak is set by the belt's lowest mode, whose lumped frequency is in
+/// error by about (pi / 2N)^2 / 24 relative for N units per strand (a
+/// lumped quarter-wave string; 0.6 % at N = 4, exact length assumed); the
+/// start excites it for one to three periods, so the peak's phase and
+/// height move by a few times that. 5 % holds the coarsest generated cut
+/// (2 units) with room; docs/validation.md gives the observed spread.
+const REFINEMENT_PEAK_BOUND: f64 = 0.05;
+
+/// How many generated cases are also run with every segment cut twice as
+/// finely.
+const REFINED_CASES: usize = 12;
+
+#[test]
+fn n_and_2n_units_agree() {
+    let mut failures = Vec::new();
+    let mut compared = 0;
+    let mut seed = FIRST_SEED;
+    while compared < REFINED_CASES {
+        let c = conveyor::generate(seed);
+        seed += 1;
+        // Coarse cases only: the comparison runs the fine one too.
+        if c.total_units() > 12 {
+            continue;
+        }
+        compared += 1;
+        let coarse = run_text("coarse.conv", &c.to_conv());
+        let fine = run_text("fine.conv", &c.refined(2).to_conv());
+        match (coarse, fine) {
+            (Ok((_, a)), Ok((_, b))) => {
+                for v in invariants::compare_refined(&a, &b, REFINEMENT_PEAK_BOUND) {
+                    failures.push(format!("seed {}: [{}] {}", c.seed, v.invariant, v.detail));
+                }
+            }
+            (a, b) => {
+                for v in a.err().into_iter().chain(b.err()).flatten() {
+                    failures.push(format!("seed {}: [{}] {}", c.seed, v.invariant, v.detail));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A level two-strand belt with a gravity take-up at the loose side, belt
+/// values per metre, cut into `units` units per strand.
+fn convergence_scenario(units: usize) -> String {
+    format!(
+        r#"scenario "mesh-convergence" {{ title = "take-up travel against units" }}
+drive head {{
+    motor vfd {{ rated_speed = 1485 rpm   max_torque = 2500 N*m   rotor_inertia = 2 kg*m^2 }}
+    reducer {{ ratio = 1485 rpm * 0.5 m / (3 m/s)   inertia = 10 kg*m^2 }}
+    pulley  {{ radius = 0.5 m   friction = 0.4 }}
+}}
+belt {{
+    segment carry  {{ mass = 40 kg/m   load = 60 kg/m   length = {L} m   units = {units} }}
+    pulley  tail   {{ mass = 800 kg }}
+    segment return {{ mass = 35 kg/m   length = {L} m   units = {units} }}
+    stiffness  = {EA} N/m per metre
+    damping    = {EA} * {TAU} s * 1 N/m per metre
+    resistance = {F} N
+}}
+take_up gravity {{ force = 40 kN   mass = 1500 kg   at = return.end }}
+start sine {{ target = 3 m/s   time = 12 s }}
+simulate {{ until = end_of_start + 40 s   output_every = 100 ms   rtol = 1e-9   atol = 1e-10 m }}
+"#,
+        L = CONVERGENCE_LENGTH,
+        EA = CONVERGENCE_EA,
+        TAU = CONVERGENCE_TAU,
+        F = CONVERGENCE_RESISTANCE,
+    )
+}
+
+const CONVERGENCE_LENGTH: f64 = 300.0;
+const CONVERGENCE_EA: f64 = 3e7;
+const CONVERGENCE_TAU: f64 = 0.4;
+const CONVERGENCE_RESISTANCE: f64 = 6000.0;
+
+/// The settled take-up travel in the continuum limit. At constant speed the
+/// tension rises in the direction of travel by the resistance per metre:
+/// from F_2 at the head along the return strand (w_r per metre), then along
+/// the carrying strand (w_c). The gravity take-up keeps F_2 = F_t / 2, the
+/// rest tension, so the loop stretches by
+/// dL = int (T - F_t/2) / EA ds = L/EA (F_r/2 + F_r + F_c/2),
+/// and the carriage, which takes up both strands, travels dL / 2. The
+/// resistance is shared by moving mass: F_c / F_r = (40 + 60) / 35.
+fn settled_take_up_travel_limit() -> f64 {
+    let (carry, ret) = (40.0 + 60.0, 35.0);
+    let f_c = CONVERGENCE_RESISTANCE * carry / (carry + ret);
+    let f_r = CONVERGENCE_RESISTANCE * ret / (carry + ret);
+    let stretch = CONVERGENCE_LENGTH / CONVERGENCE_EA * (1.5 * f_r + 0.5 * f_c);
+    stretch / 2.0
+}
+
+#[test]
+fn take_up_travel_converges_at_second_order_in_units() {
+    let limit = settled_take_up_travel_limit();
+    let mut errors = Vec::new();
+    for units in [4, 8, 16, 32] {
+        let (_, r) = run_text("convergence.conv", &convergence_scenario(units))
+            .unwrap_or_else(|v| panic!("convergence case with {units} units: {v:?}"));
+        let y = *r.trace.take_up_position.last().expect("a gravity take-up");
+        println!(
+            "units {units:>2}: travel {y:.9e} m, limit {limit:.9e} m, error {:+.3e}",
+            y.abs() - limit
+        );
+        errors.push((units, (y.abs() - limit).abs()));
+    }
+    let orders: Vec<f64> = errors
+        .windows(2)
+        .map(|w| (w[0].1 / w[1].1).log2())
+        .collect();
+    println!("observed orders {orders:?}");
+    assert!(
+        orders.iter().all(|&p| p >= 1.8),
+        "observed orders of convergence {orders:?} (errors {errors:?}); the exact-length lumping is second order"
+    );
+}
+
+/// The folder of the generator's regression fixtures: every case that broke
+/// an invariant, reduced to its text (first lines: seed, invariant, finding).
+fn generated_fixtures_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/generated")
+}
+
+#[test]
+fn generated_fixtures_satisfy_every_invariant() {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(generated_fixtures_dir())
+        .expect("tests/generated exists")
+        .map(|e| e.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "conv"))
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty(), "no generated fixtures");
+    let mut failures = Vec::new();
+    for path in &paths {
+        let text = std::fs::read_to_string(path).expect("readable fixture");
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let violations = match run_text(&name, &text) {
+            Err(v) => v,
+            Ok((s, r)) => invariants::check(&s, &r, None),
+        };
+        for v in violations {
+            failures.push(format!("{name}: [{}] {}", v.invariant, v.detail));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}

@@ -1,0 +1,923 @@
+//! A random but physically consistent conveyor, drawn from a seed, and its
+//! `.conv` text. Every parameter that must fit the others is derived, not
+//! drawn: the gear ratios from the belt speed, the ramps from an acceleration
+//! within the limit, the motor's breakdown torque from the TCU's torque need
+//! in every gear (the feed-forward law of eq. 23), the rated speed from the
+//! Kloss curve at the settled load, the take-up force from the slip margin the
+//! start needs (eq. 13), the belt damping from a damping ratio of the lowest
+//! mode. A case that fails an invariant is therefore a bug, not a nonsense
+//! input (docs/validation.md, "Generated scenarios").
+
+use super::rng::SplitMix64;
+use std::f64::consts::PI;
+use std::fmt::Write;
+
+/// Standard gravity, m/s^2 (the value of `g_n`).
+pub const G_N: f64 = 9.80665;
+const RPM: f64 = PI / 30.0;
+
+#[derive(Clone, Debug)]
+pub struct SegmentSpec {
+    pub name: String,
+    /// m.
+    pub length: f64,
+    /// Height gained from the listed start to the listed end, m.
+    pub lift: f64,
+    /// Belt, kg/m.
+    pub belt: f64,
+    /// Idler rollers (rotating, not lifted), kg/m.
+    pub idlers: f64,
+    /// Bulk load, kg/m.
+    pub load: f64,
+    pub units: usize,
+}
+
+#[derive(Clone, Debug)]
+pub enum MotorSpec {
+    Kloss {
+        synchronous: f64,
+        rated: f64,
+        breakdown: f64,
+        critical_slip: f64,
+        rotor_inertia: f64,
+    },
+    Vfd {
+        rated: f64,
+        max_torque: f64,
+        rotor_inertia: f64,
+        speed_gain: Option<f64>,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub enum ClutchSpec {
+    TorqueControlled {
+        capacity: f64,
+    },
+    Dry {
+        friction: f64,
+        k1: f64,
+        k2: f64,
+        k3: f64,
+        touch_point: f64,
+        max_travel: f64,
+        actuator_time: f64,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct GearboxSpec {
+    pub input_inertia: f64,
+    pub output_inertia: f64,
+    pub input_damping: f64,
+    pub output_damping: f64,
+    pub efficiency: f64,
+    pub gears: Vec<f64>,
+    /// release, open, neutral, select, engage_gear, close_gap, touch (s);
+    /// `None` keeps the paper's defaults.
+    pub shift: Option<[f64; 7]>,
+}
+
+#[derive(Clone, Debug)]
+pub enum StartSpec {
+    Segmented {
+        /// (ramp, hold) per gear, s.
+        steps: Vec<(f64, f64)>,
+        feedback_gain: Option<f64>,
+    },
+    Curve {
+        /// `sine`, `triangular`, `trapezoid` (with `n`), `parabolic`.
+        kind: &'static str,
+        n: u32,
+        time: f64,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub enum TakeUpSpec {
+    Gravity { force: f64, mass: f64 },
+    Fixed { pretension: f64 },
+}
+
+#[derive(Clone, Debug)]
+pub struct Conveyor {
+    pub seed: u64,
+    /// Layout order from the head; the tail pulley follows segment
+    /// `tail_after` (none for a one-segment loop).
+    pub segments: Vec<SegmentSpec>,
+    pub tail_after: Option<usize>,
+    pub tail_mass: f64,
+    /// EA, N (written `per metre`) or the loop's rate, N/m (`per loop`).
+    pub stiffness_per_metre: bool,
+    pub axial_rigidity: f64,
+    /// Kelvin-Voigt relaxation time c/k, s.
+    pub relaxation_time: f64,
+    pub resistance: f64,
+    pub target_speed: f64,
+    pub motor: MotorSpec,
+    pub clutch: Option<ClutchSpec>,
+    pub gearbox: Option<GearboxSpec>,
+    pub reducer_ratio: f64,
+    pub reducer_inertia: f64,
+    pub reducer_efficiency: f64,
+    pub pulley_radius: f64,
+    pub pulley_wrap_deg: f64,
+    pub pulley_friction: f64,
+    pub pulley_inertia: f64,
+    pub take_up: TakeUpSpec,
+    pub start: StartSpec,
+    /// Simulated time after the end of the start, s.
+    pub settle: f64,
+    pub output_every: f64,
+    /// Whether the language has a separate field for the idlers' rotating
+    /// mass (finding 6 of issue 7); without it they go into `mass`.
+    pub idler_field: Option<&'static str>,
+}
+
+/// The language's segment field for idler mass, if it has one.
+pub fn idler_field() -> Option<&'static str> {
+    ["idler_mass", "idlers", "idler_rollers", "rollers"]
+        .into_iter()
+        .find(|name| conv_sema::schema::SEGMENT.field(name).is_some())
+}
+
+impl Conveyor {
+    pub fn loop_length(&self) -> f64 {
+        self.segments.iter().map(|s| s.length).sum()
+    }
+
+    /// Every mass that moves with the belt, kg (belt, load, idlers, tail).
+    pub fn moving_mass(&self) -> f64 {
+        self.segments
+            .iter()
+            .map(|s| (s.belt + s.idlers + s.load) * s.length)
+            .sum::<f64>()
+            + self.tail_mass
+    }
+
+    /// Net force of gravity against travel on the belt and load, N. The belt
+    /// travels from a segment's listed end to its start, so it climbs
+    /// `-lift`; idlers do not travel and are not lifted.
+    pub fn net_lift_force(&self) -> f64 {
+        self.segments
+            .iter()
+            .map(|s| -(s.belt + s.load) * G_N * s.lift)
+            .sum()
+    }
+
+    pub fn carry_units(&self) -> usize {
+        match self.tail_after {
+            Some(t) => self.segments[..=t].iter().map(|s| s.units).sum(),
+            None => self.segments[0].units,
+        }
+    }
+
+    pub fn total_units(&self) -> usize {
+        self.segments.iter().map(|s| s.units).sum()
+    }
+
+    /// The same conveyor with every segment cut into `factor` times as many units.
+    pub fn refined(&self, factor: usize) -> Conveyor {
+        let mut c = self.clone();
+        for s in &mut c.segments {
+            s.units *= factor;
+        }
+        c
+    }
+
+    /// The scenario as `.conv` text: what a user would write.
+    pub fn to_conv(&self) -> String {
+        let mut t = String::new();
+        let w = &mut t;
+        let _ = writeln!(
+            w,
+            "// Generated by crates/convc/tests/generated (seed {}).",
+            self.seed
+        );
+        let _ = writeln!(
+            w,
+            "scenario \"generated-{}\" {{ title = \"generated conveyor\" }}\n",
+            self.seed
+        );
+        let _ = writeln!(w, "drive head {{");
+        match &self.motor {
+            MotorSpec::Kloss {
+                synchronous,
+                rated,
+                breakdown,
+                critical_slip,
+                rotor_inertia,
+            } => {
+                let _ = writeln!(
+                    w,
+                    "    motor induction {{ synchronous_speed = {} rpm   rated_speed = {} rpm   breakdown_torque = {} N*m   critical_slip = {}   rotor_inertia = {} kg*m^2 }}",
+                    num(synchronous / RPM),
+                    num(rated / RPM),
+                    num(*breakdown),
+                    num(*critical_slip),
+                    num(*rotor_inertia)
+                );
+            }
+            MotorSpec::Vfd {
+                rated,
+                max_torque,
+                rotor_inertia,
+                speed_gain,
+            } => {
+                let gain = speed_gain
+                    .map(|g| format!("   speed_gain = {} N*m*s/rad", num(g)))
+                    .unwrap_or_default();
+                let _ = writeln!(
+                    w,
+                    "    motor vfd {{ rated_speed = {} rpm   max_torque = {} N*m   rotor_inertia = {} kg*m^2{gain} }}",
+                    num(rated / RPM),
+                    num(*max_torque),
+                    num(*rotor_inertia)
+                );
+            }
+        }
+        match &self.clutch {
+            Some(ClutchSpec::TorqueControlled { capacity }) => {
+                let _ = writeln!(
+                    w,
+                    "    clutch torque_controlled {{ capacity = {} N*m }}",
+                    num(*capacity)
+                );
+            }
+            Some(ClutchSpec::Dry {
+                friction,
+                k1,
+                k2,
+                k3,
+                touch_point,
+                max_travel,
+                actuator_time,
+            }) => {
+                let _ = writeln!(
+                    w,
+                    "    clutch dry {{ facing_friction = {}   k1 = {} N   k2 = {} N/m   k3 = {} N/m^2   touch_point = {} mm   max_travel = {} mm   actuator_time = {} ms }}",
+                    num(*friction),
+                    num(*k1),
+                    num(*k2),
+                    num(*k3),
+                    num(touch_point * 1e3),
+                    num(max_travel * 1e3),
+                    num(actuator_time * 1e3)
+                );
+            }
+            None => {}
+        }
+        if let Some(g) = &self.gearbox {
+            let gears: Vec<String> = g.gears.iter().map(|x| num(*x)).collect();
+            let _ = writeln!(
+                w,
+                "    gearbox amt {{\n        input_inertia = {} kg*m^2   output_inertia = {} kg*m^2\n        input_damping = {} N*m*s/rad   output_damping = {} N*m*s/rad   efficiency = {} %\n        gears = [{}]",
+                num(g.input_inertia),
+                num(g.output_inertia),
+                num(g.input_damping),
+                num(g.output_damping),
+                num(g.efficiency * 100.0),
+                gears.join(", ")
+            );
+            if let Some(s) = &g.shift {
+                let _ = writeln!(
+                    w,
+                    "        shift {{ release = {} ms   open = {} ms   neutral = {} ms   select = {} ms   engage_gear = {} ms   close_gap = {} ms   touch = {} ms }}",
+                    num(s[0] * 1e3),
+                    num(s[1] * 1e3),
+                    num(s[2] * 1e3),
+                    num(s[3] * 1e3),
+                    num(s[4] * 1e3),
+                    num(s[5] * 1e3),
+                    num(s[6] * 1e3)
+                );
+            }
+            let _ = writeln!(w, "    }}");
+        }
+        let _ = writeln!(
+            w,
+            "    reducer {{ ratio = {}   inertia = {} kg*m^2   efficiency = {} % }}",
+            num(self.reducer_ratio),
+            num(self.reducer_inertia),
+            num(self.reducer_efficiency * 100.0)
+        );
+        let _ = writeln!(
+            w,
+            "    pulley  {{ radius = {} m   wrap = {} deg   friction = {}   inertia = {} kg*m^2 }}",
+            num(self.pulley_radius),
+            num(self.pulley_wrap_deg),
+            num(self.pulley_friction),
+            num(self.pulley_inertia)
+        );
+        let _ = writeln!(w, "}}\n");
+        let _ = writeln!(w, "belt {{");
+        for (i, s) in self.segments.iter().enumerate() {
+            let mass = match self.idler_field {
+                Some(field) => format!(
+                    "mass = {} kg/m   {field} = {} kg/m",
+                    num(s.belt),
+                    num(s.idlers)
+                ),
+                None => format!("mass = {} kg/m", num(s.belt + s.idlers)),
+            };
+            let load = if s.load > 0.0 {
+                format!("   load = {} kg/m", num(s.load))
+            } else {
+                String::new()
+            };
+            let lift = if s.lift != 0.0 {
+                format!("   lift = {} m", num(s.lift))
+            } else {
+                String::new()
+            };
+            let _ = writeln!(
+                w,
+                "    segment {} {{ {mass}{load}   length = {} m{lift}   units = {} }}",
+                s.name,
+                num(s.length),
+                s.units
+            );
+            if self.tail_after == Some(i) {
+                let _ = writeln!(w, "    pulley tail {{ mass = {} kg }}", num(self.tail_mass));
+            }
+        }
+        if self.stiffness_per_metre {
+            let _ = writeln!(
+                w,
+                "    stiffness = {} N/m per metre\n    damping = {} N*s/m per metre",
+                num(self.axial_rigidity),
+                num(self.axial_rigidity * self.relaxation_time)
+            );
+        } else {
+            let k = self.axial_rigidity / self.loop_length();
+            let _ = writeln!(
+                w,
+                "    stiffness = {} N/m per loop\n    damping = {} N*s/m per loop",
+                num(k),
+                num(k * self.relaxation_time)
+            );
+        }
+        let _ = writeln!(w, "    resistance = {} N\n}}\n", num(self.resistance));
+        let last = &self.segments[self.segments.len() - 1].name;
+        match &self.take_up {
+            TakeUpSpec::Gravity { force, mass } => {
+                let _ = writeln!(
+                    w,
+                    "take_up gravity {{ force = {} N   mass = {} kg   at = {last}.end }}\n",
+                    num(*force),
+                    num(*mass)
+                );
+            }
+            TakeUpSpec::Fixed { pretension } => {
+                let _ = writeln!(
+                    w,
+                    "take_up fixed {{ pretension = {} N   at = {last}.end }}\n",
+                    num(*pretension)
+                );
+            }
+        }
+        match &self.start {
+            StartSpec::Segmented {
+                steps,
+                feedback_gain,
+            } => {
+                let _ = writeln!(w, "start segmented {{");
+                if let Some(k) = feedback_gain {
+                    let _ = writeln!(w, "    feedback_gain = {}", num(*k));
+                }
+                for (i, (ramp, hold)) in steps.iter().enumerate() {
+                    let _ = writeln!(
+                        w,
+                        "    gear {} {{ ramp = {} s   hold = {} s }}",
+                        i + 1,
+                        num(*ramp),
+                        num(*hold)
+                    );
+                }
+                let _ = writeln!(w, "}}\n");
+            }
+            StartSpec::Curve { kind, n, time } => {
+                let n = if *kind == "trapezoid" {
+                    format!("   n = {n}")
+                } else {
+                    String::new()
+                };
+                let _ = writeln!(
+                    w,
+                    "start {kind} {{ target = {} m/s   time = {} s{n} }}\n",
+                    num(self.target_speed),
+                    num(*time)
+                );
+            }
+        }
+        let _ = writeln!(
+            w,
+            "simulate {{ until = end_of_start + {} s   output_every = {} ms }}\n",
+            num(self.settle),
+            num(self.output_every * 1e3)
+        );
+        let first = &self.segments[0];
+        let carry_last = &self.segments[self.tail_after.unwrap_or(0)];
+        let _ = writeln!(w, "probe front = {}.unit[1]", first.name);
+        let _ = writeln!(
+            w,
+            "probe rear = {}.unit[{}]",
+            carry_last.name, carry_last.units
+        );
+        t
+    }
+}
+
+/// A number as `.conv` text, with 7 significant digits (enough for every
+/// derived relation the invariants rely on: they read the checked values
+/// back from the front end, not these).
+pub fn num(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let s = format!("{:.6e}", x.abs());
+    // Rust writes `1.234560e5`; the language reads `1.234560e5` too, but a
+    // negative value must be written as a negation.
+    if x < 0.0 {
+        format!("-{s}")
+    } else {
+        s
+    }
+}
+
+/// Which drive a case uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DriveKind {
+    KlossTorqueControlled,
+    KlossDry,
+    VfdAmt,
+    VfdCurve,
+}
+
+/// Draws one conveyor. `budget` scales how long and how finely cut the
+/// generated cases are (1 = the CI set; larger for the extended run).
+pub fn generate(seed: u64) -> Conveyor {
+    let mut r = SplitMix64::new(seed ^ 0x5eed_c0de_0000_0000);
+    let kind = {
+        let x = r.unit();
+        if x < 0.35 {
+            DriveKind::KlossTorqueControlled
+        } else if x < 0.6 {
+            DriveKind::KlossDry
+        } else if x < 0.75 {
+            DriveKind::VfdAmt
+        } else {
+            DriveKind::VfdCurve
+        }
+    };
+    let amt = kind != DriveKind::VfdCurve;
+
+    // Geometry: the carrying strand (1 or 2 segments, head -> tail), the tail
+    // pulley, the return strand (1 or 2 segments, tail -> head). One case in
+    // ten is a single-segment loop.
+    let carry_length = r.log_uniform(40.0, 1500.0);
+    let single = r.chance(0.1);
+    let (n_carry, n_return) = if single {
+        (1, 0)
+    } else {
+        (r.int(1, 2), r.int(1, 2))
+    };
+    let belt = r.uniform(12.0, 50.0);
+    let idlers_carry = r.uniform(4.0, 25.0);
+    let idlers_return = r.uniform(2.0, 10.0);
+    let load = if single || r.chance(0.15) {
+        0.0
+    } else {
+        r.uniform(20.0, 160.0)
+    };
+    let friction_factor = r.uniform(0.012, 0.03);
+    let loop_length = if single {
+        carry_length
+    } else {
+        2.0 * carry_length
+    };
+    let resistance = friction_factor
+        * G_N
+        * if single {
+            carry_length * (idlers_carry + belt)
+        } else {
+            carry_length * (idlers_carry + idlers_return + 2.0 * belt + load)
+        };
+    // Lift: the net force of gravity on the load, as a fraction of the
+    // resistance. An AMT cannot brake (its clutch only drives), so a downhill
+    // conveyor must still need drive power; a VFD can regenerate.
+    let level = single || r.chance(0.3);
+    let lift_ratio = if level {
+        0.0
+    } else if amt {
+        r.uniform(-0.5, 1.0)
+    } else {
+        r.uniform(-1.5, 1.0)
+    };
+    // Height the load climbs toward the head.
+    let mut climb = if load > 0.0 {
+        lift_ratio * resistance / (load * G_N)
+    } else if level {
+        0.0
+    } else {
+        r.uniform(-0.1, 0.1) * carry_length
+    };
+    climb = climb.clamp(-0.2 * carry_length, 0.2 * carry_length);
+
+    // Units: most cases are cut coarsely (fast), some finely, a few up to 60.
+    let total_units = {
+        let x = r.unit();
+        if x < 0.7 {
+            r.int(2, 12)
+        } else if x < 0.95 {
+            r.int(12, 30)
+        } else {
+            r.int(30, 60)
+        }
+    };
+    let n_segments = n_carry + n_return;
+    let total_units = total_units.max(n_segments);
+    let mut units = vec![1usize; n_segments];
+    for _ in n_segments..total_units {
+        let i = r.int(0, n_segments - 1);
+        units[i] += 1;
+    }
+
+    let mut segments = Vec::new();
+    let split = |r: &mut SplitMix64, n: usize| -> Vec<f64> {
+        if n == 1 {
+            vec![1.0]
+        } else {
+            let f = r.uniform(0.2, 0.8);
+            vec![f, 1.0 - f]
+        }
+    };
+    let carry_lengths = split(&mut r, n_carry);
+    let carry_lifts = split(&mut r, n_carry);
+    for i in 0..n_carry {
+        segments.push(SegmentSpec {
+            name: if n_carry == 1 {
+                if single {
+                    "strand".into()
+                } else {
+                    "carry".into()
+                }
+            } else {
+                format!("carry_{}", i + 1)
+            },
+            length: carry_length * carry_lengths[i],
+            // The layout runs head -> tail, so the carry strand descends by
+            // the height the load climbs toward the head.
+            lift: -climb * carry_lifts[i],
+            belt,
+            idlers: idlers_carry,
+            load,
+            units: units[i],
+        });
+    }
+    let return_lengths = split(&mut r, n_return);
+    let return_lifts = split(&mut r, n_return);
+    for i in 0..n_return {
+        segments.push(SegmentSpec {
+            name: if n_return == 1 {
+                "return".into()
+            } else {
+                format!("return_{}", i + 1)
+            },
+            length: carry_length * return_lengths[i],
+            lift: climb * return_lifts[i],
+            belt,
+            idlers: idlers_return,
+            load: 0.0,
+            units: units[n_carry + i],
+        });
+    }
+    let tail_mass = if single {
+        0.0
+    } else {
+        r.uniform(200.0, 3000.0)
+    };
+
+    let target_speed = r.uniform(1.5, 5.0);
+    let pulley_radius = r.uniform(0.3, 0.7);
+    let pulley_wrap_deg = r.uniform(180.0, 220.0);
+    let pulley_friction = r.uniform(0.3, 0.45);
+    let pulley_inertia = if r.chance(0.5) {
+        0.0
+    } else {
+        r.uniform(20.0, 400.0)
+    };
+    let reducer_inertia = r.uniform(2.0, 40.0);
+    let reducer_efficiency = if r.chance(0.5) {
+        1.0
+    } else {
+        r.uniform(0.9, 0.99)
+    };
+
+    let mut c = Conveyor {
+        seed,
+        segments,
+        tail_after: if single { None } else { Some(n_carry - 1) },
+        tail_mass,
+        stiffness_per_metre: r.chance(0.5),
+        axial_rigidity: r.log_uniform(1.5e7, 2e8),
+        relaxation_time: 0.0,
+        resistance,
+        target_speed,
+        motor: MotorSpec::Vfd {
+            rated: 0.0,
+            max_torque: 0.0,
+            rotor_inertia: 0.0,
+            speed_gain: None,
+        },
+        clutch: None,
+        gearbox: None,
+        reducer_ratio: 1.0,
+        reducer_inertia,
+        reducer_efficiency,
+        pulley_radius,
+        pulley_wrap_deg,
+        pulley_friction,
+        pulley_inertia,
+        take_up: TakeUpSpec::Fixed { pretension: 0.0 },
+        start: StartSpec::Curve {
+            kind: "sine",
+            n: 4,
+            time: 1.0,
+        },
+        settle: 0.0,
+        output_every: *r.pick(&[0.02, 0.05, 0.1]),
+        idler_field: idler_field(),
+    };
+    let m_b = c.moving_mass();
+    let lift_force = c.net_lift_force();
+
+    // The lowest belt mode: a string of the loop's length, held at the drive
+    // and free at a gravity take-up, has its period below 4 sqrt(m / k_loop)
+    // (quarter wave); the damping is set by the ratio of that mode.
+    let k_loop = c.axial_rigidity / loop_length;
+    let period = 4.0 * (m_b / k_loop).sqrt();
+    let omega = 2.0 * PI / period;
+    let zeta = r.uniform(0.15, 0.6);
+    c.relaxation_time = 2.0 * zeta / omega;
+
+    // Acceleration and programme.
+    let a_peak;
+    let end_of_start;
+    if amt {
+        let n_gears = r.int(2, 10);
+        let spread = if n_gears == 2 {
+            r.uniform(1.5, 4.0)
+        } else {
+            r.uniform(2.0, 20.0)
+        };
+        let top = r.uniform(1.0, 2.0);
+        let weights: Vec<f64> = (1..n_gears).map(|_| r.uniform(0.5, 1.5)).collect();
+        let total: f64 = weights.iter().sum();
+        let mut gears = vec![top];
+        for w in weights.iter().rev() {
+            let next = gears[0] * (spread.ln() * w / total).exp();
+            gears.insert(0, next);
+        }
+        // Designed speeds v_k = v_t i_top / i_k; ramp T_k = dv / (0.75 a_k).
+        let mut steps = Vec::new();
+        let mut previous = 0.0;
+        let mut peak: f64 = 0.0;
+        for &g in &gears {
+            let v = target_speed * top / g;
+            let a = r.log_uniform(0.03, 0.22);
+            let ramp = ((v - previous) / (0.75 * a)).clamp(0.3, 20.0);
+            peak = peak.max((v - previous) / (0.75 * ramp));
+            let hold = if r.chance(0.15) {
+                0.0
+            } else {
+                r.log_uniform(0.2, 6.0)
+            };
+            steps.push((ramp, hold));
+            previous = v;
+        }
+        a_peak = peak;
+        let shift = if r.chance(0.3) {
+            let mut s = [0.0; 7];
+            for x in &mut s {
+                *x = r.uniform(0.05, 0.3);
+            }
+            Some(s)
+        } else {
+            None
+        };
+        let shift_total = shift.map_or(0.9, |s| s.iter().sum());
+        end_of_start =
+            steps.iter().map(|(a, b)| a + b).sum::<f64>() + shift_total * (steps.len() - 1) as f64;
+        let input_inertia = r.uniform(0.05, 0.5);
+        let output_inertia = r.uniform(1.0, 20.0);
+        let efficiency = if r.chance(0.5) {
+            1.0
+        } else {
+            r.uniform(0.95, 0.99)
+        };
+        c.start = StartSpec::Segmented {
+            steps,
+            feedback_gain: if r.chance(0.3) {
+                Some(r.uniform(0.5, 3.0))
+            } else {
+                None
+            },
+        };
+        let synchronous = if r.chance(0.8) { 1500.0 } else { 1000.0 } * RPM;
+        let vfd_rated = synchronous * r.uniform(0.985, 0.995);
+        // The reducer ratio makes the top gear's designed speed the target:
+        // v_t = n_rated r_d / (i_top i_r). For an induction motor n_rated
+        // depends on the load (below), so iterate.
+        let mut rated = vfd_rated;
+        let critical_slip = r.uniform(0.03, 0.12);
+        let torque_factor = r.uniform(1.6, 3.0);
+        let rated_load_factor = r.uniform(1.0, 1.3);
+        let rotor_inertia = if kind == DriveKind::VfdAmt || r.chance(0.5) {
+            r.uniform(0.5, 10.0)
+        } else {
+            0.0
+        };
+        let mut breakdown = 0.0;
+        let mut gb = GearboxSpec {
+            input_inertia,
+            output_inertia,
+            input_damping: 0.0,
+            output_damping: 0.0,
+            efficiency,
+            gears: gears.clone(),
+            shift,
+        };
+        let damping_fraction = r.uniform(0.0, 0.02);
+        for _ in 0..20 {
+            c.reducer_ratio = rated * pulley_radius / (target_speed * top);
+            // Steady torque at the motor in the top gear (no damping yet).
+            let load_torque = (c.resistance + lift_force.max(0.0)) * pulley_radius
+                / (c.reducer_ratio * reducer_efficiency);
+            let steady = load_torque / (top * efficiency);
+            // Shaft damping: a small fraction of the steady torque at rated speed.
+            gb.input_damping = damping_fraction * steady / rated;
+            gb.output_damping = damping_fraction * steady * top / rated;
+            let need = torque_need(&c, &gb, m_b, lift_force, rated);
+            breakdown = torque_factor * need.max(steady * 1.2);
+            if kind == DriveKind::VfdAmt {
+                break;
+            }
+            // Rated point: the settled load torque (plus a reserve) on the
+            // stable branch of the Kloss curve, eq. 25.
+            let drag =
+                gb.input_damping * rated + gb.output_damping * rated / top / (top * efficiency);
+            let rated_torque = rated_load_factor * (steady + drag);
+            let ratio = breakdown / rated_torque;
+            let slip = critical_slip * (ratio - (ratio * ratio - 1.0).sqrt());
+            rated = synchronous * (1.0 - slip);
+        }
+        c.gearbox = Some(gb);
+        c.motor = if kind == DriveKind::VfdAmt {
+            MotorSpec::Vfd {
+                rated,
+                max_torque: breakdown,
+                rotor_inertia,
+                speed_gain: None,
+            }
+        } else {
+            MotorSpec::Kloss {
+                synchronous,
+                rated,
+                breakdown,
+                critical_slip,
+                rotor_inertia,
+            }
+        };
+        let dry = kind == DriveKind::KlossDry || (kind == DriveKind::VfdAmt && r.chance(0.5));
+        c.clutch = Some(if dry {
+            let friction = r.uniform(0.25, 0.4);
+            let touch_point = r.uniform(1e-3, 5e-3);
+            let max_travel = touch_point + r.uniform(5e-3, 15e-3);
+            let d = max_travel - touch_point;
+            let capacity = breakdown * r.uniform(1.3, 2.0);
+            let (f1, f2) = (r.uniform(0.3, 1.0), r.uniform(0.0, 1.0));
+            let f3 = r.uniform(0.0, 1.0);
+            let sum = f1 + f2 + f3;
+            ClutchSpec::Dry {
+                friction,
+                k1: capacity * f1 / sum / (friction * d),
+                k2: capacity * f2 / sum / (friction * d * d),
+                k3: capacity * f3 / sum / (friction * d * d * d),
+                touch_point,
+                max_travel,
+                actuator_time: r.uniform(0.02, 0.1),
+            }
+        } else {
+            ClutchSpec::TorqueControlled {
+                capacity: breakdown * r.uniform(1.0, 1.5),
+            }
+        });
+    } else {
+        let (kind_name, peak_factor, n) = match r.int(0, 3) {
+            0 => ("sine", PI / 2.0, 4),
+            1 => ("triangular", 2.0, 4),
+            2 => {
+                let n = r.int(4, 8) as u32;
+                ("trapezoid", n as f64 / (n as f64 - 1.0), n)
+            }
+            _ => ("parabolic", 1.5, 4),
+        };
+        let a = r.log_uniform(0.04, 0.22);
+        let time = peak_factor * target_speed / a;
+        a_peak = a;
+        end_of_start = time;
+        c.start = StartSpec::Curve {
+            kind: kind_name,
+            n,
+            time,
+        };
+        let rated = *r.pick(&[1480.0, 1485.0, 990.0, 2970.0]) * RPM;
+        c.reducer_ratio = rated * pulley_radius / target_speed;
+        let rotor_inertia = r.uniform(0.5, 10.0);
+        let rim = pulley_radius / c.reducer_ratio;
+        let inertia_at_motor = rotor_inertia
+            + (reducer_inertia + pulley_inertia) / (c.reducer_ratio * c.reducer_ratio)
+            + m_b * rim * rim;
+        let need = (c.resistance + lift_force.abs()) * rim / reducer_efficiency
+            + inertia_at_motor * a / rim;
+        let max_torque = need * r.uniform(1.6, 3.0);
+        c.motor = MotorSpec::Vfd {
+            rated,
+            max_torque,
+            rotor_inertia,
+            speed_gain: if r.chance(0.2) {
+                // Full torque at 5 % to 20 % speed error (the default is 10 %).
+                Some(max_torque / (r.uniform(0.05, 0.2) * rated))
+            } else {
+                None
+            },
+        };
+    }
+
+    // Take-up: the loose side holds the start's drive force with a slip
+    // margin of 2.5 to 4 (eq. 13), and keeps the belt in tension where it
+    // hangs lowest at rest.
+    let euler = (pulley_friction * pulley_wrap_deg.to_radians()).exp();
+    let drive_force = c.resistance + lift_force.max(0.0) + m_b * a_peak;
+    let margin = r.uniform(2.5, 4.0);
+    let hang = c
+        .segments
+        .iter()
+        .map(|s| s.belt * G_N * s.lift.abs())
+        .sum::<f64>();
+    let loose = (margin * drive_force / (euler - 1.0)).max(3.0 * hang + c.resistance);
+    c.take_up = if r.chance(0.7) {
+        let force = 2.0 * loose;
+        TakeUpSpec::Gravity {
+            force,
+            mass: force / G_N * r.uniform(0.3, 1.0),
+        }
+    } else {
+        TakeUpSpec::Fixed {
+            pretension: loose * 1.2,
+        }
+    };
+    // Settling after the start: five decay times of the lowest mode, at
+    // least 5 s.
+    let _ = end_of_start;
+    // Without a hold after the last ramp the TCU closes the clutch's slip
+    // over a quarter of that ramp, after the programme's end.
+    let closing = match &c.start {
+        StartSpec::Segmented { steps, .. } => steps.last().map_or(0.0, |(ramp, _)| ramp / 4.0),
+        StartSpec::Curve { .. } => 0.0,
+    };
+    c.settle = (5.0 / (zeta * omega)).clamp(5.0, 40.0) + closing;
+    c
+}
+
+/// The TCU's largest torque need at the motor shaft over the gears (eq. 23
+/// at the end of each plateau, as `conv::design::breakdown_torque` takes it).
+fn torque_need(c: &Conveyor, g: &GearboxSpec, m_b: f64, lift: f64, rated: f64) -> f64 {
+    let StartSpec::Segmented { steps, .. } = &c.start else {
+        return 0.0;
+    };
+    let (r_d, i_r) = (c.pulley_radius, c.reducer_ratio);
+    let j_o =
+        g.output_inertia + (c.reducer_inertia + c.pulley_inertia + m_b * r_d * r_d) / (i_r * i_r);
+    let t_f = (c.resistance + lift.max(0.0)) * r_d / (i_r * c.reducer_efficiency);
+    let top = *g.gears.last().unwrap_or(&1.0);
+    let mut previous = 0.0;
+    let mut worst: f64 = 0.0;
+    for (&i_g, &(ramp, _)) in g.gears.iter().zip(steps) {
+        let v = rated * r_d / (i_g * i_r);
+        let a = (v - previous) / (0.75 * ramp);
+        let speed = previous + 0.625 * a * ramp;
+        let w_o = speed * i_r / r_d;
+        let alpha = a * i_r / r_d;
+        let eta = g.efficiency;
+        let need = ((g.input_inertia * i_g * i_g * eta + j_o) * alpha
+            + (g.input_damping * i_g * i_g * eta + g.output_damping) * w_o
+            + t_f)
+            / (i_g * eta);
+        worst = worst.max(need);
+        previous = v;
+        let _ = top;
+    }
+    worst
+}

@@ -1,0 +1,512 @@
+//! The invariants every run must satisfy, each derived from first principles
+//! (energy, the second law, statics, kinematics of the programme) and read
+//! from the run's trace and summary - never from the simulator's own checks.
+//! The expected values come from the checked scenario (the front end's SI
+//! values), so a fixture file needs nothing but its text.
+
+use conv_model::programme::PhaseKind;
+use conv_sema::scenario::{BeltElement, Clutch, Motor, Scenario, Start, TakeUp};
+use conv_sim::SimResult;
+
+/// One broken invariant.
+#[derive(Clone, Debug)]
+pub struct Violation {
+    pub invariant: &'static str,
+    pub detail: String,
+}
+
+/// The relative energy residual a run may leave. CVODE integrates the
+/// powers as quadratures with rtol = 1e-6 (the default every generated case
+/// uses); the residual is the accumulated local error of those quadratures
+/// plus the closed-form stored energy, so it scales with rtol. 1e-4 leaves
+/// two decades above the observed worst case (docs/validation.md).
+pub const ENERGY_RESIDUAL: f64 = 1e-4;
+
+/// How close the settled end state must be to statics, relative to the
+/// force scale (resistance + |lift| + loose side). The generator simulates
+/// five decay times of the lowest belt mode after the start, so the
+/// remaining transient is below e^-5 = 0.7 % of the start's excitation,
+/// itself a fraction of the drive force.
+pub const STATICS: f64 = 2e-3;
+
+/// A speed-controlled drive settles within this fraction of its target
+/// (issue 7: a real drive is PI; P-only droops by several per cent).
+pub const SPEED_CONTROL: f64 = 1e-3;
+
+/// The last value of a series.
+fn last(v: &[f64]) -> f64 {
+    *v.last().unwrap_or(&f64::NAN)
+}
+
+fn push(out: &mut Vec<Violation>, invariant: &'static str, detail: String) {
+    out.push(Violation { invariant, detail });
+}
+
+/// What the invariants need to know about a scenario, read from the checked
+/// scenario (SI).
+pub struct Facts {
+    /// F_f, N.
+    pub resistance: f64,
+    /// Net force of gravity against travel, N (positive: the belt lifts).
+    pub lift: f64,
+    pub smoothing: f64,
+    /// r_d / i_r: belt speed per output-shaft rad/s.
+    pub rim: f64,
+    pub reducer_efficiency: f64,
+    pub gear_efficiency: f64,
+    pub top_gear: f64,
+    pub input_damping: f64,
+    pub output_damping: f64,
+    /// Torque scale of the drive (breakdown torque or torque limit), N*m.
+    pub torque_scale: f64,
+}
+
+impl Facts {
+    pub fn of(s: &Scenario) -> Facts {
+        let belt = &s.belt;
+        let explicit: f64 = belt
+            .segments()
+            .filter_map(|seg| seg.resistance.map(|r| r.si))
+            .sum();
+        let resistance = belt.resistance.map_or(explicit, |r| r.si.max(explicit));
+        // A segment whose listed start is lower than its end: the belt, which
+        // travels from end to start, descends; gravity opposes travel by
+        // -m g lift / length over its mass m.
+        let lift = belt
+            .segments()
+            .map(|seg| match seg.length {
+                Some(l) if l.si > 0.0 => -(seg.mass.si + seg.load.si) * G_N * seg.lift.si / l.si,
+                _ => 0.0,
+            })
+            .sum();
+        let d = &s.drives[0];
+        let (gear_efficiency, top_gear, ci, co) = match &d.gearbox {
+            Some(g) => (
+                g.efficiency.si,
+                g.gears.last().map_or(1.0, |x| x.si),
+                g.input_damping.si,
+                g.output_damping.si,
+            ),
+            None => (1.0, 1.0, 0.0, 0.0),
+        };
+        Facts {
+            resistance,
+            lift,
+            smoothing: belt.resistance_smoothing.si,
+            rim: d.pulley.radius.si / d.reducer.ratio.si,
+            reducer_efficiency: d.reducer.efficiency.si,
+            gear_efficiency,
+            top_gear,
+            input_damping: ci,
+            output_damping: co,
+            torque_scale: match &d.motor {
+                Motor::Induction(m) => m.breakdown_torque.si,
+                Motor::Vfd(v) => v.max_torque.si,
+            },
+        }
+    }
+}
+
+pub const G_N: f64 = 9.80665;
+
+/// Every invariant of one run. `lift_override` replaces the scenario's net
+/// lift force where the generator knows the physical one (idlers are not
+/// lifted; finding 6 of issue 7).
+pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Violation> {
+    let mut out = Vec::new();
+    let mut facts = Facts::of(s);
+    let scenario_lift = facts.lift;
+    if let Some(l) = lift_override {
+        facts.lift = l;
+    }
+    energy(r, &mut out);
+    second_law(s, r, &facts, &mut out);
+    clutch_programme(s, r, &facts, &mut out);
+    settled_statics(s, r, &facts, &mut out);
+    if let Some(l) = lift_override {
+        // Where the scenario's lift differs from the physical one, say so:
+        // the language lifts everything in `mass` (finding 6 of issue 7).
+        if (l - scenario_lift).abs() > STATICS * (facts.resistance + l.abs()) {
+            for v in out.iter_mut().filter(|v| v.invariant == "settled statics") {
+                v.detail.push_str(&format!(
+                    " (the scenario's own lift, idlers included, is {scenario_lift:.6e} N)"
+                ));
+            }
+        }
+    }
+    settled_drive(s, r, &facts, &mut out);
+    for v in r.verdicts.iter().filter(|v| !v.passed) {
+        push(
+            &mut out,
+            "built-in verdict",
+            format!("`{}` failed: value {} at {:.3} s", v.text, v.value, v.time),
+        );
+    }
+    out
+}
+
+/// Motor work = change of stored energy + every loss.
+fn energy(r: &SimResult, out: &mut Vec<Violation>) {
+    let e = &r.summary.energy;
+    if !(e.relative_residual.abs() <= ENERGY_RESIDUAL) {
+        push(
+            out,
+            "energy balance",
+            format!(
+                "relative residual {:.3e} (residual {:.4e} J of motor work {:.4e} J) above {ENERGY_RESIDUAL:e}",
+                e.relative_residual, e.residual, e.motor_work
+            ),
+        );
+    }
+}
+
+/// No loss may be negative: the clutch heat never decreases and the clutch
+/// torque never opposes... rather, never acts against the slip; every loss
+/// integral ends non-negative.
+fn second_law(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
+    let e = &r.summary.energy;
+    let scale = e.motor_work.abs().max(1.0);
+    for (name, value) in [
+        ("clutch heat", e.clutch_heat),
+        ("drive losses", e.drive_losses),
+        ("belt damping", e.belt_damping),
+        ("resistance work", e.resistance_work),
+    ] {
+        if value < -1e-9 * scale {
+            push(
+                out,
+                "second law",
+                format!("{name} ends at {value:.4e} J (negative)"),
+            );
+        }
+    }
+    let t = &r.trace;
+    let d = &t.drives[0];
+    let heat_tol = 1e-9 * scale;
+    for i in 1..t.len() {
+        if d.clutch_heat[i] < d.clutch_heat[i - 1] - heat_tol {
+            push(
+                out,
+                "second law",
+                format!(
+                    "clutch heat falls from {:.6e} J to {:.6e} J at {:.3} s ({})",
+                    d.clutch_heat[i - 1],
+                    d.clutch_heat[i],
+                    t.time[i],
+                    t.phase[i].name()
+                ),
+            );
+            break;
+        }
+    }
+    // The power into the clutch facings, T_c (w_m - w_i), is the heat rate:
+    // a clutch passes torque in the direction of its slip.
+    for i in 0..t.len() {
+        let power = d.clutch_torque[i] * d.clutch_slip[i];
+        let tol = 1e-7 * f.torque_scale * (d.motor_speed[i].abs() + 1.0);
+        if power < -tol {
+            push(
+                out,
+                "second law",
+                format!(
+                    "clutch torque {:.4e} N*m against its slip {:.4e} rad/s at {:.3} s ({}): {:.4e} W",
+                    d.clutch_torque[i],
+                    d.clutch_slip[i],
+                    t.time[i],
+                    t.phase[i].name(),
+                    power
+                ),
+            );
+            break;
+        }
+    }
+    let _ = s;
+}
+
+/// The clutch follows the programme: open (no torque) when the shift
+/// sequence opens it, locked at the end of every hold long enough to close
+/// the slip.
+fn clutch_programme(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
+    let Some(d) = s.drives.first() else { return };
+    let (Some(clutch), Start::Segmented(seg)) = (&d.clutch, &s.start) else {
+        return;
+    };
+    let t = &r.trace;
+    let dr = &t.drives[0];
+    let dry = matches!(clutch, Clutch::Dry(_));
+    // An ideal clutch has no torque from the end of the release to the end
+    // of the gap; a dry clutch's actuator lags, so it is judged in the
+    // close-gap phase only (the generator leaves eight actuator time
+    // constants before it).
+    for i in 0..t.len() {
+        let open = match t.phase[i] {
+            PhaseKind::Open | PhaseKind::Neutral | PhaseKind::Select | PhaseKind::EngageGear => {
+                !dry
+            }
+            PhaseKind::CloseGap => true,
+            _ => false,
+        };
+        let limit = if dry { 1e-3 } else { 1e-9 } * f.torque_scale;
+        if open && dr.clutch_torque[i].abs() > limit {
+            push(
+                out,
+                "clutch opens when commanded",
+                format!(
+                    "clutch torque {:.4e} N*m at {:.3} s in the {} phase (the programme has opened the clutch)",
+                    dr.clutch_torque[i],
+                    t.time[i],
+                    t.phase[i].name()
+                ),
+            );
+            break;
+        }
+    }
+    // The TCU closes the slip over half the hold at a constant acceleration
+    // (docs/model.md); a belt still ringing from a ramp shorter than its
+    // lowest period can pull the output back faster than that, so the lock
+    // is owed only where ramp and hold both last at least that period (and
+    // the hold a few outputs).
+    let period = lowest_period_bound(s);
+    let min_hold = (4.0 * s.simulate.output_every.si).max(0.5).max(period);
+    for (k, step) in seg.gears.iter().enumerate() {
+        if step.hold.si < min_hold || step.ramp.si < period {
+            continue;
+        }
+        let gear = k as u32 + 1;
+        let Some(i) = (0..t.len())
+            .rev()
+            .find(|&i| t.phase[i] == PhaseKind::Hold && t.gear[i] == gear)
+        else {
+            push(
+                out,
+                "clutch locked after each hold",
+                format!("no output in gear {gear}'s hold"),
+            );
+            continue;
+        };
+        let slip = dr.clutch_slip[i];
+        if slip.abs() > 1e-6 * dr.motor_speed[i].abs() + 1e-9 {
+            push(
+                out,
+                "clutch locked after each hold",
+                format!(
+                    "gear {gear}: clutch still slips {slip:.4e} rad/s at {:.3} s, the end of its {:.3} s hold",
+                    t.time[i], step.hold.si
+                ),
+            );
+        }
+    }
+    let slip = last(&dr.clutch_slip);
+    if slip.abs() > 1e-6 * last(&dr.motor_speed).abs() + 1e-9 {
+        push(
+            out,
+            "clutch locked after each hold",
+            format!("the clutch still slips {slip:.4e} rad/s at the end of the run"),
+        );
+    }
+}
+
+/// An upper bound of the belt's lowest period: the loop as a uniform string
+/// of its total mass and compliance, held at the drive and free at the
+/// take-up, rings at a quarter wave, T = 4 sqrt(m C); a drive that is free
+/// too (or a fixed take-up) only raises the frequency.
+pub fn lowest_period_bound(s: &Scenario) -> f64 {
+    let ring = conv_model::ring::discretise(s);
+    let compliance: f64 = ring.elements.iter().map(|e| 1.0 / e.stiffness).sum();
+    4.0 * (s.belt.total_mass() * compliance).sqrt()
+}
+
+/// F_1 - F_2 = resistance + net lift at constant speed; a gravity take-up
+/// holds its strand at F_t / 2; a fixed take-up keeps the loop's length.
+fn settled_statics(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
+    let t = &r.trace;
+    let d = &t.drives[0];
+    let (tight, loose) = (last(&d.tight_tension), last(&d.loose_tension));
+    let v = last(&d.output_speed) * f.rim;
+    let expected = f.resistance * (v / f.smoothing).tanh() + f.lift;
+    let strand = s.take_up.strand_tension();
+    let scale = f.resistance + f.lift.abs() + strand;
+    if ((tight - loose) - expected).abs() > STATICS * scale {
+        push(
+            out,
+            "settled statics",
+            format!(
+                "F1 - F2 = {:.6e} N at the end, statics give resistance + lift = {:.6e} N + {:.6e} N = {:.6e} N",
+                tight - loose,
+                f.resistance * (v / f.smoothing).tanh(),
+                f.lift,
+                expected
+            ),
+        );
+    }
+    let take_up_loose = s.take_up.at().element + 1 == s.belt.elements.len()
+        && s.take_up.at().end == conv_sema::scenario::End::End;
+    match &s.take_up {
+        TakeUp::Gravity { force, .. } if take_up_loose => {
+            if (loose - force.si / 2.0).abs() > STATICS * scale {
+                push(
+                    out,
+                    "settled statics",
+                    format!(
+                        "loose side {:.6e} N at the end, the gravity take-up gives F_t / 2 = {:.6e} N",
+                        loose,
+                        force.si / 2.0
+                    ),
+                );
+            }
+        }
+        TakeUp::Fixed { .. } => {
+            // The loop's length is fixed: sum over the elements of
+            // (T_final - T_rest) / k is zero once the damping forces have
+            // died out (the displacements telescope round the ring).
+            let ring = conv_model::ring::discretise(s);
+            let n = ring.len();
+            let tu = ring.take_up_element.unwrap_or(n - 1);
+            let mut rest = vec![0.0; n];
+            rest[tu] = strand;
+            for j in tu + 1..n {
+                rest[j] = rest[j - 1] - ring.nodes[j].gravity_force;
+            }
+            for j in (0..tu).rev() {
+                rest[j] = rest[j + 1] + ring.nodes[j + 1].gravity_force;
+            }
+            let (mut stretch, mut compliance) = (0.0, 0.0);
+            for (j, env) in r.summary.envelope.iter().enumerate() {
+                let k = ring.elements[j].stiffness;
+                stretch += (env.final_value - rest[j]) / k;
+                compliance += 1.0 / k;
+            }
+            let mean_change = stretch / compliance;
+            if mean_change.abs() > STATICS * scale {
+                push(
+                    out,
+                    "settled statics",
+                    format!(
+                        "the fixed take-up's loop changed length: the final tensions imply a mean change of {mean_change:.4e} N against rest"
+                    ),
+                );
+            }
+        }
+        TakeUp::Gravity { .. } => {}
+    }
+    let _ = BeltElement::Pulley;
+}
+
+/// The drive at the end: its torque balances the belt through the chain's
+/// efficiencies and damping; a VFD sits at its reference.
+fn settled_drive(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
+    let t = &r.trace;
+    let d = &t.drives[0];
+    let drive = &s.drives[0];
+    let (tight, loose) = (last(&d.tight_tension), last(&d.loose_tension));
+    let w_o = last(&d.output_speed);
+    let w_m = last(&d.motor_speed);
+    let i_g = if drive.gearbox.is_some() {
+        f.top_gear
+    } else {
+        1.0
+    };
+    // Output shaft: eta_g i_g T_mesh = L + C_o w_o, L = (F1 - F2) r_d / (i_r eta_r);
+    // input shaft: T_m = T_mesh + C_i w_i (clutch locked, constant speed).
+    let load = (tight - loose) * f.rim / f.reducer_efficiency;
+    let expected_torque =
+        (load + f.output_damping * w_o) / (f.gear_efficiency * i_g) + f.input_damping * w_m;
+    let motor_torque = last(&d.motor_torque);
+    if (motor_torque - expected_torque).abs() > STATICS * f.torque_scale.max(expected_torque.abs())
+    {
+        push(
+            out,
+            "settled drive",
+            format!(
+                "motor torque {motor_torque:.6e} N*m at the end; the belt and the drive chain need {expected_torque:.6e} N*m"
+            ),
+        );
+    }
+    if (w_m - i_g * w_o).abs() > 1e-6 * w_m.abs() + 1e-9 {
+        push(
+            out,
+            "settled drive",
+            format!(
+                "motor {w_m:.6e} rad/s and output shaft {w_o:.6e} rad/s do not turn as one through gear ratio {i_g}"
+            ),
+        );
+    }
+    match &drive.motor {
+        Motor::Vfd(v) => {
+            let target = v.rated_speed.si;
+            if ((w_m - target) / target).abs() > SPEED_CONTROL {
+                push(
+                    out,
+                    "speed control settles",
+                    format!(
+                        "VFD motor at {:.6} rpm at the end, its target is {:.6} rpm ({:+.3} %)",
+                        w_m * 30.0 / std::f64::consts::PI,
+                        target * 30.0 / std::f64::consts::PI,
+                        100.0 * (w_m - target) / target
+                    ),
+                );
+            }
+        }
+        Motor::Induction(m) => {
+            // On the Kloss curve (eq. 25) at the measured speed.
+            let n1 = m.synchronous_speed.si;
+            let (t_max, s_m) = (m.breakdown_torque.si, m.critical_slip.si);
+            let slip = (n1 - w_m) / n1;
+            let kloss = 2.0 * t_max * slip * s_m / (slip * slip + s_m * s_m);
+            if (kloss - motor_torque).abs() > 1e-6 * t_max {
+                push(
+                    out,
+                    "settled drive",
+                    format!(
+                        "motor torque {motor_torque:.6e} N*m is off its Kloss curve ({kloss:.6e} N*m at {w_m:.6e} rad/s)"
+                    ),
+                );
+            }
+        }
+    }
+}
+
+/// Compares a run with N units against the same conveyor with 2N: statics are
+/// exact for any N, so the settled values agree closely; the start's peaks
+/// differ by the lumping error of the belt's waves, bounded by `peak_bound`.
+pub fn compare_refined(coarse: &SimResult, fine: &SimResult, peak_bound: f64) -> Vec<Violation> {
+    let mut out = Vec::new();
+    let (a, b) = (&coarse.trace.drives[0], &fine.trace.drives[0]);
+    let scale = last(&a.tight_tension)
+        .abs()
+        .max(last(&a.loose_tension).abs());
+    for (name, x, y) in [
+        ("tight side", last(&a.tight_tension), last(&b.tight_tension)),
+        ("loose side", last(&a.loose_tension), last(&b.loose_tension)),
+    ] {
+        if (x - y).abs() > STATICS * scale {
+            push(
+                &mut out,
+                "N and 2N units agree",
+                format!("final {name}: {x:.6e} N with N units, {y:.6e} N with 2N"),
+            );
+        }
+    }
+    let (va, vb) = (last(&a.output_speed), last(&b.output_speed));
+    if (va - vb).abs() > SPEED_CONTROL * va.abs().max(1e-9) {
+        push(
+            &mut out,
+            "N and 2N units agree",
+            format!("final output speed: {va:.6e} rad/s with N units, {vb:.6e} with 2N"),
+        );
+    }
+    let peak = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (pa, pb) = (peak(&a.tight_tension), peak(&b.tight_tension));
+    if (pa - pb).abs() > peak_bound * pa.abs() {
+        push(
+            &mut out,
+            "N and 2N units agree",
+            format!(
+                "peak tight side: {pa:.6e} N with N units, {pb:.6e} N with 2N ({:+.2} %, bound {:.1} %)",
+                100.0 * (pb - pa) / pa,
+                100.0 * peak_bound
+            ),
+        );
+    }
+    out
+}
