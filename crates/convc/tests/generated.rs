@@ -144,7 +144,7 @@ belt {{
     resistance = {F} N
 }}
 take_up gravity {{ force = 40 kN   mass = 1500 kg   at = return.end }}
-start sine {{ target = 3 m/s   time = 12 s }}
+start sine {{ target = 3 m/s   time = 20 s }}
 simulate {{ until = end_of_start + 40 s   output_every = 100 ms   rtol = 1e-9   atol = 1e-10 m }}
 "#,
         L = CONVERGENCE_LENGTH,

@@ -878,7 +878,7 @@ pub fn generate(seed: u64) -> Conveyor {
             pretension: loose * 1.2,
         }
     };
-    // Settling after the start: five decay times of the lowest mode, at
+    // Settling after the start: six decay times of the lowest mode, at
     // least 5 s.
     let _ = end_of_start;
     // Without a hold after the last ramp the TCU closes the clutch's slip
@@ -887,7 +887,7 @@ pub fn generate(seed: u64) -> Conveyor {
         StartSpec::Segmented { steps, .. } => steps.last().map_or(0.0, |(ramp, _)| ramp / 4.0),
         StartSpec::Curve { .. } => 0.0,
     };
-    c.settle = (5.0 / (zeta * omega)).clamp(5.0, 40.0) + closing;
+    c.settle = (6.0 / (zeta * omega)).clamp(5.0, 150.0) + closing;
     c
 }
 

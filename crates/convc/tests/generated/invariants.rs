@@ -127,9 +127,17 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
         // Where the scenario's lift differs from the physical one, say so:
         // the language lifts everything in `mass` (finding 6 of issue 7).
         if (l - scenario_lift).abs() > STATICS * (facts.resistance + l.abs()) {
+            let d = &r.trace.drives[0];
+            let v = last(&d.output_speed) * facts.rim;
+            let with_scenario_lift =
+                facts.resistance * (v / facts.smoothing).tanh() + scenario_lift;
+            let closes = ((last(&d.tight_tension) - last(&d.loose_tension)) - with_scenario_lift)
+                .abs()
+                <= STATICS * (facts.resistance + scenario_lift.abs() + s.take_up.strand_tension());
             for v in out.iter_mut().filter(|v| v.invariant == "settled statics") {
                 v.detail.push_str(&format!(
-                    " (the scenario's own lift, idlers included, is {scenario_lift:.6e} N)"
+                    " (the scenario's own lift, idlers included, is {scenario_lift:.6e} N; with it statics {})",
+                    if closes { "close: the idlers are lifted" } else { "do not close either" }
                 ));
             }
         }
