@@ -60,8 +60,12 @@ fn generated_scenarios_satisfy_every_invariant() {
                 conv_sim::write_outputs(result, &scenario, &dir).expect("writable run");
             }
         }
+        let residual = o.result.as_ref().map_or(f64::NAN, |r| {
+            let e = &r.summary.energy;
+            e.residual / e.motor_work.abs().max(f64::MIN_POSITIVE)
+        });
         println!(
-            "seed {seed}: {} violation(s), {:.2} s",
+            "seed {seed}: {} violation(s), {:.2} s, energy residual {residual:.2e} of motor work",
             o.violations.len(),
             started.elapsed().as_secs_f64()
         );

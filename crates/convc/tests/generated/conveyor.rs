@@ -859,7 +859,9 @@ pub fn generate(seed: u64) -> Conveyor {
     // margin of 2.5 to 4 (eq. 13), and keeps the belt in tension where it
     // hangs lowest at rest.
     let euler = (pulley_friction * pulley_wrap_deg.to_radians()).exp();
-    let drive_force = c.resistance + lift_force.max(0.0) + m_b * a_peak;
+    // At rest the resistance is zero (it is smoothed through v = 0), so a
+    // downhill belt hangs on the pulley with its whole net lift.
+    let drive_force = (c.resistance + lift_force.max(0.0)).max(-lift_force) + m_b * a_peak;
     let margin = r.uniform(2.5, 4.0);
     let hang = c
         .segments
@@ -874,8 +876,12 @@ pub fn generate(seed: u64) -> Conveyor {
             mass: force / G_N * r.uniform(0.3, 1.0),
         }
     } else {
+        // A fixed take-up keeps the loop's length, so the loose side falls
+        // while the tight side rises: by about half the added drive force in
+        // a uniform loop, twice that with the start's dynamic overshoot
+        // (finding 8 of issue 7: the running loose side, not the pretension).
         TakeUpSpec::Fixed {
-            pretension: loose * 1.2,
+            pretension: loose + drive_force,
         }
     };
     // Settling after the start: six decay times of the lowest mode, at
@@ -887,7 +893,34 @@ pub fn generate(seed: u64) -> Conveyor {
         StartSpec::Segmented { steps, .. } => steps.last().map_or(0.0, |(ramp, _)| ramp / 4.0),
         StartSpec::Curve { .. } => 0.0,
     };
-    c.settle = (6.0 / (zeta * omega)).clamp(5.0, 150.0) + closing;
+    // A VFD's speed loop settles with the time constant J / K_p of the
+    // whole drive reduced to the motor (the default gain gives full torque
+    // at 10 % speed error).
+    let speed_loop = match &c.motor {
+        MotorSpec::Vfd {
+            rated,
+            max_torque,
+            rotor_inertia,
+            speed_gain,
+        } => {
+            let gain = speed_gain.unwrap_or(max_torque / (0.1 * rated));
+            let ratio = c.reducer_ratio
+                * c.gearbox
+                    .as_ref()
+                    .and_then(|g| g.gears.last().copied())
+                    .unwrap_or(1.0);
+            let rim = pulley_radius / ratio;
+            let inertia = rotor_inertia
+                + (reducer_inertia + pulley_inertia) / (ratio * ratio)
+                + m_b * rim * rim;
+            inertia / gain
+        }
+        MotorSpec::Kloss { .. } => 0.0,
+    };
+    c.settle = (6.0 / (zeta * omega))
+        .max(6.0 * speed_loop)
+        .clamp(5.0, 150.0)
+        + closing;
     c
 }
 

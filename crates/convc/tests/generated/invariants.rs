@@ -156,13 +156,24 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
 /// Motor work = change of stored energy + every loss.
 fn energy(r: &SimResult, out: &mut Vec<Violation>) {
     let e = &r.summary.energy;
-    if !(e.relative_residual.abs() <= ENERGY_RESIDUAL) {
+    // Relative to the gross energy that flowed: on a downhill belt the motor
+    // may do little work while gravity releases much more into the losses,
+    // and the residual is an error of those flows, not of the motor work.
+    let gross = e.motor_work.abs()
+        + e.stored_change.abs()
+        + e.clutch_heat.abs()
+        + e.drive_losses.abs()
+        + e.belt_damping.abs()
+        + e.resistance_work.abs()
+        + e.events.abs();
+    let relative = e.residual / gross.max(f64::MIN_POSITIVE);
+    if !(relative.abs() <= ENERGY_RESIDUAL) {
         push(
             out,
             "energy balance",
             format!(
-                "relative residual {:.3e} (residual {:.4e} J of motor work {:.4e} J) above {ENERGY_RESIDUAL:e}",
-                e.relative_residual, e.residual, e.motor_work
+                "residual {:.4e} J is {relative:.3e} of the {gross:.4e} J that flowed (motor work {:.4e} J), above {ENERGY_RESIDUAL:e}",
+                e.residual, e.motor_work
             ),
         );
     }
