@@ -115,6 +115,19 @@ fn n_and_2n_units_agree() {
         let fine = run_text("fine.conv", &c.refined(2).to_conv());
         match (coarse, fine) {
             (Ok((_, a)), Ok((_, b))) => {
+                let peak = |r: &conv_sim::SimResult| {
+                    r.trace.drives[0]
+                        .tight_tension
+                        .iter()
+                        .copied()
+                        .fold(f64::NEG_INFINITY, f64::max)
+                };
+                println!(
+                    "seed {}: {} units, peak tight side {:+.3} % with 2N",
+                    c.seed,
+                    c.total_units(),
+                    100.0 * (peak(&b) / peak(&a) - 1.0)
+                );
                 for v in invariants::compare_refined(&a, &b, REFINEMENT_PEAK_BOUND) {
                     failures.push(format!("seed {}: [{}] {}", c.seed, v.invariant, v.detail));
                 }

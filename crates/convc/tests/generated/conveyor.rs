@@ -806,7 +806,12 @@ pub fn generate(seed: u64) -> Conveyor {
                 k3: capacity * f3 / sum / (friction * d * d * d),
                 touch_point,
                 max_travel,
-                actuator_time: r.uniform(0.02, 0.1),
+                // The actuator must have retracted before the gap closes:
+                // eight time constants within open + neutral + select +
+                // engage_gear leave e^-8 of the travel.
+                actuator_time: r
+                    .uniform(0.02, 0.1)
+                    .min(shift.map_or(0.5, |s| s[1] + s[2] + s[3] + s[4]) / 8.0),
             }
         } else {
             ClutchSpec::TorqueControlled {

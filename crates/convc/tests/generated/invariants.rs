@@ -425,11 +425,23 @@ fn settled_drive(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation
     } else {
         1.0
     };
-    // Output shaft: eta_g i_g T_mesh = L + C_o w_o, L = (F1 - F2) r_d / (i_r eta_r);
-    // input shaft: T_m = T_mesh + C_i w_i (clutch locked, constant speed).
-    let load = (tight - loose) * f.rim / f.reducer_efficiency;
+    // A transmission stage loses (1 - eta) of the power it passes, whichever
+    // way it flows: the torque on the side the power comes from is the
+    // other side's divided by eta when it flows toward the belt, multiplied
+    // by eta when the belt drives the motor (a downhill belt).
+    let through = |torque: f64, eta: f64| {
+        if torque * w_o >= 0.0 {
+            torque / eta
+        } else {
+            torque * eta
+        }
+    };
+    // Output shaft: i_g T_mesh = L + C_o w_o (through eta_g), with
+    // L = (F1 - F2) r_d / i_r through eta_r; input shaft: T_m = T_mesh + C_i w_i
+    // (clutch locked, constant speed).
+    let load = through((tight - loose) * f.rim, f.reducer_efficiency);
     let expected_torque =
-        (load + f.output_damping * w_o) / (f.gear_efficiency * i_g) + f.input_damping * w_m;
+        through(load + f.output_damping * w_o, f.gear_efficiency) / i_g + f.input_damping * w_m;
     let motor_torque = last(&d.motor_torque);
     if (motor_torque - expected_torque).abs() > STATICS * f.torque_scale.max(expected_torque.abs())
     {
