@@ -136,6 +136,12 @@ pub struct Conveyor {
 
 /// The language's segment field for idler mass, if it has one.
 pub fn idler_field() -> Option<&'static str> {
+    // CONVC_GENERATED_IDLER_FIELD=NAME writes the idlers into NAME even
+    // where the language does not know it yet (to write a fixture for a
+    // branch that adds it).
+    if let Ok(name) = std::env::var("CONVC_GENERATED_IDLER_FIELD") {
+        return Some(Box::leak(name.into_boxed_str()));
+    }
     ["idler_mass", "idlers", "idler_rollers", "rollers"]
         .into_iter()
         .find(|name| conv_sema::schema::SEGMENT.field(name).is_some())
