@@ -61,11 +61,10 @@ fn generated_scenarios_satisfy_every_invariant() {
             }
         }
         let residual = o.result.as_ref().map_or(f64::NAN, |r| {
-            let e = &r.summary.energy;
-            e.residual / e.motor_work.abs().max(f64::MIN_POSITIVE)
+            invariants::gross_relative_residual(&r.summary.energy).0
         });
         println!(
-            "seed {seed}: {} violation(s), {:.2} s, energy residual {residual:.2e} of motor work",
+            "seed {seed}: {} violation(s), {:.2} s, energy residual {residual:.2e} of the gross flow",
             o.violations.len(),
             started.elapsed().as_secs_f64()
         );

@@ -879,7 +879,10 @@ pub fn generate(seed: u64) -> Conveyor {
         .iter()
         .map(|s| s.belt * G_N * s.lift.abs())
         .sum::<f64>();
-    let loose = (margin * drive_force / (euler - 1.0)).max(3.0 * hang + c.resistance);
+    // On a downhill belt at rest the head side is the low one, F_2 + G
+    // (G < 0), so the loose side carries |G| on top.
+    let loose = (margin * drive_force / (euler - 1.0) + (-lift_force).max(0.0))
+        .max(3.0 * hang + c.resistance);
     c.take_up = if r.chance(0.7) {
         let force = 2.0 * loose;
         TakeUpSpec::Gravity {

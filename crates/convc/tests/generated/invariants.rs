@@ -156,17 +156,7 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
 /// Motor work = change of stored energy + every loss.
 fn energy(r: &SimResult, out: &mut Vec<Violation>) {
     let e = &r.summary.energy;
-    // Relative to the gross energy that flowed: on a downhill belt the motor
-    // may do little work while gravity releases much more into the losses,
-    // and the residual is an error of those flows, not of the motor work.
-    let gross = e.motor_work.abs()
-        + e.stored_change.abs()
-        + e.clutch_heat.abs()
-        + e.drive_losses.abs()
-        + e.belt_damping.abs()
-        + e.resistance_work.abs()
-        + e.events.abs();
-    let relative = e.residual / gross.max(f64::MIN_POSITIVE);
+    let (relative, gross) = gross_relative_residual(e);
     if !(relative.abs() <= ENERGY_RESIDUAL) {
         push(
             out,
@@ -177,6 +167,21 @@ fn energy(r: &SimResult, out: &mut Vec<Violation>) {
             ),
         );
     }
+}
+
+/// The energy residual relative to the gross energy that flowed, and that
+/// gross flow. On a downhill belt the motor may do little work while gravity
+/// releases much more into the losses, and the residual is an error of those
+/// flows, not of the motor work alone.
+pub fn gross_relative_residual(e: &conv_sim::summary::EnergyBalance) -> (f64, f64) {
+    let gross = e.motor_work.abs()
+        + e.stored_change.abs()
+        + e.clutch_heat.abs()
+        + e.drive_losses.abs()
+        + e.belt_damping.abs()
+        + e.resistance_work.abs()
+        + e.events.abs();
+    (e.residual / gross.max(f64::MIN_POSITIVE), gross)
 }
 
 /// No loss may be negative: the clutch heat never decreases and the clutch
