@@ -1,0 +1,150 @@
+//! Latency of the language server on a large document: from the moment the
+//! last change is written to the server's input to the arrival of the
+//! diagnostics of that version. The server runs in process on the same
+//! framing and threads as `convc-lsp` on stdio.
+//!
+//! `cargo bench -p conv-lsp --bench latency` (release). Prints the median and
+//! the 99th percentile over `CONV_LSP_BENCH_EDITS` single edits (default 100),
+//! each waited for, and over bursts of 50 changes sent back to back.
+//! Results go to docs/performance.md.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::Client;
+use serde_json::json;
+use std::time::{Duration, Instant};
+
+const URI: &str = "file:///tmp/convc-lsp-latency.conv";
+
+/// A scenario of about `lines` lines and 80 bytes a line (161 KB at 2,000
+/// lines, the size of the issue's measurement): many belt segments, each
+/// with a constant and a comment, and a full drive.
+pub fn big_document(lines: usize) -> String {
+    let mut s = String::from(
+        "scenario \"big\" { title = \"a long overland conveyor, generated for the latency benchmark\" }\n\
+drive head {\n  motor induction { synchronous_speed = 1500 rpm  rated_speed = 1485 rpm  breakdown_torque = 4456.67 N*m  critical_slip = 0.0416 }\n\
+  clutch torque_controlled { capacity = 4000 N*m }\n\
+  gearbox amt { input_inertia = 0.135 kg*m^2  output_inertia = 10 kg*m^2  input_damping = 0.03 N*m*s/rad  output_damping = 0.03 N*m*s/rad\n    gears = [14.28, 10.62, 7.87, 5.87, 4.375, 3.26, 2.43, 1.8] }\n\
+  reducer { ratio = 10  inertia = 31.5 kg*m^2 }\n  pulley { radius = 0.5 m  friction = 0.6 }\n}\n",
+    );
+    let fixed = s.lines().count() + 30;
+    let segments = lines.saturating_sub(fixed).div_ceil(9);
+    for i in 0..segments {
+        s.push_str(&format!(
+            "let seg_mass_{i} = 2 t + {i} kg   // belt and idler mass of section {i:>4}, from the survey\n"
+        ));
+    }
+    s.push_str("belt {\n");
+    for i in 0..segments {
+        s.push_str(&format!(
+            "  // section {i:>4}: carry strand between idler stations, as surveyed in the field\n  segment s{i} {{\n    mass = seg_mass_{i}          // per section, idlers included\n    load = 3 t                  // material on the section at full load\n    units = 2                   // lumped masses\n    length = 50 m               // between stations\n    lift = 0.5 m                // rise over the section\n  }}\n"
+        ));
+    }
+    s.push_str("  pulley tail { mass = 2632 kg }\n  segment ret { mass = 57876 kg  units = 10 }\n");
+    s.push_str("  stiffness = 2e7 N/m per loop\n  damping = 11928 N*s/m per loop\n  resistance = 50819 N\n}\n");
+    s.push_str("take_up gravity { force = 66540 N  mass = 3000 kg  at = ret.end }\n");
+    s.push_str("start segmented {\n");
+    for g in 1..=8 {
+        s.push_str(&format!("  gear {g} {{ ramp = 10 s  hold = 3 s }}\n"));
+    }
+    s.push_str("}\nsimulate { until = end_of_start + 5 s }\nprobe front = s0.unit[1]\n");
+    s
+}
+
+fn percentile(sorted: &[Duration], p: f64) -> Duration {
+    let i = ((sorted.len() as f64 - 1.0) * p).round() as usize;
+    sorted[i]
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.1} ms", d.as_secs_f64() * 1000.0)
+}
+
+/// One edit of the `units = 2` of a segment to `units = 3` or back: the text
+/// changes every time and stays a clean scenario.
+fn edit(text: &str, version: i64) -> serde_json::Value {
+    // The line of the `units` field of section (version % 100).
+    let section = (version % 100) as usize;
+    let marker = format!("  segment s{section} {{\n");
+    let at = text.find(&marker).expect("the section exists");
+    let line = text[..at].matches('\n').count() + 3;
+    let digit = if version % 2 == 0 { "3" } else { "2" };
+    json!({ "textDocument": { "uri": URI, "version": version }, "contentChanges": [
+        { "range": { "start": { "line": line, "character": 12 }, "end": { "line": line, "character": 13 } }, "text": digit }
+    ] })
+}
+
+fn main() {
+    let edits: usize = std::env::var("CONV_LSP_BENCH_EDITS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(100);
+    let text = big_document(2000);
+    println!(
+        "document: {} lines, {} bytes",
+        text.lines().count(),
+        text.len()
+    );
+
+    // The check alone, as the server before this change ran it per change.
+    let mut check_times = Vec::new();
+    for _ in 0..10 {
+        let start = Instant::now();
+        let d = conv_lsp::diagnostics::check(URI, &text, true);
+        check_times.push(start.elapsed());
+        std::hint::black_box(d);
+    }
+    check_times.sort();
+    println!(
+        "check pipeline alone: median {}",
+        ms(percentile(&check_times, 0.5))
+    );
+
+    let mut client = Client::start();
+    let opened = client.open(URI, &text, 1);
+    println!(
+        "diagnostics on the clean document: {}",
+        opened["diagnostics"].as_array().map_or(0, Vec::len)
+    );
+
+    let mut single = Vec::new();
+    let mut version = 1;
+    for _ in 0..edits {
+        version += 1;
+        let change = edit(&text, version);
+        let start = Instant::now();
+        client.notify("textDocument/didChange", change);
+        client.publish(URI, version);
+        single.push(start.elapsed());
+        client.seen.clear();
+    }
+    single.sort();
+    println!(
+        "single edit -> diagnostics ({} edits): p50 {}, p99 {}, max {}",
+        single.len(),
+        ms(percentile(&single, 0.5)),
+        ms(percentile(&single, 0.99)),
+        ms(*single.last().unwrap())
+    );
+
+    let mut bursts = Vec::new();
+    for _ in 0..10 {
+        let mut last = Instant::now();
+        for _ in 0..50 {
+            version += 1;
+            last = Instant::now();
+            client.notify("textDocument/didChange", edit(&text, version));
+        }
+        client.publish(URI, version);
+        bursts.push(last.elapsed());
+        client.seen.clear();
+    }
+    bursts.sort();
+    println!(
+        "burst of 50 changes, last change -> diagnostics (10 bursts): p50 {}, max {}",
+        ms(percentile(&bursts, 0.5)),
+        ms(*bursts.last().unwrap())
+    );
+    assert_eq!(client.shutdown(), 0);
+}

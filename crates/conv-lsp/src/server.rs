@@ -1,0 +1,511 @@
+//! The server's state machine: the LSP lifecycle, open documents, and the
+//! scheduling of checks.
+//!
+//! Threads: a reader decodes frames into [`Event`]s, a writer sends what the
+//! server queues, one worker runs checks, and the main loop (this module)
+//! owns all state. Every handler runs under `catch_unwind`: a panic answers
+//! its request with an internal error (or is logged, for a notification)
+//! and the server keeps serving, as rust-analyzer does.
+//!
+//! Checks are scheduled, not run per change: a change only edits the text
+//! and marks the document dirty. When the worker is idle, the main loop
+//! first takes every event already queued (so a burst of changes folds into
+//! one text) and then sends the worker the latest text of a dirty document.
+//! A result for a generation that is no longer current is dropped and the
+//! latest text is checked next, so at most one stale check runs after the
+//! last change, and no intermediate version is ever checked or published.
+
+use crate::diagnostics;
+use crate::document::{Document, Position};
+use crate::message::{self, error_code, Incoming};
+use crate::uri::{locate, Location};
+use lsp_types as lsp;
+use serde_json::{json, Value};
+use std::collections::{BTreeSet, HashMap, HashSet};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::mpsc::{Receiver, Sender};
+use std::sync::Arc;
+
+/// What the main loop reacts to.
+pub enum Event {
+    Message(Incoming),
+    /// Bytes that were not a framed message; already skipped by the reader.
+    FramingError(String),
+    InputEnded,
+    InputFailed(std::io::Error),
+    Checked(CheckResult),
+}
+
+/// A check for the worker.
+pub struct Job {
+    pub uri: String,
+    pub generation: u64,
+    pub text: Arc<str>,
+    pub related_information: bool,
+}
+
+/// What the worker found; `Err` holds the message of a panic.
+pub struct CheckResult {
+    pub uri: String,
+    pub generation: u64,
+    pub text: Arc<str>,
+    pub outcome: Result<Vec<lsp::Diagnostic>, String>,
+}
+
+/// The analyses the server runs: the real ones by default. Tests replace
+/// them to make a check slow, count checks, or panic on purpose.
+#[derive(Clone, Copy)]
+pub struct Analysis {
+    /// URI, text, related information supported -> diagnostics.
+    pub check: fn(&str, &str, bool) -> Vec<lsp::Diagnostic>,
+    pub hover: fn(&Document, Position) -> Option<String>,
+}
+
+impl Default for Analysis {
+    fn default() -> Self {
+        Analysis {
+            check: diagnostics::check,
+            hover: crate::hover::hover,
+        }
+    }
+}
+
+/// Runs checks until the job channel closes. A panic in the checker is
+/// caught and returned as the job's outcome.
+pub fn worker(jobs: Receiver<Job>, events: Sender<Event>, analysis: Analysis) {
+    for job in jobs {
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            (analysis.check)(&job.uri, &job.text, job.related_information)
+        }))
+        .map_err(|p| panic_message(p.as_ref()));
+        let result = CheckResult {
+            uri: job.uri,
+            generation: job.generation,
+            text: job.text,
+            outcome,
+        };
+        if events.send(Event::Checked(result)).is_err() {
+            return;
+        }
+    }
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "a panic without a message".to_string()
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lifecycle {
+    Uninitialized,
+    Running,
+    /// `shutdown` was answered; only `exit` is accepted now.
+    ShuttingDown,
+    /// Stop with this process exit status (0 after `shutdown`, 1 otherwise,
+    /// as the specification asks).
+    Exited(i32),
+}
+
+pub struct Server {
+    analysis: Analysis,
+    lifecycle: Lifecycle,
+    related_information: bool,
+    documents: HashMap<String, Document>,
+    /// Documents whose current text has not been checked and published.
+    dirty: BTreeSet<String>,
+    /// The check the worker is running: URI and generation.
+    in_flight: Option<(String, u64)>,
+    /// The last text checked per document and its diagnostics, reused when
+    /// the text comes back unchanged (an undo, a change that changes
+    /// nothing, a save).
+    last_checked: HashMap<String, (Arc<str>, Vec<lsp::Diagnostic>)>,
+    /// The generation given to the next opened or changed text; one counter
+    /// for all documents, so a reopened document never reuses a generation.
+    next_generation: u64,
+    /// URIs whose "not a local file" note was already logged.
+    noted_uris: HashSet<String>,
+    out: Sender<Value>,
+    jobs: Sender<Job>,
+}
+
+impl Server {
+    pub fn new(out: Sender<Value>, jobs: Sender<Job>, analysis: Analysis) -> Self {
+        Server {
+            analysis,
+            lifecycle: Lifecycle::Uninitialized,
+            related_information: false,
+            documents: HashMap::new(),
+            dirty: BTreeSet::new(),
+            in_flight: None,
+            last_checked: HashMap::new(),
+            next_generation: 1,
+            noted_uris: HashSet::new(),
+            out,
+            jobs,
+        }
+    }
+
+    /// Serves until `exit` or the end of the input; returns the exit status.
+    pub fn run(&mut self, events: Receiver<Event>) -> i32 {
+        while let Ok(event) = events.recv() {
+            self.on_event(event);
+            // Everything already queued is applied before a check starts.
+            while let Lifecycle::Running | Lifecycle::Uninitialized | Lifecycle::ShuttingDown =
+                self.lifecycle
+            {
+                match events.try_recv() {
+                    Ok(event) => self.on_event(event),
+                    Err(_) => break,
+                }
+            }
+            if let Lifecycle::Exited(code) = self.lifecycle {
+                return code;
+            }
+            self.dispatch();
+        }
+        1
+    }
+
+    fn send(&self, message: Value) {
+        // The writer ends only when the client has gone; then there is
+        // nobody to tell.
+        let _ = self.out.send(message);
+    }
+
+    fn log(&self, kind: u8, text: impl Into<String>) {
+        self.send(message::log(kind, text));
+    }
+
+    fn on_event(&mut self, event: Event) {
+        match event {
+            Event::Message(Incoming::Request { id, method, params }) => {
+                let answer = catch_unwind(AssertUnwindSafe(|| self.request(&method, params)));
+                let response = match answer {
+                    Ok(Ok(result)) => message::response_ok(id, result),
+                    Ok(Err((code, text))) => message::response_error(id, code, text),
+                    Err(panic) => {
+                        let text = format!(
+                            "convc-lsp failed while handling `{method}`: {}; the server keeps running",
+                            panic_message(panic.as_ref())
+                        );
+                        self.log(1, text.clone());
+                        message::response_error(id, error_code::INTERNAL_ERROR, text)
+                    }
+                };
+                self.send(response);
+            }
+            Event::Message(Incoming::Notification { method, params }) => {
+                let handled = catch_unwind(AssertUnwindSafe(|| self.notification(&method, params)));
+                if let Err(panic) = handled {
+                    self.log(
+                        1,
+                        format!(
+                            "convc-lsp failed while handling `{method}`: {}; the server keeps running",
+                            panic_message(panic.as_ref())
+                        ),
+                    );
+                }
+            }
+            Event::Message(Incoming::Response) => {}
+            Event::Message(Incoming::Invalid { id, code, message }) => {
+                self.log(2, format!("convc-lsp: a bad message: {message}"));
+                self.send(message::response_error(id, code, message));
+            }
+            Event::FramingError(reason) => {
+                self.log(2, format!("convc-lsp: unreadable input: {reason}"));
+            }
+            Event::InputEnded => {
+                let code = if self.lifecycle == Lifecycle::ShuttingDown {
+                    0
+                } else {
+                    1
+                };
+                self.lifecycle = Lifecycle::Exited(code);
+            }
+            Event::InputFailed(e) => {
+                eprintln!("convc-lsp: cannot read the input: {e}");
+                self.lifecycle = Lifecycle::Exited(1);
+            }
+            Event::Checked(result) => self.on_checked(result),
+        }
+    }
+
+    fn request(&mut self, method: &str, params: Value) -> Result<Value, (i32, String)> {
+        match (self.lifecycle, method) {
+            (Lifecycle::Uninitialized, "initialize") => self.initialize(params),
+            (Lifecycle::Uninitialized, _) => Err((
+                error_code::SERVER_NOT_INITIALIZED,
+                format!("`{method}` before `initialize`"),
+            )),
+            (Lifecycle::ShuttingDown | Lifecycle::Exited(_), _) => Err((
+                error_code::INVALID_REQUEST,
+                format!("`{method}` after `shutdown`: the server accepts only `exit` now"),
+            )),
+            (Lifecycle::Running, "initialize") => Err((
+                error_code::INVALID_REQUEST,
+                "`initialize` was already received".to_string(),
+            )),
+            (Lifecycle::Running, "shutdown") => {
+                self.lifecycle = Lifecycle::ShuttingDown;
+                Ok(Value::Null)
+            }
+            (Lifecycle::Running, "textDocument/hover") => self.hover(params),
+            (Lifecycle::Running, _) => Err((
+                error_code::METHOD_NOT_FOUND,
+                format!("convc-lsp does not handle `{method}`"),
+            )),
+        }
+    }
+
+    fn initialize(&mut self, params: Value) -> Result<Value, (i32, String)> {
+        self.related_information = params
+            .pointer("/capabilities/textDocument/publishDiagnostics/relatedInformation")
+            .and_then(Value::as_bool)
+            .unwrap_or(false);
+        self.lifecycle = Lifecycle::Running;
+        let capabilities = lsp::ServerCapabilities {
+            text_document_sync: Some(lsp::TextDocumentSyncCapability::Options(
+                lsp::TextDocumentSyncOptions {
+                    open_close: Some(true),
+                    change: Some(lsp::TextDocumentSyncKind::INCREMENTAL),
+                    ..lsp::TextDocumentSyncOptions::default()
+                },
+            )),
+            hover_provider: Some(lsp::HoverProviderCapability::Simple(true)),
+            position_encoding: Some(lsp::PositionEncodingKind::UTF16),
+            ..lsp::ServerCapabilities::default()
+        };
+        Ok(json!({
+            "capabilities": capabilities,
+            "serverInfo": { "name": "convc-lsp", "version": env!("CARGO_PKG_VERSION") },
+        }))
+    }
+
+    fn hover(&mut self, params: Value) -> Result<Value, (i32, String)> {
+        let uri = text_document_uri(&params).map_err(invalid_params)?;
+        let pos = position(params.get("position")).map_err(invalid_params)?;
+        let Some(doc) = self.documents.get(uri) else {
+            return Ok(Value::Null);
+        };
+        Ok(match (self.analysis.hover)(doc, pos) {
+            Some(text) => json!({ "contents": { "kind": "markdown", "value": text } }),
+            None => Value::Null,
+        })
+    }
+
+    fn notification(&mut self, method: &str, params: Value) {
+        if method == "exit" {
+            let code = if self.lifecycle == Lifecycle::ShuttingDown {
+                0
+            } else {
+                1
+            };
+            self.lifecycle = Lifecycle::Exited(code);
+            return;
+        }
+        if self.lifecycle != Lifecycle::Running {
+            // The specification drops notifications before `initialize`
+            // and after `shutdown`.
+            return;
+        }
+        let outcome = match method {
+            "textDocument/didOpen" => self.did_open(&params),
+            "textDocument/didChange" => self.did_change(&params),
+            "textDocument/didClose" => self.did_close(&params),
+            // `$/cancelRequest`: requests are answered as they arrive, so
+            // there is nothing left to cancel. Other notifications are not
+            // used by this server.
+            _ => Ok(()),
+        };
+        if let Err(reason) = outcome {
+            self.log(1, format!("convc-lsp: ignored `{method}`: {reason}"));
+        }
+    }
+
+    fn did_open(&mut self, params: &Value) -> Result<(), String> {
+        let uri = text_document_uri(params)?.to_string();
+        let doc = params.get("textDocument").ok_or("no `textDocument`")?;
+        let text = doc
+            .get("text")
+            .and_then(Value::as_str)
+            .ok_or("no `textDocument.text` string")?;
+        let version = version(doc);
+        if let Location::NotAFile(reason) = locate(&uri) {
+            if self.noted_uris.insert(uri.clone()) {
+                self.log(
+                    3,
+                    format!(
+                        "convc-lsp: {uri}: {reason}; the document is checked from its text alone"
+                    ),
+                );
+            }
+        }
+        let mut document = Document::new(text.to_string(), version);
+        document.generation = self.generation();
+        self.documents.insert(uri.clone(), document);
+        self.dirty.insert(uri);
+        Ok(())
+    }
+
+    fn did_change(&mut self, params: &Value) -> Result<(), String> {
+        let uri = text_document_uri(params)?;
+        let new_version = params.get("textDocument").map(version);
+        let changes = params
+            .get("contentChanges")
+            .and_then(Value::as_array)
+            .ok_or("no `contentChanges` list")?;
+        // All changes are read before any is applied, so that a bad one
+        // leaves the document as it was.
+        let mut edits = Vec::with_capacity(changes.len());
+        for change in changes {
+            let text = change
+                .get("text")
+                .and_then(Value::as_str)
+                .ok_or("a content change without `text`")?;
+            let range = match change.get("range") {
+                None | Some(Value::Null) => None,
+                Some(r) => Some((position(r.get("start"))?, position(r.get("end"))?)),
+            };
+            edits.push((range, text));
+        }
+        let generation = self.generation();
+        let doc = self
+            .documents
+            .get_mut(uri)
+            .ok_or_else(|| format!("`{uri}` is not open"))?;
+        for (range, text) in edits {
+            doc.apply(range, text);
+        }
+        if let Some(v) = new_version {
+            doc.version = v;
+        }
+        doc.generation = generation;
+        self.dirty.insert(uri.to_string());
+        Ok(())
+    }
+
+    fn generation(&mut self) -> u64 {
+        self.next_generation += 1;
+        self.next_generation
+    }
+
+    fn did_close(&mut self, params: &Value) -> Result<(), String> {
+        let uri = text_document_uri(params)?.to_string();
+        self.documents.remove(&uri);
+        self.dirty.remove(&uri);
+        self.last_checked.remove(&uri);
+        self.publish(&uri, None, Vec::new());
+        Ok(())
+    }
+
+    /// Starts the next check if the worker is idle.
+    fn dispatch(&mut self) {
+        while self.in_flight.is_none() {
+            let Some(uri) = self.dirty.pop_first() else {
+                return;
+            };
+            let Some(doc) = self.documents.get(&uri) else {
+                continue;
+            };
+            if let Some((text, diagnostics)) = self.last_checked.get(&uri) {
+                if **text == *doc.text() {
+                    self.publish(&uri, Some(doc.version), diagnostics.clone());
+                    continue;
+                }
+            }
+            let job = Job {
+                uri: uri.clone(),
+                generation: doc.generation,
+                text: Arc::from(doc.text()),
+                related_information: self.related_information,
+            };
+            self.in_flight = Some((uri, doc.generation));
+            if self.jobs.send(job).is_err() {
+                // The worker is gone (it cannot panic: checks run under
+                // `catch_unwind`); say so instead of waiting forever.
+                self.log(1, "convc-lsp: the checking thread has stopped");
+                self.in_flight = None;
+                return;
+            }
+        }
+    }
+
+    fn on_checked(&mut self, result: CheckResult) {
+        self.in_flight = None;
+        let current = self
+            .documents
+            .get(&result.uri)
+            .map(|d| (d.generation, d.version));
+        match result.outcome {
+            Ok(diagnostics) => {
+                if current.map(|c| c.0) == Some(result.generation) {
+                    self.publish(&result.uri, current.map(|c| c.1), diagnostics.clone());
+                }
+                if current.is_some() {
+                    self.last_checked
+                        .insert(result.uri, (result.text, diagnostics));
+                }
+            }
+            Err(panic) => {
+                self.log(
+                    1,
+                    format!("convc-lsp: the check of {} failed: {panic}", result.uri),
+                );
+                if current.map(|c| c.0) == Some(result.generation) {
+                    let shown = vec![diagnostics::internal_error(&panic)];
+                    self.publish(&result.uri, current.map(|c| c.1), shown);
+                }
+            }
+        }
+    }
+
+    fn publish(&self, uri: &str, version: Option<i32>, diagnostics: Vec<lsp::Diagnostic>) {
+        let mut params = json!({ "uri": uri, "diagnostics": diagnostics });
+        if let Some(v) = version {
+            params["version"] = json!(v);
+        }
+        self.send(message::notification(
+            "textDocument/publishDiagnostics",
+            params,
+        ));
+    }
+}
+
+fn invalid_params(reason: String) -> (i32, String) {
+    (error_code::INVALID_PARAMS, reason)
+}
+
+fn text_document_uri(params: &Value) -> Result<&str, String> {
+    params
+        .pointer("/textDocument/uri")
+        .and_then(Value::as_str)
+        .ok_or_else(|| "no `textDocument.uri` string".to_string())
+}
+
+fn version(text_document: &Value) -> i32 {
+    text_document
+        .get("version")
+        .and_then(Value::as_i64)
+        .and_then(|v| i32::try_from(v).ok())
+        .unwrap_or(0)
+}
+
+fn position(value: Option<&Value>) -> Result<Position, String> {
+    let value = value.ok_or("a range or position is missing")?;
+    let field = |name: &str| {
+        value
+            .get(name)
+            .and_then(Value::as_u64)
+            .and_then(|n| u32::try_from(n).ok())
+            .ok_or_else(|| format!("a position without a whole `{name}`"))
+    };
+    Ok(Position {
+        line: field("line")?,
+        character: field("character")?,
+    })
+}
