@@ -28,9 +28,28 @@ pub const CODE_UNTERMINATED_COMMENT: &str = "conv::syntax::unterminated_comment"
 pub const CODE_UNTERMINATED_STRING: &str = "conv::syntax::unterminated_string";
 pub const CODE_UNCLOSED_BLOCK: &str = "conv::syntax::unclosed_block";
 
+/// Serialises pest parses: pest's error-detail switch is one global flag,
+/// read when a parse starts, so a parse must set it and start without
+/// another thread switching it in between.
+static PEST_DETAIL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Parses one item. Literal tokens ("`}`", "`=`") in messages need pest's
+/// attempt tracking, which makes a parse about twice as slow (the language
+/// server checks on every change); an item is therefore parsed without it
+/// first, and only an item that fails is parsed again with it, for its
+/// message. A successful parse does not depend on the tracking, and the
+/// failing parse is the same parse as before, so the tree and every message
+/// are unchanged.
+fn parse_item(rest: &str) -> Result<pest::iterators::Pairs<'_, Rule>, pest::error::Error<Rule>> {
+    let _serial = PEST_DETAIL.lock().unwrap_or_else(|e| e.into_inner());
+    pest::set_error_detail(false);
+    ConvParser::parse(Rule::item_only, rest).or_else(|_| {
+        pest::set_error_detail(true);
+        ConvParser::parse(Rule::item_only, rest)
+    })
+}
+
 pub fn parse(file: FileId, text: &str) -> Parsed {
-    // Literal tokens ("`}`", "`=`") in messages need pest's attempt tracking.
-    pest::set_error_detail(true);
     let mut items = Vec::new();
     let mut diagnostics = Vec::new();
     let mut pos = 0;
@@ -50,7 +69,7 @@ pub fn parse(file: FileId, text: &str) -> Parsed {
             break;
         }
         let rest = &text[pos..];
-        match ConvParser::parse(Rule::item_only, rest) {
+        match parse_item(rest) {
             Ok(mut pairs) => {
                 let item_only = pairs.next().expect("item_only always yields one pair");
                 let pair = item_only
