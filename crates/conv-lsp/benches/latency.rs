@@ -38,7 +38,7 @@ drive head {\n  motor induction { synchronous_speed = 1500 rpm  rated_speed = 14
     s.push_str("belt {\n");
     for i in 0..segments {
         s.push_str(&format!(
-            "  // section {i:>4}: carry strand between idler stations, as surveyed in the field\n  segment s{i} {{\n    mass = seg_mass_{i}          // per section, idlers included\n    load = 3 t                  // material on the section at full load\n    units = 2                   // lumped masses\n    length = 50 m               // between stations\n    lift = 0.5 m                // rise over the section\n  }}\n"
+            "  // section {i:>4}: carry strand between two idler stations, as surveyed in the field in 2025\n  segment s{i} {{            // one belt segment per survey section, named after its number\n    mass = seg_mass_{i}          // per section: belt, idler rolls and their frames included\n    load = 3 t                  // material on the section at full load, from the belt scale\n    units = 2                   // lumped masses: enough for the lowest belt modes here\n    length = 50 m               // between stations, measured along the belt centre line\n    lift = 0.5 m                // rise over the section, from the survey's levelling data\n  }}                          // end of section {i:>4}\n"
         ));
     }
     s.push_str("  pulley tail { mass = 2632 kg }\n  segment ret { mass = 57876 kg  units = 10 }\n");
@@ -50,6 +50,17 @@ drive head {\n  motor induction { synchronous_speed = 1500 rpm  rated_speed = 14
     }
     s.push_str("}\nsimulate { until = end_of_start + 5 s }\nprobe front = s0.unit[1]\n");
     s
+}
+
+/// Durations of the checks the server ran, recorded by [`timed_check`].
+static CHECKS: std::sync::Mutex<Vec<Duration>> = std::sync::Mutex::new(Vec::new());
+
+/// The real check, timed.
+fn timed_check(uri: &str, text: &str, related: bool) -> Vec<lsp_types::Diagnostic> {
+    let start = Instant::now();
+    let d = conv_lsp::diagnostics::check(uri, text, related);
+    CHECKS.lock().unwrap().push(start.elapsed());
+    d
 }
 
 fn percentile(sorted: &[Duration], p: f64) -> Duration {
@@ -66,10 +77,11 @@ fn ms(d: Duration) -> String {
 fn edit(text: &str, version: i64) -> serde_json::Value {
     // The line of the `units` field of section (version % 100).
     let section = (version % 100) as usize;
-    let marker = format!("  segment s{section} {{\n");
+    let marker = format!("  segment s{section} {{ ");
     let at = text.find(&marker).expect("the section exists");
     let line = text[..at].matches('\n').count() + 3;
-    let digit = if version % 2 == 0 { "3" } else { "2" };
+    // Each round of 100 versions flips every section's value.
+    let digit = if (version / 100) % 2 == 0 { "3" } else { "2" };
     json!({ "textDocument": { "uri": URI, "version": version }, "contentChanges": [
         { "range": { "start": { "line": line, "character": 12 }, "end": { "line": line, "character": 13 } }, "text": digit }
     ] })
@@ -101,7 +113,10 @@ fn main() {
         ms(percentile(&check_times, 0.5))
     );
 
-    let mut client = Client::start();
+    let mut client = Client::start_with(conv_lsp::Analysis {
+        check: timed_check,
+        ..conv_lsp::Analysis::default()
+    });
     let opened = client.open(URI, &text, 1);
     println!(
         "diagnostics on the clean document: {}",
@@ -118,6 +133,12 @@ fn main() {
         client.publish(URI, version);
         single.push(start.elapsed());
         client.seen.clear();
+    }
+    if std::env::var_os("CONV_LSP_BENCH_VERBOSE").is_some() {
+        eprintln!(
+            "checks after the single edits: {}",
+            CHECKS.lock().unwrap().len()
+        );
     }
     single.sort();
     println!(
@@ -136,8 +157,15 @@ fn main() {
             last = Instant::now();
             client.notify("textDocument/didChange", edit(&text, version));
         }
-        client.publish(URI, version);
+        let published = client.publish(URI, version);
         bursts.push(last.elapsed());
+        if std::env::var_os("CONV_LSP_BENCH_VERBOSE").is_some() {
+            eprintln!(
+                "burst to version {version}: {} ({} diagnostics)",
+                ms(last.elapsed()),
+                published["diagnostics"].as_array().map_or(0, Vec::len)
+            );
+        }
         client.seen.clear();
     }
     bursts.sort();
@@ -145,6 +173,14 @@ fn main() {
         "burst of 50 changes, last change -> diagnostics (10 bursts): p50 {}, max {}",
         ms(percentile(&bursts, 0.5)),
         ms(*bursts.last().unwrap())
+    );
+    let mut checks = CHECKS.lock().unwrap().clone();
+    checks.sort();
+    println!(
+        "checks the server ran: {} for {} versions, median {}",
+        checks.len(),
+        version,
+        ms(percentile(&checks, 0.5))
     );
     assert_eq!(client.shutdown(), 0);
 }

@@ -15,6 +15,8 @@ pub struct Document {
     /// versions say; a check result is published only if it was computed
     /// for the current generation.
     pub generation: u64,
+    /// When the text last changed, for the settling delay of checks.
+    pub changed_at: std::time::Instant,
 }
 
 /// A position as LSP sends it (0-based line, UTF-16 column).
@@ -31,6 +33,7 @@ impl Document {
             line_starts: Vec::new(),
             version,
             generation: 0,
+            changed_at: std::time::Instant::now(),
         };
         doc.index_lines();
         doc

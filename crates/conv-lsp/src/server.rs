@@ -8,12 +8,14 @@
 //! and the server keeps serving, as rust-analyzer does.
 //!
 //! Checks are scheduled, not run per change: a change only edits the text
-//! and marks the document dirty. When the worker is idle, the main loop
-//! first takes every event already queued (so a burst of changes folds into
-//! one text) and then sends the worker the latest text of a dirty document.
-//! A result for a generation that is no longer current is dropped and the
-//! latest text is checked next, so at most one stale check runs after the
-//! last change, and no intermediate version is ever checked or published.
+//! and marks the document dirty. A dirty document is checked once it has
+//! been unchanged for [`SETTLE`] (5 ms; an opened document at once) and the
+//! worker is idle; every event already queued is applied first, so a burst
+//! of changes folds into one text. A check in progress is not interrupted
+//! (the pipeline has no cancellation points); a result for a generation that
+//! is no longer current is dropped and the latest text is checked next, so
+//! no intermediate version is ever published, and after the last change at
+//! most one stale check finishes before the current one starts.
 
 use crate::diagnostics;
 use crate::document::{Document, Position};
@@ -23,8 +25,17 @@ use lsp_types as lsp;
 use serde_json::{json, Value};
 use std::collections::{BTreeSet, HashMap, HashSet};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::mpsc::{Receiver, Sender};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
 use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// How long a document must stay unchanged before it is checked. Changes
+/// that come closer together than this (a burst from the editor: a paste
+/// split into many changes, multi-cursor edits, an undo of many steps) are
+/// checked once, at their end, instead of starting a check on the first one
+/// that the rest make stale. Short enough to be unnoticeable while typing;
+/// it counts into the latency of docs/performance.md.
+pub const SETTLE: Duration = Duration::from_millis(5);
 
 /// What the main loop reacts to.
 pub enum Event {
@@ -152,12 +163,25 @@ impl Server {
 
     /// Serves until `exit` or the end of the input; returns the exit status.
     pub fn run(&mut self, events: Receiver<Event>) -> i32 {
-        while let Ok(event) = events.recv() {
-            self.on_event(event);
+        loop {
+            let event = match self.next_check_due() {
+                None => match events.recv() {
+                    Ok(e) => Some(e),
+                    Err(_) => return 1,
+                },
+                Some(due) => {
+                    match events.recv_timeout(due.saturating_duration_since(Instant::now())) {
+                        Ok(e) => Some(e),
+                        Err(RecvTimeoutError::Timeout) => None,
+                        Err(RecvTimeoutError::Disconnected) => return 1,
+                    }
+                }
+            };
+            if let Some(event) = event {
+                self.on_event(event);
+            }
             // Everything already queued is applied before a check starts.
-            while let Lifecycle::Running | Lifecycle::Uninitialized | Lifecycle::ShuttingDown =
-                self.lifecycle
-            {
+            while !matches!(self.lifecycle, Lifecycle::Exited(_)) {
                 match events.try_recv() {
                     Ok(event) => self.on_event(event),
                     Err(_) => break,
@@ -168,7 +192,19 @@ impl Server {
             }
             self.dispatch();
         }
-        1
+    }
+
+    /// When the next check may start: `None` when nothing waits or the
+    /// worker is busy (its result is an event).
+    fn next_check_due(&self) -> Option<Instant> {
+        if self.in_flight.is_some() {
+            return None;
+        }
+        self.dirty
+            .iter()
+            .filter_map(|uri| self.documents.get(uri))
+            .map(|d| d.changed_at + SETTLE)
+            .min()
     }
 
     fn send(&self, message: Value) {
@@ -347,6 +383,10 @@ impl Server {
         }
         let mut document = Document::new(text.to_string(), version);
         document.generation = self.generation();
+        // An opened document is checked at once; only changes settle.
+        document.changed_at = Instant::now()
+            .checked_sub(SETTLE)
+            .unwrap_or_else(Instant::now);
         self.documents.insert(uri.clone(), document);
         self.dirty.insert(uri);
         Ok(())
@@ -385,6 +425,7 @@ impl Server {
             doc.version = v;
         }
         doc.generation = generation;
+        doc.changed_at = Instant::now();
         self.dirty.insert(uri.to_string());
         Ok(())
     }
@@ -403,12 +444,20 @@ impl Server {
         Ok(())
     }
 
-    /// Starts the next check if the worker is idle.
+    /// Starts the next check if the worker is idle and a dirty document has
+    /// settled.
     fn dispatch(&mut self) {
+        let now = Instant::now();
         while self.in_flight.is_none() {
-            let Some(uri) = self.dirty.pop_first() else {
+            let due = self.dirty.iter().find(|uri| {
+                self.documents
+                    .get(*uri)
+                    .is_none_or(|d| d.changed_at + SETTLE <= now)
+            });
+            let Some(uri) = due.cloned() else {
                 return;
             };
+            self.dirty.remove(&uri);
             let Some(doc) = self.documents.get(&uri) else {
                 continue;
             };
