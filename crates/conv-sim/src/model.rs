@@ -7,7 +7,7 @@ use conv_cvode::{JacobianMut, OdeSystem, RhsError};
 use conv_model::drive::{ClutchModel, DriveParams, FeedForward, MotorModel};
 use conv_model::programme::{head_drive_index, Command, PhaseKind, Programme};
 use conv_model::ring::{self, Ring};
-use conv_sema::scenario::{DriveLocation, Scenario, Start, TakeUp};
+use conv_sema::scenario::{Scenario, Start, TakeUp};
 
 use crate::dual::{D, I_L, I_T, I_WI, I_WM, I_WO, I_XA};
 use crate::layout::{self, Layout};
@@ -145,16 +145,20 @@ pub struct Model {
 impl Model {
     pub fn new(s: &Scenario) -> Result<Model, SimError> {
         let invalid = |m: String| Err(SimError::Invalid(m));
-        if s.drives.len() != 1 {
-            return invalid(format!(
-                "the simulator handles one drive at the head pulley; the scenario has {}",
-                s.drives.len()
-            ));
+        // What the model needs beyond the language's own rules is decided in
+        // one place, which `convc check` reports as diagnostics; a scenario
+        // the checker accepted never fails here.
+        let unrunnable: Vec<String> = conv_model::runnable::check(s)
+            .into_iter()
+            .filter(|d| d.is_error())
+            .map(|d| d.message)
+            .collect();
+        if !unrunnable.is_empty() {
+            return invalid(unrunnable.join("; "));
         }
         let head = head_drive_index(s);
-        if s.drives[head].at != DriveLocation::Head {
-            return invalid("the simulator handles a drive at the head pulley only".into());
-        }
+        // The guards below restate rules of the schema and of
+        // `conv::design::programme`, for scenarios built without the checker.
         let drive = DriveParams::from_scenario(&s.drives[head])
             .map_err(|e| SimError::Invalid(e.to_string()))?;
         let programme =
@@ -169,17 +173,6 @@ impl Model {
         }
         let ring = ring::discretise(s);
         let n = ring.len();
-        if n < 3 {
-            return invalid("the belt needs at least two units besides the drive pulley".into());
-        }
-        for node in &ring.nodes[1..] {
-            if node.mass <= 0.0 {
-                return invalid(format!(
-                    "belt node `{}` has no mass; every unit and loop pulley needs a positive mass",
-                    node.name
-                ));
-            }
-        }
         if ring
             .elements
             .iter()
@@ -188,25 +181,6 @@ impl Model {
             return invalid("belt stiffness must be positive and damping not negative".into());
         }
         let ratio0 = drive.gearbox.ratios[programme.phases[0].gear.unwrap_or(0)];
-        let eta = drive.gearbox.efficiency;
-        let slipping_inertia =
-            drive.output_side_inertia() + eta * ratio0 * ratio0 * drive.gearbox.input_inertia;
-        if slipping_inertia <= 0.0 {
-            return invalid(
-                "the drive side has no inertia (gearbox output, reducer and pulley are all zero)"
-                    .into(),
-            );
-        }
-        if drive.gearbox.present && drive.gearbox.input_inertia <= 0.0 {
-            return invalid(
-                "the AMT input shaft needs a positive inertia (it turns freely in neutral)".into(),
-            );
-        }
-        if drive.output_side_inertia() <= 0.0 && drive.gearbox.present {
-            return invalid(
-                "the AMT output side needs a positive inertia (it turns freely in neutral)".into(),
-            );
-        }
         let take_up_element = ring.take_up_element.unwrap_or(n - 1);
         let take_up = match &s.take_up {
             TakeUp::Gravity {

@@ -3,6 +3,15 @@
 
 pub const CATALOG: &str = include_str!("../../../docs/diagnostics.md");
 
+/// `convc simulate` could not finish a run the checker accepted (the solver
+/// gave up, or the clutch chattered).
+pub const SIM_FAILED: &str = "conv::sim::failed";
+
+/// The codes of a run rather than of a text: they have catalogue entries
+/// but no fixture, since a scenario that passes `convc check` reaches them
+/// only through the solver.
+pub const RUN_CODES: &[&str] = &[SIM_FAILED];
+
 /// The section of the catalogue headed by `code`, if any.
 pub fn explain(code: &str) -> Option<String> {
     let heading = format!("## `{code}`");

@@ -88,7 +88,7 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
     let result = match result {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("error[conv::sim::failed]: {e}");
+            eprintln!("error[{}]: {e}", crate::catalog::SIM_FAILED);
             if let Some(cause) = e.likely_cause() {
                 eprintln!("  help: {cause}");
             }

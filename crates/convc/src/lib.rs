@@ -35,7 +35,9 @@ impl CheckReport {
     }
 }
 
-/// Parse, check and run the static design checks - never the solver.
+/// Parse, check, ask the model whether it can run the scenario
+/// (`conv_model::runnable`) and run the static design checks - never the
+/// solver.
 pub fn check_source(file: SourceFile) -> CheckReport {
     finish(conv_sema::check_source(file, &conv_sema::RealFs))
 }
@@ -47,6 +49,10 @@ pub fn check_path(path: &Path) -> std::io::Result<CheckReport> {
 fn finish(checked: conv_sema::Checked) -> CheckReport {
     let mut diagnostics = checked.diagnostics;
     if let Some(s) = &checked.scenario {
+        // What the simulator cannot run is an error of `check`, from the
+        // same function the simulator asks, so that `check` ok means
+        // `simulate` runs.
+        diagnostics.extend(conv_model::runnable::check(s));
         let mut design = conv_model::design::check(s);
         // A defaulted limit has no text to point at (its span is empty at
         // the start of the file); a secondary label there would underline

@@ -191,7 +191,8 @@ fn code_literals(source: &str) -> Vec<String> {
 }
 
 /// Every code the tools can emit: the checker's (conv-sema codes.rs), the
-/// parser's, and every design check's `CODE` (one module per check).
+/// parser's, the simulator's preconditions (conv-model runnable.rs), every
+/// design check's `CODE` (one module per check) and the run's codes.
 fn every_code() -> BTreeSet<String> {
     let root = workspace();
     let mut codes: BTreeSet<String> = code_literals(
@@ -207,6 +208,13 @@ fn every_code() -> BTreeSet<String> {
     ] {
         codes.insert(c.to_string());
     }
+    // What the simulator cannot run (conv-model's `runnable`).
+    codes.extend(code_literals(
+        &std::fs::read_to_string(root.join("crates/conv-model/src/runnable.rs"))
+            .expect("runnable.rs"),
+    ));
+    // The codes of a run, which `convc simulate` reports.
+    codes.extend(convc::catalog::RUN_CODES.iter().map(|c| c.to_string()));
     let design = root.join("crates/conv-model/src/design");
     for entry in std::fs::read_dir(&design).expect("design checks folder") {
         let path = entry.expect("entry").path();
@@ -251,9 +259,10 @@ fn every_code_has_a_fixture() {
         let text = std::fs::read_to_string(workspace().join(&rel)).expect("readable fixture");
         covered.extend(header_codes(&text, "expect"));
     }
+    // A run's codes have no text that shows them (see `RUN_CODES`).
     let missing: Vec<String> = every_code()
         .into_iter()
-        .filter(|c| !covered.contains(c))
+        .filter(|c| !covered.contains(c) && !convc::catalog::RUN_CODES.contains(&c.as_str()))
         .collect();
     assert!(
         missing.is_empty(),
