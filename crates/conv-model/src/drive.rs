@@ -114,42 +114,50 @@ impl Kloss {
     }
 }
 
-/// A speed-controlled motor: a proportional speed loop whose torque is
-/// limited to `max_torque` (in both directions).
+/// A speed-controlled motor: a PI speed loop whose torque is limited to
+/// `max_torque` in both directions, with back-calculation anti-windup.
+///
+/// With the speed error `e = w_ref - w_m` and the integral state `z` (N*m):
+///
+/// ```text
+/// T_u = K_p e + z                     unlimited torque
+/// T_m = clamp(T_u, -T_lim, T_lim)     the torque the motor gives
+/// z'  = (K_p / T_i) e + (T_m - T_u) / T_i
+/// ```
+///
+/// Inside the limits `z` integrates the error, so a steady load is carried
+/// with no speed error (a proportional loop alone droops by load / K_p).
+/// At the limit the second term pulls `z` back toward the limit (tracking
+/// time `T_i`), so the integral does not wind up during a saturated
+/// acceleration and the loop leaves the limit without a long overshoot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Vfd {
     /// Motor speed that corresponds to the belt's target speed, rad/s.
     pub rated_speed: f64,
-    /// N*m.
+    /// T_lim, N*m.
     pub max_torque: f64,
-    /// N*m per rad/s.
+    /// K_p, N*m per rad/s.
     pub speed_gain: f64,
+    /// T_i, s: the integral gain is `K_p / T_i`.
+    pub integral_time: f64,
 }
 
 impl Vfd {
-    /// The speed at which the speed loop delivers `torque` for `reference`,
-    /// rad/s (the torque limit clamps `torque` first).
-    pub fn speed_for_torque(&self, reference: f64, torque: f64) -> f64 {
+    /// The speed at which the speed loop delivers `torque` for `reference`
+    /// with integral state `integral`, rad/s (the torque limit clamps
+    /// `torque` first): the inverse of `T = K_p (w_ref - w) + z`.
+    pub fn speed_for_torque(&self, reference: f64, torque: f64, integral: f64) -> f64 {
         let torque = torque.clamp(-self.max_torque, self.max_torque);
         if self.speed_gain > 0.0 {
-            reference - torque / self.speed_gain
+            reference - (torque - integral) / self.speed_gain
         } else {
             reference
         }
     }
 
-    /// Torque for a speed reference and the measured speed, with the
-    /// derivative of the torque with respect to the error (the gain inside the
-    /// limits, zero once saturated).
-    pub fn torque(&self, reference: f64, speed: f64) -> (f64, f64) {
-        let unlimited = self.speed_gain * (reference - speed);
-        if unlimited > self.max_torque {
-            (self.max_torque, 0.0)
-        } else if unlimited < -self.max_torque {
-            (-self.max_torque, 0.0)
-        } else {
-            (unlimited, self.speed_gain)
-        }
+    /// `K_p / T_i`, N*m per rad.
+    pub fn integral_gain(&self) -> f64 {
+        self.speed_gain / self.integral_time
     }
 }
 
@@ -344,6 +352,7 @@ impl DriveParams {
                     rated_speed: m.rated_speed.si,
                     max_torque: m.max_torque.si,
                     speed_gain: m.speed_gain.si,
+                    integral_time: m.integral_time.si,
                 }),
                 m.rotor_inertia.si,
             ),
@@ -352,6 +361,13 @@ impl DriveParams {
             if k.synchronous_speed <= 0.0 || k.critical_slip <= 0.0 {
                 return Err(fail(
                     "the Kloss curve needs a positive synchronous speed and critical slip".into(),
+                ));
+            }
+        }
+        if let MotorModel::Vfd(v) = &motor {
+            if v.speed_gain <= 0.0 || v.integral_time <= 0.0 {
+                return Err(fail(
+                    "the VFD speed loop needs a positive gain and integral time".into(),
                 ));
             }
         }

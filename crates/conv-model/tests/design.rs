@@ -676,6 +676,7 @@ fn vfd_sine(max_torque: f64) -> Fixture {
         max_torque: conv_sema::scenario::Val::new(max_torque, f.span("motor.breakdown_torque")),
         rotor_inertia: conv_sema::scenario::Val::new(2.0, f.span("motor.rotor_inertia")),
         speed_gain: conv_sema::scenario::Val::new(1000.0, f.span("motor.critical_slip")),
+        integral_time: conv_sema::scenario::Val::new(1.0, f.span("motor.critical_slip")),
     });
     let d = &mut f.s.drives[0];
     d.clutch = None;

@@ -178,6 +178,17 @@ pub struct EnergyRow {
     pub relative_residual: Option<f64>,
 }
 
+/// A warning of the run, as summary.json has it, numbers rounded.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WarningRow {
+    pub code: String,
+    pub message: String,
+    pub place: String,
+    pub time: Option<f64>,
+    pub value: Option<f64>,
+    pub unit: String,
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct EnvelopeRow {
     pub element: usize,
@@ -227,6 +238,8 @@ pub struct Report {
     pub probes: Vec<String>,
     pub drive: Option<String>,
     pub verdicts: Vec<VerdictRow>,
+    /// The run's warnings (belt compression), shown right after the verdicts.
+    pub warnings: Vec<WarningRow>,
     pub finals: Vec<FinalValue>,
     pub gears: Vec<GearRow>,
     pub shifts: Vec<ShiftRow>,
@@ -481,6 +494,18 @@ pub fn build(run: &Run, scenario: Option<&Path>) -> Report {
                 .relative_residual
                 .and_then(|r| conv_units::sig(r, 3).parse().ok()),
         }),
+        warnings: summary
+            .warnings
+            .iter()
+            .map(|w| WarningRow {
+                code: w.code.clone(),
+                message: w.message.clone(),
+                place: w.place.clone(),
+                time: round_opt(w.time),
+                value: round_opt(w.value),
+                unit: w.unit.clone(),
+            })
+            .collect(),
         envelope: summary
             .envelope
             .iter()

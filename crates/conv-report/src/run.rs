@@ -319,6 +319,20 @@ pub struct Summary {
     pub energy: Option<EnergyBalance>,
     pub stats: Option<SolverStats>,
     pub verdicts: Vec<Verdict>,
+    pub warnings: Vec<RunWarning>,
+}
+
+/// A warning the run recorded (a belt in compression): its code, sentence,
+/// place, time and value.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct RunWarning {
+    pub code: String,
+    pub message: String,
+    pub place: String,
+    pub time: Option<f64>,
+    pub value: Option<f64>,
+    pub unit: String,
 }
 
 impl Summary {

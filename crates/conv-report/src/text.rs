@@ -240,6 +240,20 @@ pub fn sections(r: &Report) -> Vec<Section> {
     }
     out.push(verdicts);
 
+    if !r.warnings.is_empty() {
+        let mut warnings = Section {
+            id: "warnings",
+            title: "Warnings of the run".into(),
+            ..Section::default()
+        };
+        for w in &r.warnings {
+            warnings
+                .lines
+                .push(format!("warning[{}]: {}", w.code, w.message));
+        }
+        out.push(warnings);
+    }
+
     if !r.gears.is_empty() {
         out.push(Section {
             id: "gears",

@@ -312,3 +312,44 @@ fn render_dir_writes_every_format_and_a_self_contained_html() {
     );
     assert!(html.find("badge fail").unwrap() < html.find("data-figure").unwrap());
 }
+
+/// A run's warnings (a belt in compression) reach every report format, with
+/// their code, place and numbers, right after the expectations.
+#[test]
+fn run_warnings_are_shown_in_every_format() {
+    let mut run = load(&common::fixture_dir()).unwrap();
+    run.summary.warnings.push(conv_report::run::RunWarning {
+        code: "conv::sim::compression".into(),
+        message: "the belt goes into compression: the element carry.unit[2] -> carry.unit[3] carries -1234 N at t = 5.5 s".into(),
+        place: "carry.unit[2] -> carry.unit[3]".into(),
+        time: Some(5.5),
+        value: Some(-1234.0),
+        unit: "N".into(),
+    });
+    let r = build(&run, None);
+    assert_eq!(r.warnings.len(), 1);
+    assert_eq!(r.warnings[0].value, Some(-1234.0));
+    let text = conv_report::text::render_text(&r);
+    let markdown = conv_report::text::render_markdown(&r);
+    let html = conv_report::html::render_html(&r, &[]);
+    let json = conv_report::report::render_json(&r);
+    for (format, out) in [
+        ("text", &text),
+        ("markdown", &markdown),
+        ("html", &html),
+        ("json", &json),
+    ] {
+        assert!(out.contains("conv::sim::compression"), "{format}: no code");
+        assert!(
+            out.contains("carry.unit[2] -&gt; carry.unit[3]")
+                || out.contains("carry.unit[2] -> carry.unit[3]"),
+            "{format}: no place"
+        );
+    }
+    let expectations = text.find("Expectations").unwrap();
+    let warnings = text.find("Warnings of the run").unwrap();
+    assert!(
+        warnings > expectations,
+        "the warnings follow the expectations"
+    );
+}

@@ -423,6 +423,7 @@ impl Cx<'_> {
                                 max_torque.si / (0.1 * rated_speed.si),
                                 cb.header_span,
                             )),
+                            integral_time: cf.num("integral_time")?,
                             max_torque,
                         }))
                     })();

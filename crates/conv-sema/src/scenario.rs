@@ -122,6 +122,8 @@ pub struct VfdMotor {
     pub rotor_inertia: Val,
     /// Proportional gain of the speed loop, N*m per rad/s.
     pub speed_gain: Val,
+    /// Integral time of the PI speed loop, s.
+    pub integral_time: Val,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -10,7 +10,7 @@
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// Number of independent variables: see the `I_*` constants.
-pub const N: usize = 6;
+pub const N: usize = 7;
 /// Time.
 pub const I_T: usize = 0;
 /// Motor speed.
@@ -21,8 +21,11 @@ pub const I_WI: usize = 2;
 pub const I_WO: usize = 3;
 /// Dry-clutch actuator travel.
 pub const I_XA: usize = 4;
-/// Belt load torque at the AMT output shaft.
+/// Tension difference `F_1 - F_2` at the drive pulley (the belt's pull on
+/// the drive, before the reducer turns it into a torque).
 pub const I_L: usize = 5;
+/// Integral state of a VFD's PI speed loop.
+pub const I_Z: usize = 6;
 
 /// A value and its gradient with respect to the `N` inputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,6 +54,11 @@ impl D {
             *x *= slope;
         }
         D { v: value, d }
+    }
+
+    pub fn exp(self) -> D {
+        let e = self.v.exp();
+        self.map(e, e)
     }
 
     pub fn tanh(self) -> D {

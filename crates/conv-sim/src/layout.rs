@@ -1,7 +1,8 @@
 //! The state vector's layout.
 //!
 //! ```text
-//! [ w_m, w_i, theta_o, w_o, (x_a) ]          drive block (x_a only with a dry clutch)
+//! [ w_m, w_i, theta_o, w_o, (x_a), (z) ]     drive block (x_a only with a dry clutch,
+//!                                             z only with a VFD: its speed loop's integral)
 //! [ x, v ] of belt nodes 1, n-1, 2, n-2, ...  the two strands interleaved from the head
 //! [ y, y' ]                                   gravity take-up carriage, placed right
 //!                                             after the later of its element's two nodes
@@ -34,6 +35,8 @@ pub struct Layout {
     pub output_angle: usize,
     pub output_speed: usize,
     pub actuator: Option<usize>,
+    /// The integral state of a VFD's PI speed loop, N*m.
+    pub speed_loop: Option<usize>,
     /// Index of node `i`'s displacement (unused for node 0).
     pub node_x: Vec<usize>,
     /// Index of node `i`'s speed (unused for node 0).
@@ -47,8 +50,14 @@ pub struct Layout {
 
 impl Layout {
     /// `carriage_nodes` are the two nodes of the take-up element when a
-    /// gravity take-up carriage is modelled.
-    pub fn new(nodes: usize, dry_clutch: bool, carriage_nodes: Option<(usize, usize)>) -> Layout {
+    /// gravity take-up carriage is modelled; `speed_loop` asks for a VFD's
+    /// integral state.
+    pub fn new(
+        nodes: usize,
+        dry_clutch: bool,
+        speed_loop: bool,
+        carriage_nodes: Option<(usize, usize)>,
+    ) -> Layout {
         let mut next = 0;
         let mut take = |count: usize| {
             let at = next;
@@ -60,6 +69,7 @@ impl Layout {
         let output_angle = take(1);
         let output_speed = take(1);
         let actuator = dry_clutch.then(|| take(1));
+        let speed_loop = speed_loop.then(|| take(1));
         let mut node_x = vec![usize::MAX; nodes];
         let mut node_v = vec![usize::MAX; nodes];
         let order = interleaved_order(nodes);
@@ -95,6 +105,7 @@ impl Layout {
             output_angle,
             output_speed,
             actuator,
+            speed_loop,
             node_x,
             node_v,
             carriage,
@@ -116,6 +127,9 @@ impl Layout {
         }
         if self.actuator == Some(i) {
             return "clutch actuator travel".into();
+        }
+        if self.speed_loop == Some(i) {
+            return "VFD speed-loop integral".into();
         }
         if let Some((y, yd)) = self.carriage {
             if i == y {
@@ -181,7 +195,7 @@ mod tests {
     fn carriage_sits_after_its_later_node() {
         // Take-up on the element from node 4 to node 0 (the loose side) of a
         // 6-node ring: order 1, 5, 2, 4, 3, so the carriage follows node 4.
-        let l = Layout::new(6, false, Some((4, 0)));
+        let l = Layout::new(6, false, false, Some((4, 0)));
         let (y, _) = l.carriage.unwrap();
         assert_eq!(y, l.node_v[4] + 1);
         assert_eq!(l.len, 4 + 2 * 5 + 2 + QUADRATURES);

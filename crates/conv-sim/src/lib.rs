@@ -5,11 +5,13 @@
 //! between integrations - and records a trace, a summary and the verdicts of
 //! the scenario's expectations. The model is described in `docs/model.md`.
 
+pub mod codes;
 mod dual;
 pub mod layout;
 pub mod model;
 mod output;
 mod run;
+pub mod second_law;
 pub mod summary;
 pub mod trace;
 pub mod verdict;
@@ -90,9 +92,43 @@ pub enum SimError {
         events: usize,
         window: f64,
     },
+    /// A loss came out negative beyond roundoff: an internal error of the
+    /// model (`second_law`), never a property of the scenario.
+    #[error(
+        "internal error: the {quantity} is negative ({value:.6e}, beyond the roundoff bound {bound:.3e}) at t = {t:.4} s in the {phase} phase; no result of this run can be trusted"
+    )]
+    SecondLaw {
+        quantity: &'static str,
+        t: f64,
+        phase: &'static str,
+        value: f64,
+        bound: f64,
+    },
+}
+
+impl From<second_law::Violation> for SimError {
+    fn from(v: second_law::Violation) -> SimError {
+        SimError::SecondLaw {
+            quantity: v.quantity,
+            t: v.t,
+            phase: v.phase.name(),
+            value: v.value,
+            bound: v.bound,
+        }
+    }
 }
 
 impl SimError {
+    /// The stable diagnostic code (`codes.rs`, docs/diagnostics.md).
+    pub fn code(&self) -> &'static str {
+        match self {
+            SimError::Invalid(_) => codes::SIM_INVALID,
+            SimError::Solver { .. } => codes::SIM_SOLVER,
+            SimError::ClutchChatter { .. } => codes::SIM_CLUTCH_CHATTER,
+            SimError::SecondLaw { .. } => codes::SIM_SECOND_LAW,
+        }
+    }
+
     /// The likely cause of a solver failure, in plain words.
     pub fn likely_cause(&self) -> Option<&str> {
         match self {

@@ -9,7 +9,7 @@ use conv_model::programme::{head_drive_index, Command, PhaseKind, Programme};
 use conv_model::ring::{self, Ring};
 use conv_sema::scenario::{DriveLocation, Scenario, Start, TakeUp};
 
-use crate::dual::{D, I_L, I_T, I_WI, I_WM, I_WO, I_XA};
+use crate::dual::{D, I_L, I_T, I_WI, I_WM, I_WO, I_XA, I_Z};
 use crate::layout::{self, Layout};
 use crate::SimError;
 
@@ -73,8 +73,14 @@ pub struct DriveEval {
     /// Torque the clutch could pass without slipping (locked) or the torque
     /// it is set to pass (slipping), N*m.
     pub clutch_limit: f64,
-    /// Torque into the gear mesh at the input side, N*m (0 in neutral).
-    pub mesh_torque: f64,
+    /// Power the gear mesh loses, W: `(1 - f_g) i_g w_o T_mesh`, with the
+    /// efficiency factor `f_g` applied against the direction of power flow,
+    /// so that it is >= 0 (0 in neutral).
+    pub mesh_loss: f64,
+    /// Power the reducer loses, W: `L w_o - (F_1 - F_2) v_rim >= 0`.
+    pub reducer_loss: f64,
+    /// Rate of a VFD speed loop's integral state, N*m/s (0 without one).
+    pub speed_loop_dot: D,
     /// Commanded output-shaft acceleration, rad/s^2 (for the trace).
     pub commanded_output_accel: f64,
     /// Motor speed, rad/s: the state, or for a motor without inertia behind
@@ -97,6 +103,9 @@ pub struct Observation {
     pub output_jerk: f64,
     pub commanded_belt_accel: f64,
     pub commanded_belt_speed: f64,
+    /// The rates of the energy quadratures at this output (the very values
+    /// the solver integrates), for the second-law check.
+    pub losses: crate::second_law::LossRates,
 }
 
 pub struct Model {
@@ -128,7 +137,10 @@ pub struct Model {
     vfd_follows_curve: bool,
     /// `r_d / i_r`, m per rad of the output shaft.
     pub rho: f64,
-    /// Take-up element extension factor on the carriage position (2: two strands).
+    /// The clutch slip below which its sign is not resolved, rad/s: the sum of
+    /// the absolute tolerances of motor and input-shaft speed (set by the
+    /// run; 0 until then).
+    pub slip_resolution: f64,
     tension_buf: Vec<f64>,
     ydot_buf: Vec<f64>,
     /// `J f` at an output (the jerks), one entry per state.
@@ -241,7 +253,8 @@ impl Model {
             TakeUpModel::Fixed { .. } => None,
         };
         let dry = matches!(drive.clutch, ClutchModel::Dry(_));
-        let layout = Layout::new(n, dry, carriage_nodes);
+        let speed_loop = matches!(drive.motor, MotorModel::Vfd(_));
+        let layout = Layout::new(n, dry, speed_loop, carriage_nodes);
 
         let stiffness: Vec<f64> = ring.elements.iter().map(|e| e.stiffness).collect();
         let damping: Vec<f64> = ring.elements.iter().map(|e| e.damping).collect();
@@ -309,6 +322,7 @@ impl Model {
             feedback_gain,
             vfd_follows_curve,
             rho,
+            slip_resolution: 0.0,
             tension_buf: vec![0.0; n],
             ydot_buf: Vec::new(),
             jf_buf: Vec::new(),
@@ -410,9 +424,30 @@ impl Model {
         out
     }
 
-    /// Belt load torque at the AMT output shaft, `(T_0 - T_{n-1}) r_d / (i_r eta_r)`.
-    fn load_torque(&self, tight: f64, loose: f64) -> f64 {
-        (tight - loose) * self.rho / self.drive.reducer.efficiency
+    /// The efficiency factor of a transmission stage of efficiency `eta`
+    /// whose torque has the sign of `torque` and turns with the output
+    /// shaft: `f = eta^(sign(T) tanh(w_o r_d / (i_r v_s)))`. Below 1 when
+    /// power flows forward (torque and speed of one sign: the stage passes
+    /// `f` times its input), above 1 when it flows back (the stage then
+    /// passes `1 / f` of what comes back in), so its loss `(1 - f) P` is never
+    /// negative. The speed enters through the belt's own rest smoothing
+    /// `v_s`, so the factor is continuous through rest; it jumps only where
+    /// the torque is zero, where the torque it multiplies is zero too.
+    fn directed_efficiency(&self, eta: f64, torque: f64, wo: D) -> D {
+        if eta == 1.0 {
+            return D::c(1.0);
+        }
+        let sign = if torque < 0.0 { -1.0 } else { 1.0 };
+        let direction = (wo * (self.rho / self.smoothing)).tanh() * sign;
+        (direction * eta.ln()).exp()
+    }
+
+    /// Belt load torque at the AMT output shaft for the tension difference
+    /// `force = F_1 - F_2`: `L = force r_d / (i_r f_r)`, `f_r` the reducer's
+    /// efficiency factor (`directed_efficiency`).
+    fn reducer_load(&self, force: D, wo: D) -> D {
+        let f = self.directed_efficiency(self.drive.reducer.efficiency, force.v, wo);
+        force * self.rho / f
     }
 
     fn resistance_force(&self, i: usize, v: f64) -> (f64, f64) {
@@ -423,45 +458,39 @@ impl Model {
         )
     }
 
-    /// The VFD's speed reference at `t`, rad/s.
-    fn motor_reference(&self, t: f64) -> f64 {
+    /// Motor torque as a dual in time, motor speed and the speed-loop
+    /// integral `z`, with the integral's rate (zero for an induction motor).
+    /// The VFD's PI law is documented at [`conv_model::drive::Vfd`].
+    fn motor_torque(&self, t: D, wm: D, z: D) -> (D, D) {
         match &self.drive.motor {
-            MotorModel::Vfd(v) if self.vfd_follows_curve => {
-                let target = self.programme.final_speed();
-                if target > 0.0 {
-                    v.rated_speed * self.programme.speed(t) / target
-                } else {
-                    0.0
-                }
+            MotorModel::Kloss(k) => (wm.map(k.torque(wm.v), k.torque_slope(wm.v)), D::c(0.0)),
+            MotorModel::Vfd(v) => {
+                let error = self.vfd_reference(v, t) - wm;
+                let unlimited = error * v.speed_gain + z;
+                let torque = unlimited.clamp(-v.max_torque, v.max_torque);
+                let integral_dot =
+                    error * v.integral_gain() + (torque - unlimited) / v.integral_time;
+                (torque, integral_dot)
             }
-            MotorModel::Vfd(v) => v.rated_speed,
-            MotorModel::Kloss(k) => k.synchronous_speed,
         }
     }
 
-    /// Motor torque as a dual in time and motor speed.
-    fn motor_torque(&self, t: D, wm: D) -> D {
-        match &self.drive.motor {
-            MotorModel::Kloss(k) => wm.map(k.torque(wm.v), k.torque_slope(wm.v)),
-            MotorModel::Vfd(v) => {
-                let reference = if self.vfd_follows_curve {
-                    let target = self.programme.final_speed();
-                    let scale = if target > 0.0 {
-                        v.rated_speed / target
-                    } else {
-                        0.0
-                    };
-                    t.map(
-                        scale * self.programme.speed(t.v),
-                        scale * self.programme.accel(t.v),
-                    )
-                } else {
-                    D::c(v.rated_speed)
-                };
-                let error = reference - wm;
-                let (torque, slope) = v.torque(reference.v, wm.v);
-                error.map(torque, slope)
-            }
+    /// The VFD's speed reference as a dual in time, rad/s: the start curve
+    /// scaled to the rated speed, or the rated speed behind a clutch.
+    fn vfd_reference(&self, v: &conv_model::drive::Vfd, t: D) -> D {
+        if self.vfd_follows_curve {
+            let target = self.programme.final_speed();
+            let scale = if target > 0.0 {
+                v.rated_speed / target
+            } else {
+                0.0
+            };
+            t.map(
+                scale * self.programme.speed(t.v),
+                scale * self.programme.accel(t.v),
+            )
+        } else {
+            D::c(v.rated_speed)
         }
     }
 
@@ -521,14 +550,31 @@ impl Model {
                 None => {
                     // Ideal clutch: the transmitted torque is the request,
                     // and the measured acceleration depends on it. Solving
-                    // T = s [FF + k (alpha - (eta g T - C w_o - L) / J)] for T
-                    // closes the algebraic loop exactly.
+                    // T = s [FF + k (alpha - (f g T - C w_o - L) / J)] for T
+                    // closes the algebraic loop exactly. The mesh's
+                    // efficiency factor f depends on the direction of the
+                    // power the solution sends through it: the measured
+                    // acceleration rises with T, so exactly one direction is
+                    // consistent; forward is tried first.
                     let p = &self.drive;
                     let eta = p.gearbox.efficiency;
-                    let j_a = p.output_side_inertia() + eta * g * g * p.gearbox.input_inertia;
-                    let c_eff = p.gearbox.output_damping + eta * g * g * p.gearbox.input_damping;
-                    let numerator = share * (ff + alpha * k + (wo * c_eff + load) * (k / j_a));
-                    numerator / (share * (k * eta * g / j_a) + 1.0)
+                    let solve = |f: D| {
+                        let j_f = f * (g * g * p.gearbox.input_inertia) + p.output_side_inertia();
+                        let c_f = f * (g * g * p.gearbox.input_damping) + p.gearbox.output_damping;
+                        let numerator = share * (ff + alpha * k + (wo * c_f + load) * k / j_f);
+                        numerator / (share * f * (k * g) / j_f + 1.0)
+                    };
+                    let forward = solve(self.directed_efficiency(eta, 1.0, wo));
+                    if eta == 1.0
+                        || self
+                            .mesh_direction(forward, wo, load, p.gearbox.input_inertia)
+                            .v
+                            >= 0.0
+                    {
+                        forward
+                    } else {
+                        solve(self.directed_efficiency(eta, -1.0, wo))
+                    }
                 }
             }
         };
@@ -540,8 +586,53 @@ impl Model {
         }
     }
 
-    /// Evaluates the drive chain. `load` is the belt torque at the output shaft.
-    pub fn drive_eval(&self, t: f64, y: &[f64], load: f64) -> DriveEval {
+    /// A quantity with the sign of the torque in the gear mesh when the
+    /// input-shaft torque is `torque` and `coupled` is the inertia turning
+    /// with the input shaft (J_i, plus J_m while locked):
+    /// `T_mesh = torque - coupled i_g w_o_dot - C_i i_g w_o` with the output
+    /// side's own equation for `w_o_dot` gives
+    /// `T_mesh (1 + f i_g^2 coupled / J_out) = A`,
+    /// `A = torque - C_i i_g w_o + coupled i_g (C_o w_o + L) / J_out`, whatever
+    /// the efficiency factor f. Only called with an efficiency below 1, when
+    /// a gearbox (so `J_out > 0`) is present.
+    fn mesh_direction(&self, torque: D, wo: D, load: D, coupled: f64) -> D {
+        let p = &self.drive.gearbox;
+        let g = self.mode.ratio;
+        let jout = self.drive.output_side_inertia();
+        torque - wo * (p.input_damping * g) + (wo * p.output_damping + load) * (coupled * g / jout)
+    }
+
+    /// The output side in gear, driven through the mesh by `torque` at the
+    /// input shaft (eq. 6 and 8 with the efficiency factor applied against
+    /// the power flow): `(J_out + f i_g^2 coupled) w_o_dot = f i_g (torque -
+    /// C_i i_g w_o) - C_o w_o - L`. Returns `w_o_dot` and the mesh's loss
+    /// `(1 - f) i_g w_o T_mesh`, whose sign is exact: `T_mesh` is computed as
+    /// a positive multiple of `A` (`mesh_direction`), and `f` is below 1
+    /// exactly when `A` and `w_o` have one sign.
+    fn geared(&self, torque: D, wo: D, load: D, coupled: f64) -> (D, f64) {
+        let p = &self.drive.gearbox;
+        let g = self.mode.ratio;
+        let jout = self.drive.output_side_inertia();
+        let direction =
+            (p.efficiency < 1.0).then(|| self.mesh_direction(torque, wo, load, coupled));
+        let f = match direction {
+            Some(a) => self.directed_efficiency(p.efficiency, a.v, wo),
+            None => D::c(1.0),
+        };
+        let denominator = f * (g * g * coupled) + jout;
+        let output_dot =
+            (f * g * (torque - wo * (p.input_damping * g)) - wo * p.output_damping - load)
+                / denominator;
+        let mesh_loss = match direction {
+            Some(a) => (1.0 - f.v) * g * wo.v * (a.v * jout / denominator.v),
+            None => 0.0,
+        };
+        (output_dot, mesh_loss)
+    }
+
+    /// Evaluates the drive chain. `force` is the tension difference
+    /// `F_1 - F_2` at the drive pulley.
+    pub fn drive_eval(&self, t: f64, y: &[f64], force: f64) -> DriveEval {
         let l = &self.layout;
         let p = &self.drive;
         let t = D::var(t, I_T);
@@ -549,10 +640,19 @@ impl Model {
         let wi = D::var(y[l.input_speed], I_WI);
         let wo = D::var(y[l.output_speed], I_WO);
         let xa = D::var(l.actuator.map_or(0.0, |i| y[i]), I_XA);
-        let load = D::var(load, I_L);
-        let motor_torque = self.motor_torque(t, wm);
+        let z = D::var(l.speed_loop.map_or(0.0, |i| y[i]), I_Z);
+        let force = D::var(force, I_L);
+        let load = self.reducer_load(force, wo);
+        // The reducer passes L w_o in and (F_1 - F_2) v_rim out; written as
+        // a product whose sign is exact (see `directed_efficiency`).
+        let reducer_loss = {
+            let f = self
+                .directed_efficiency(p.reducer.efficiency, force.v, wo)
+                .v;
+            force.v * self.rho * wo.v * (1.0 / f - 1.0)
+        };
+        let (motor_torque, speed_loop_dot) = self.motor_torque(t, wm, z);
         let g = self.mode.ratio;
-        let eta = p.gearbox.efficiency;
         let (jm, ji, ci, co) = (
             p.motor_inertia,
             p.gearbox.input_inertia,
@@ -560,8 +660,6 @@ impl Model {
             p.gearbox.output_damping,
         );
         let jout = p.output_side_inertia();
-        let j_a = jout + eta * g * g * ji;
-        let c_eff = co + eta * g * g * ci;
         let in_gear = self.mode.gear.is_some();
         let commanded_output_accel = self.commanded_output_accel(t).v;
         let zero = D::c(0.0);
@@ -586,27 +684,35 @@ impl Model {
         };
 
         if self.mode.locked {
-            let (motor_dot, input_dot, output_dot, clutch_torque, mesh);
+            let (motor_dot, input_dot, output_dot, clutch_torque, mesh_loss);
             if in_gear {
-                let j_l = j_a + eta * g * g * jm;
-                output_dot = (motor_torque * (eta * g) - wo * c_eff - load) / j_l;
+                let (accel, loss) = self.geared(motor_torque, wo, load, ji + jm);
+                output_dot = accel;
+                mesh_loss = loss;
                 motor_dot = output_dot * g;
                 input_dot = motor_dot;
                 clutch_torque = motor_torque - output_dot * (jm * g);
-                mesh = (clutch_torque - output_dot * (ji * g) - wo * (ci * g)).v;
             } else {
                 motor_dot = (motor_torque - wi * ci) / (jm + ji);
                 input_dot = motor_dot;
                 output_dot = (-(wo * co) - load) / jout;
                 clutch_torque = motor_torque - motor_dot * jm;
-                mesh = 0.0;
+                mesh_loss = 0.0;
             }
             let (limit, actuator_dot) = match &p.clutch {
                 ClutchModel::None => (f64::INFINITY, zero),
                 ClutchModel::TorqueControlled { capacity } => (*capacity, zero),
                 ClutchModel::Dry(d) => {
+                    // Locked, the actuator is held at full travel, except
+                    // while the programme opens the clutch: in the release it
+                    // follows the falling torque, then it goes to open, and
+                    // the lock breaks when eq. 7 can no longer carry the
+                    // torque (or, at the latest, when the opening phases
+                    // begin: `run::enter_phase`).
                     let command = if self.mode.phase == PhaseKind::Release {
                         dry_travel_for(self.clutch_request(t, wo, load, Some(zero)))
+                    } else if crate::run::clutch_commanded_open(self.mode.phase) {
+                        zero
                     } else {
                         D::c(d.max_travel)
                     };
@@ -621,14 +727,16 @@ impl Model {
                 motor_torque,
                 clutch_torque,
                 clutch_limit: limit,
-                mesh_torque: mesh,
+                mesh_loss,
+                reducer_loss,
+                speed_loop_dot,
                 commanded_output_accel,
                 motor_speed: wm.v,
             };
         }
 
         // Slipping: the clutch passes its torque in the direction of slip.
-        let plant_accel = |tc: D| (tc * (eta * g) - wo * c_eff - load) / j_a;
+        let plant_accel = |tc: D| self.geared(tc, wo, load, ji).0;
         let (clutch_torque, limit, actuator_dot) = match &p.clutch {
             ClutchModel::TorqueControlled { capacity } => {
                 let request = if in_gear {
@@ -655,26 +763,33 @@ impl Model {
         // A motor without rotor inertia cannot turn on its own: its speed is
         // set by the torque the clutch draws (the inverse of its curve), its
         // state is not integrated, and it cannot give more than its maximum.
-        let (motor_torque, clutch_torque, motor_dot, motor_speed) = if jm <= 0.0 {
+        let (motor_torque, clutch_torque, motor_dot, motor_speed, speed_loop_dot) = if jm <= 0.0 {
             let cap = p.motor.max_torque();
             let tc = clutch_torque.clamp(-cap, cap);
-            let speed = match &p.motor {
-                MotorModel::Kloss(k) => k.speed_for_torque(tc.v),
-                MotorModel::Vfd(v) => v.speed_for_torque(self.motor_reference(t.v), tc.v),
+            let (speed, loop_dot) = match &p.motor {
+                MotorModel::Kloss(k) => (k.speed_for_torque(tc.v), zero),
+                MotorModel::Vfd(v) => {
+                    // The loop's error is what its law needs for this torque:
+                    // `e = (T - z) / K_p` inside the limit.
+                    let reference = self.vfd_reference(v, t);
+                    let speed = v.speed_for_torque(reference.v, tc.v, z.v);
+                    let error = (tc - z) / v.speed_gain;
+                    (speed, error * v.integral_gain())
+                }
             };
-            (tc, tc, zero, speed)
+            (tc, tc, zero, speed, loop_dot)
         } else {
             (
                 motor_torque,
                 clutch_torque,
                 (motor_torque - clutch_torque) / jm,
                 wm.v,
+                speed_loop_dot,
             )
         };
-        let (input_dot, output_dot, mesh) = if in_gear {
-            let output_dot = plant_accel(clutch_torque);
-            let mesh = (clutch_torque - output_dot * (ji * g) - wo * (ci * g)).v;
-            (output_dot * g, output_dot, mesh)
+        let (input_dot, output_dot, mesh_loss) = if in_gear {
+            let (output_dot, mesh_loss) = self.geared(clutch_torque, wo, load, ji);
+            (output_dot * g, output_dot, mesh_loss)
         } else {
             (
                 (clutch_torque - wi * ci) / ji,
@@ -690,7 +805,9 @@ impl Model {
             motor_torque,
             clutch_torque,
             clutch_limit: limit,
-            mesh_torque: mesh,
+            mesh_loss,
+            reducer_loss,
+            speed_loop_dot,
             commanded_output_accel,
             motor_speed,
         }
@@ -717,16 +834,16 @@ impl Model {
         let belt_damping = self.fill_tensions(y);
         let tensions = &self.tension_buf;
         let l = &self.layout;
-        let tight = tensions[0];
-        let loose = tensions[n - 1];
-        let load = self.load_torque(tight, loose);
-        let d = self.drive_eval(t, y, load);
+        let d = self.drive_eval(t, y, tensions[0] - tensions[n - 1]);
         ydot[l.motor_speed] = d.motor_dot.v;
         ydot[l.input_speed] = d.input_dot.v;
         ydot[l.output_angle] = y[l.output_speed];
         ydot[l.output_speed] = d.output_dot.v;
         if let Some(a) = l.actuator {
             ydot[a] = d.actuator_dot.v;
+        }
+        if let Some(z) = l.speed_loop {
+            ydot[z] = d.speed_loop_dot.v;
         }
         let mut resistance_power = 0.0;
         for i in 1..n {
@@ -759,15 +876,10 @@ impl Model {
         } else {
             d.clutch_torque.v * (wm - wi)
         };
-        let mesh_loss = if self.mode.gear.is_some() {
-            (1.0 - p.gearbox.efficiency) * self.mode.ratio * wo * d.mesh_torque
-        } else {
-            0.0
-        };
         ydot[q + layout::Q_DRIVE] = p.gearbox.input_damping * wi * wi
             + p.gearbox.output_damping * wo * wo
-            + mesh_loss
-            + (1.0 - p.reducer.efficiency) * load * wo;
+            + d.mesh_loss
+            + d.reducer_loss;
         ydot[q + layout::Q_BELT] = belt_damping;
         ydot[q + layout::Q_RESISTANCE] = resistance_power;
         d
@@ -826,16 +938,15 @@ impl Model {
             }
         }
         let tensions = &self.tension_buf;
-        let load = self.load_torque(tensions[0], tensions[n - 1]);
-        let d = self.drive_eval(t, y, load);
+        let d = self.drive_eval(t, y, tensions[0] - tensions[n - 1]);
         put(l.output_angle, l.output_speed, 1.0);
-        let load_factor = self.rho / self.drive.reducer.efficiency;
         let (tight, loose) = (self.tension_gradient(0), self.tension_gradient(n - 1));
         let rows = [
             (Some(l.motor_speed), d.motor_dot),
             (Some(l.input_speed), d.input_dot),
             (Some(l.output_speed), d.output_dot),
             (l.actuator, d.actuator_dot),
+            (l.speed_loop, d.speed_loop_dot),
         ];
         for (row, value) in rows {
             let Some(row) = row else { continue };
@@ -845,7 +956,10 @@ impl Model {
             if let Some(a) = l.actuator {
                 put(row, a, value.d[I_XA]);
             }
-            let dl = value.d[I_L] * load_factor;
+            if let Some(z) = l.speed_loop {
+                put(row, z, value.d[I_Z]);
+            }
+            let dl = value.d[I_L];
             if dl != 0.0 {
                 for &(col, dv) in tight.entries() {
                     put(row, col, dl * dv);
@@ -888,9 +1002,11 @@ impl Model {
         out.push((l.output_angle, l.output_speed));
         let mut drive_cols = vec![l.motor_speed, l.input_speed, l.output_speed];
         drive_cols.extend(l.actuator);
+        drive_cols.extend(l.speed_loop);
         drive_cols.extend(grads[0].iter().chain(&grads[n - 1]).copied());
         let mut drive_rows = vec![l.motor_speed, l.input_speed, l.output_speed];
         drive_rows.extend(l.actuator);
+        drive_rows.extend(l.speed_loop);
         for &r in &drive_rows {
             for &c in &drive_cols {
                 out.push((r, c));
@@ -959,6 +1075,12 @@ impl Model {
             output_jerk,
             commanded_belt_accel: d.commanded_output_accel * self.rho,
             commanded_belt_speed: self.programme.speed(t),
+            losses: crate::second_law::LossRates {
+                clutch_heat: ydot[quadrature + layout::Q_CLUTCH],
+                drive_losses: ydot[quadrature + layout::Q_DRIVE],
+                belt_damping: ydot[quadrature + layout::Q_BELT],
+                resistance: ydot[quadrature + layout::Q_RESISTANCE],
+            },
         };
         self.jf_buf = product;
         self.ydot_buf = ydot;
@@ -1013,7 +1135,7 @@ impl Model {
     /// The drive chain evaluated at a state, the belt load included.
     pub fn drive_now(&self, t: f64, y: &[f64]) -> DriveEval {
         let (tight, loose) = self.drive_tensions(y);
-        self.drive_eval(t, y, self.load_torque(tight, loose))
+        self.drive_eval(t, y, tight - loose)
     }
 
     /// Slip margin root function: positive while the pulley holds.
@@ -1061,8 +1183,7 @@ impl OdeSystem for Model {
         let l = &self.layout;
         let tight = self.tension(y, 0);
         let loose = self.tension(y, n - 1);
-        let load = self.load_torque(tight, loose);
-        let d = self.drive_eval(t, y, load);
+        let d = self.drive_eval(t, y, tight - loose);
         if self.mode.locked {
             g[ROOT_LOCK] = 1.0;
             g[ROOT_BREAKAWAY] = if d.clutch_limit.is_finite() {

@@ -6,13 +6,13 @@
 use std::time::Instant;
 
 use conv_cvode::{LinearSolver, Options, Solver, Step, Tolerance};
-use conv_model::drive::ClutchModel;
+use conv_model::drive::{ClutchModel, MotorModel};
 use conv_model::programme::{Phase, PhaseKind};
 use conv_sema::scenario::{Scenario, TakeUp};
 
 use crate::model::{ramp_scale, Model, ROOT_BREAKAWAY, ROOT_LOCK, ROOT_PULLEY_SLIP};
 use crate::summary::Recorder;
-use crate::{verdict, SimError, SimResult, SolverStats};
+use crate::{second_law, verdict, SimError, SimResult, SolverStats};
 
 /// How many clutch events may fall within one output interval before the
 /// run is declared to chatter.
@@ -33,7 +33,13 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     }
     let mut y = model.initial_state();
     let stored_start = model.stored_energy(&y);
-    let mut event_energy = enter_phase(&mut model, &phases[0], &mut y);
+    let atol = absolute_tolerances(&model, scenario);
+    // The slip is known to within the speed tolerances of the two shafts it
+    // is the difference of: below that, its sign is noise.
+    model.slip_resolution = atol[model.layout.motor_speed] + atol[model.layout.input_speed];
+    let mut event_energy = 0.0;
+    let energy = enter_phase(&mut model, &phases[0], &mut y);
+    add_event_energy(&mut event_energy, energy, &model, &y, 0.0)?;
     let mut recorder = Recorder::new(scenario, &model);
     model.record_only(&recorder.recorded_nodes());
 
@@ -49,7 +55,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     };
     let options = Options {
         rtol: scenario.simulate.rtol.si,
-        atol: Tolerance::Vector(absolute_tolerances(&model, scenario)),
+        atol: Tolerance::Vector(atol),
         linear_solver,
         max_steps: 200_000,
         max_step: scenario.simulate.max_step.si.max(0.0),
@@ -67,7 +73,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         band_lower: if banded { lower } else { 0 },
         ..SolverStats::default()
     };
-    recorder.record(0.0, &y, &mut model);
+    recorder.record(0.0, &y, &mut model)?;
     progress(0.0);
     let mut solver = Solver::new(model, 0.0, &y, options).map_err(|source| SimError::Solver {
         t: 0.0,
@@ -87,7 +93,8 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         };
         if index > 0 {
             let mut y = solver.y().to_vec();
-            event_energy += enter_phase(solver.system_mut(), phase, &mut y);
+            let energy = enter_phase(solver.system_mut(), phase, &mut y);
+            add_event_energy(&mut event_energy, energy, solver.system(), &y, phase.start)?;
             stats.add(solver.stats());
             stats.reinits += 1;
             solver.reinit(phase.start, &y).map_err(fail)?;
@@ -117,7 +124,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                 Step::Reached(t) | Step::StopTime(t) => {
                     if is_output && close(t, target) {
                         let y = solver.y().to_vec();
-                        recorder.record(t, &y, solver.system_mut());
+                        recorder.record(t, &y, solver.system_mut())?;
                         next_output += 1;
                         progress(t);
                     }
@@ -131,18 +138,24 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     let mut changed = false;
                     if roots[ROOT_LOCK] != 0 && !model.mode.locked {
                         let (energy, locked) = lock_clutch(model, t, &mut y);
-                        event_energy += energy;
+                        add_event_energy(&mut event_energy, energy, model, &y, t)?;
                         if locked {
                             recorder.note_lock(t, model.mode.step);
                         }
                         changed = true;
                     } else if roots[ROOT_BREAKAWAY] != 0 && model.mode.locked {
-                        let d = model.drive_now(t, &y);
-                        model.mode.locked = false;
-                        model.mode.slip_dir = if d.clutch_torque.v < 0.0 { -1.0 } else { 1.0 };
+                        open_clutch(model, t, &y);
                         changed = true;
                     }
                     if changed {
+                        // A pass-through or a break-away leaves the slip at
+                        // zero; the direction chosen for it must still agree
+                        // with the slip that follows.
+                        let (energy, locked) = align_slip_direction(model, t, &mut y);
+                        add_event_energy(&mut event_energy, energy, model, &y, t)?;
+                        if locked {
+                            recorder.note_lock(t, model.mode.step);
+                        }
                         clutch_event_times.push(t);
                         stats.clutch_events += 1;
                         if clutch_event_times.len() > CHATTER_EVENTS {
@@ -192,6 +205,32 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     })
 }
 
+/// Adds the energy an event removed (synchroniser, lock-up alignment) to the
+/// running total after checking that it is not negative beyond roundoff: a
+/// kinetic-energy difference `1/2 J (w_1^2 - w_2^2)` is resolved to
+/// `J |w| slip_resolution` (`second_law`).
+fn add_event_energy(
+    total: &mut f64,
+    energy: f64,
+    model: &Model,
+    y: &[f64],
+    t: f64,
+) -> Result<(), SimError> {
+    let l = &model.layout;
+    let inertia = model.drive.motor_inertia + model.drive.gearbox.input_inertia;
+    let speed = y[l.motor_speed].abs().max(y[l.input_speed].abs());
+    let bound = inertia * speed * model.slip_resolution;
+    second_law::check_event(
+        "event energy (synchroniser or clutch lock-up)",
+        energy,
+        bound,
+        t,
+        model.mode.phase,
+    )?;
+    *total += energy;
+    Ok(())
+}
+
 /// Absolute tolerances per state. The scenario's `atol` is for belt
 /// displacements; speeds get `atol / output_every` (a displacement error of
 /// one tolerance per output interval), shaft angles and speeds the same
@@ -218,6 +257,9 @@ fn absolute_tolerances(model: &Model, s: &Scenario) -> Vec<f64> {
     atol[l.output_speed] = atol_v / rho;
     if let (Some(a), ClutchModel::Dry(d)) = (l.actuator, &model.drive.clutch) {
         atol[a] = s.simulate.rtol.si * d.max_travel;
+    }
+    if let (Some(z), MotorModel::Vfd(v)) = (l.speed_loop, &model.drive.motor) {
+        atol[z] = s.simulate.rtol.si * v.max_torque;
     }
     for i in 1..l.nodes {
         atol[l.node_x[i]] = atol_x;
@@ -247,6 +289,23 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
     let before = model.drive_now(t, y);
     let mut energy = 0.0;
     let old_gear = model.mode.gear;
+    // The synchroniser acts on the input shaft alone: a clutch still locked
+    // when a new gear is engaged is opened first, so that the motor keeps
+    // its speed (the jump then creates the slip whose sign sets the
+    // direction below). An ideal clutch is open whenever the programme
+    // commands it open (it transmits the commanded torque, which is zero);
+    // a dry clutch opens when eq. 7 at its opening travel can no longer hold
+    // the torque (the break-away root), and until then it may carry motor
+    // and input shaft through neutral as one body.
+    let synchroniser_acts = phase.gear.is_some() && phase.gear != old_gear;
+    let ideal_opens = matches!(model.drive.clutch, ClutchModel::TorqueControlled { .. })
+        && clutch_commanded_open(phase.kind);
+    if model.mode.locked
+        && !matches!(model.drive.clutch, ClutchModel::None)
+        && (synchroniser_acts || ideal_opens)
+    {
+        open_clutch(model, t, y);
+    }
     model.mode.phase = phase.kind;
     model.mode.phase_start = phase.start;
     model.mode.phase_end = phase.end;
@@ -264,12 +323,6 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
             let old_speed = y[l.input_speed];
             energy += 0.5 * ji * (old_speed * old_speed - new_speed * new_speed);
             y[l.input_speed] = new_speed;
-            if model.mode.locked {
-                let jm = model.drive.motor_inertia;
-                let wm = y[l.motor_speed];
-                energy += 0.5 * jm * (wm * wm - new_speed * new_speed);
-                y[l.motor_speed] = new_speed;
-            }
         }
     }
     match phase.kind {
@@ -302,17 +355,79 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
             {
                 // The ideal clutch opens on command: it starts to slip
                 // carrying the torque it held.
-                model.mode.locked = false;
-                model.mode.slip_dir = if before.clutch_torque.v < 0.0 {
-                    -1.0
-                } else {
-                    1.0
-                };
+                open_clutch(model, t, y);
             }
         }
         _ => {}
     }
-    energy
+    // The jumps above (the synchroniser's above all) can leave the slip with
+    // the other sign than the direction the clutch last slipped in.
+    let (lock_energy, _) = align_slip_direction(model, t, y);
+    energy + lock_energy
+}
+
+/// True in the phases in which the programme commands the clutch open: from
+/// the end of the release to the touch point.
+pub(crate) fn clutch_commanded_open(kind: PhaseKind) -> bool {
+    matches!(
+        kind,
+        PhaseKind::Open
+            | PhaseKind::Neutral
+            | PhaseKind::Select
+            | PhaseKind::EngageGear
+            | PhaseKind::CloseGap
+    )
+}
+
+/// Ends the locked state. The slip that starts from zero takes the direction
+/// of the torque the clutch held: a positive torque (the motor driving the
+/// input shaft) lets the input shaft fall behind the motor.
+fn open_clutch(model: &mut Model, t: f64, y: &[f64]) {
+    let held = model.drive_now(t, y).clutch_torque.v;
+    model.mode.locked = false;
+    model.mode.slip_dir = if held < 0.0 { -1.0 } else { 1.0 };
+}
+
+/// Makes the slip direction agree with the actual slip after a jump of the
+/// state or the mode (phase entry, synchroniser, lock-up, break-away,
+/// re-initialisation). A slipping clutch transmits its torque in the
+/// direction `slip_dir`, so `slip_dir (w_m - w_i) >= 0` is what keeps the
+/// clutch heat rate `T_c (w_m - w_i)` non-negative and the lock root able to
+/// cross zero; a direction left over from before the jump would brake the
+/// output for the rest of the run.
+///
+/// With rotor inertia the motor speed is a state and the direction is the
+/// sign of the slip. Without it the motor speed follows from the torque the
+/// clutch draws, so the slip depends on the direction: at most one direction
+/// is consistent (the motor runs slower than at no load when it drives and
+/// faster when it is driven). If neither is, the motor can turn at the input
+/// shaft's speed with a torque the clutch can carry, and the clutch locks.
+/// A slip within `slip_resolution` of zero (a clutch that has just opened or
+/// passed through) keeps its direction: the lock root watches its sign.
+/// Returns the energy of a lock-up's speed alignment and whether it locked.
+fn align_slip_direction(model: &mut Model, t: f64, y: &mut [f64]) -> (f64, bool) {
+    if model.mode.locked || matches!(model.drive.clutch, ClutchModel::None) {
+        return (0.0, false);
+    }
+    let resolution = model.slip_resolution;
+    let input = model.layout.input_speed;
+    let current = model.mode.slip_dir;
+    let slip_with = |model: &mut Model, direction: f64| {
+        model.mode.slip_dir = direction;
+        direction * (model.drive_now(t, y).motor_speed - y[input])
+    };
+    let kept = slip_with(model, current);
+    if kept > resolution {
+        return (0.0, false);
+    }
+    if slip_with(model, -current) > resolution {
+        return (0.0, false);
+    }
+    model.mode.slip_dir = current;
+    if kept >= -resolution {
+        return (0.0, false);
+    }
+    lock_clutch(model, t, y)
 }
 
 /// Handles a zero crossing of the clutch slip. The bodies lock if the clutch
@@ -322,7 +437,9 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
 fn lock_clutch(model: &mut Model, t: f64, y: &mut [f64]) -> (f64, bool) {
     let l = model.layout.clone();
     let slipping = model.drive_now(t, y);
-    if slipping.clutch_limit <= 0.0 {
+    if slipping.clutch_limit <= 0.0 || clutch_commanded_open(model.mode.phase) {
+        // Nothing holds the bodies together (or the programme is opening
+        // the clutch): they pass through and the slip changes sign.
         model.mode.slip_dir = -model.mode.slip_dir;
         return (0.0, false);
     }
@@ -340,8 +457,15 @@ fn lock_clutch(model: &mut Model, t: f64, y: &mut [f64]) -> (f64, bool) {
     model.mode.locked = true;
     let locked = model.drive_now(t, &trial);
     if locked.clutch_torque.v.abs() > locked.clutch_limit {
+        // The clutch cannot hold the torque the locked system needs: it
+        // slips in the direction of that torque (at a pass-through, the
+        // opposite of the slip that just ended).
         model.mode.locked = false;
-        model.mode.slip_dir = -model.mode.slip_dir;
+        model.mode.slip_dir = if locked.clutch_torque.v < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
         return (0.0, false);
     }
     let energy = 0.5 * jm * (wm * wm - common * common) + 0.5 * ji * (wi * wi - common * common);

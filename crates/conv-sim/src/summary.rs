@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use crate::layout;
 use crate::model::{Model, TakeUpModel};
+use crate::second_law;
 use crate::trace::{DriveSeries, ProbeSeries, Trace};
 use crate::verdict::Verdict;
 use crate::SolverStats;
@@ -28,6 +29,23 @@ pub struct Summary {
     pub energy: EnergyBalance,
     pub stats: SolverStats,
     pub verdicts: Vec<Verdict>,
+    /// What the run found that a reader must know, with a stable code each
+    /// (`codes.rs`): for now, a belt that went into compression.
+    pub warnings: Vec<RunWarning>,
+}
+
+/// A warning of the run: code, one sentence, where, when and how much.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunWarning {
+    pub code: &'static str,
+    pub message: String,
+    /// The place in the belt loop (or the drive) it concerns.
+    pub place: String,
+    /// s.
+    pub time: f64,
+    /// The deciding value, in `unit`.
+    pub value: f64,
+    pub unit: &'static str,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -303,8 +321,20 @@ impl Recorder {
         }
     }
 
-    pub fn record(&mut self, t: f64, y: &[f64], model: &mut Model) {
+    /// Records one output and checks its loss rates (`second_law`).
+    pub fn record(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        model: &mut Model,
+    ) -> Result<(), second_law::Violation> {
         let obs = model.observe(t, y);
+        second_law::check_rates(
+            &obs.losses,
+            obs.clutch_torque.abs() * model.slip_resolution,
+            t,
+            model.mode.phase,
+        )?;
         let l = model.layout.clone();
         let n = l.nodes;
         let tr = &mut self.trace;
@@ -405,6 +435,7 @@ impl Recorder {
                 g.heat_end = heat;
             }
         }
+        Ok(())
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -449,7 +480,7 @@ impl Recorder {
             .collect();
         let node_name = |i: usize| model.ring.nodes[i].name.clone();
         let n = model.layout.nodes;
-        let envelope = self
+        let envelope: Vec<ElementEnvelope> = self
             .envelope
             .iter()
             .enumerate()
@@ -488,6 +519,9 @@ impl Recorder {
             }),
             _ => None,
         };
+        let warnings = compression_warning(s, model, &envelope)
+            .into_iter()
+            .collect();
         let summary = Summary {
             scenario: s.name.clone(),
             end_time: t_end,
@@ -510,7 +544,53 @@ impl Recorder {
             },
             stats,
             verdicts: Vec::new(),
+            warnings,
         };
         (self.trace, summary)
     }
+}
+
+/// The belt elements are linear springs and carry compression, which a real
+/// belt cannot: it goes slack. Until slack is modelled, a run in which any
+/// element's tension fell below zero says so, naming the element that went
+/// deepest, when, and by how much. An element counts as compressed when its
+/// least tension is below minus the tension the solver resolves on it
+/// (`k_j atol`, the stiffness times the displacement tolerance), so
+/// roundoff around zero is not reported.
+fn compression_warning(
+    s: &Scenario,
+    model: &Model,
+    envelope: &[ElementEnvelope],
+) -> Option<RunWarning> {
+    let atol = s.simulate.atol.si;
+    let compressed: Vec<&ElementEnvelope> = envelope
+        .iter()
+        .filter(|e| e.min.value < -model.stiffness[e.element] * atol)
+        .collect();
+    let deepest = compressed
+        .iter()
+        .min_by(|a, b| a.min.value.total_cmp(&b.min.value))?;
+    let place = format!("{} -> {}", deepest.from, deepest.to);
+    let others = match compressed.len() {
+        1 => String::new(),
+        n => format!(
+            " ({} of {} elements went into compression)",
+            n,
+            envelope.len()
+        ),
+    };
+    Some(RunWarning {
+        code: crate::codes::SIM_COMPRESSION,
+        message: format!(
+            "the belt goes into compression: the element {place} carries {} N at t = {} s{others}; \
+             the model's belt is linear, a real belt goes slack there, so tensions and speeds \
+             near it are not to be trusted",
+            conv_units::sig(deepest.min.value, 4),
+            conv_units::sig(deepest.min.time, 4),
+        ),
+        place,
+        time: deepest.min.time,
+        value: deepest.min.value,
+        unit: "N",
+    })
 }

@@ -33,6 +33,9 @@ fn random_state(model: &Model, rng: &mut Lcg, slow: bool) -> Vec<f64> {
     if let Some(a) = l.actuator {
         y[a] = 0.006 + 0.003 * rng.next();
     }
+    if let Some(z) = l.speed_loop {
+        y[z] = 400.0 * rng.next();
+    }
     for i in 1..l.nodes {
         y[l.node_x[i]] = 0.01 * rng.next() + y[l.output_angle] * model.rho;
         y[l.node_v[i]] = if slow {
@@ -174,6 +177,64 @@ fn dry_clutch_with_actuator() {
         enter(&mut model, kind, gear, locked);
         check(&mut model, &format!("dry {kind:?} locked={locked}"));
     }
+}
+
+/// Gear and reducer efficiencies below 1 are applied against the direction
+/// of power flow; the random belt displacements give tension differences of
+/// both signs, so both directions are exercised.
+#[test]
+fn efficiencies_below_one_in_every_mode() {
+    let mut s = common::small_scenario(20.0);
+    if let Motor::Induction(m) = &mut s.drives[0].motor {
+        m.rotor_inertia = common::v(4.5);
+    }
+    s.drives[0].reducer.efficiency = common::v(0.93);
+    if let Some(g) = &mut s.drives[0].gearbox {
+        g.efficiency = common::v(0.9);
+    }
+    let mut model = Model::new(&s).unwrap();
+    for (kind, gear, locked) in [
+        (PhaseKind::Ramp, Some(0), false),
+        (PhaseKind::Ramp, Some(0), true),
+        (PhaseKind::Release, Some(0), false),
+        (PhaseKind::Neutral, None, false),
+        (PhaseKind::Touch, Some(1), false),
+    ] {
+        enter(&mut model, kind, gear, locked);
+        check(&mut model, &format!("eta < 1, {kind:?} locked={locked}"));
+    }
+}
+
+/// The VFD's PI speed loop: its integral state has a row and a column.
+#[test]
+fn vfd_speed_loop() {
+    let mut s = common::small_scenario(20.0);
+    s.drives[0] = common::drive(
+        Motor::Vfd(VfdMotor {
+            span: Default::default(),
+            rated_speed: common::v(150.0),
+            max_torque: common::v(3000.0),
+            rotor_inertia: common::v(2.0),
+            speed_gain: common::v(200.0),
+            integral_time: common::v(0.7),
+        }),
+        None,
+        None,
+        0.45,
+    );
+    s.drives[0].reducer.efficiency = common::v(0.95);
+    s.start = Start::Curve(CurveStart {
+        span: Default::default(),
+        kind: CurveKind::Sine,
+        kind_span: Default::default(),
+        target_speed: common::v(4.0),
+        time: common::v(20.0),
+    });
+    let mut model = Model::new(&s).unwrap();
+    assert!(model.layout.speed_loop.is_some());
+    enter(&mut model, PhaseKind::Ramp, None, true);
+    model.mode.gear = Some(0);
+    check(&mut model, "vfd ramp");
 }
 
 #[test]

@@ -110,6 +110,7 @@ fn vfd_sine_start_reaches_its_target() {
             max_torque: v(20_000.0),
             rotor_inertia: v(2.0),
             speed_gain: v(gain),
+            integral_time: v(1.0),
         }),
         None,
         None,
@@ -123,14 +124,14 @@ fn vfd_sine_start_reaches_its_target() {
         time: v(20.0),
     });
     let r = run(&s);
-    // A proportional speed loop settles below its reference by the load
-    // torque over its gain; the load at the motor is F_f r_d / i_r.
-    let load = 50_819.0 * 0.5 / 10.0;
-    let expected = (rated - load / gain) * 0.5 / 10.0;
+    // The PI speed loop carries the load (F_f r_d / i_r = 2541 N*m at the
+    // motor) with no speed error: the belt settles at the target. A
+    // proportional loop alone would droop by load / gain = 0.51 rad/s of
+    // 40 rad/s, 1.3 % (issue 7, finding 5); a reviewer asks for 0.1 %.
     let front = last(&r.trace.probes[0].speed);
     assert!(
-        (front - expected).abs() < 0.005 * expected,
-        "front {front} vs {expected}"
+        (front - target).abs() < 0.001 * target,
+        "front {front} vs the target {target}"
     );
     assert!(r.summary.energy.relative_residual.abs() < 1e-3);
 }

@@ -1,6 +1,7 @@
 //! `convc simulate FILE [-o DIR]`: check, then simulate, then write the run
 //! directory. Exit status: 0 all expectations held, 1 an expectation failed or
-//! the scenario has errors, 2 usage or I/O problems, 3 the solver failed.
+//! the scenario has errors, 2 usage or I/O problems, 3 the run failed (the
+//! solver, clutch chatter, or an internal second-law violation).
 
 use crate::output;
 use conv_units::sig;
@@ -88,13 +89,21 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
     let result = match result {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("error[conv::sim::failed]: {e}");
+            eprintln!("error[{}]: {e}", e.code());
             if let Some(cause) = e.likely_cause() {
                 eprintln!("  help: {cause}");
             }
+            eprintln!("  = explain: convc explain {}", e.code());
             return Err(ExitCode::from(3));
         }
     };
+    // The run's warnings go with the checker's: on standard error, not
+    // repeated with --quiet; they are in summary.json and the reports too.
+    if !args.quiet {
+        for w in &result.summary.warnings {
+            eprintln!("warning[{}]: {}", w.code, w.message);
+        }
+    }
     if let Err(e) = conv_sim::write_outputs(&result, scenario, &dir) {
         eprintln!("error: cannot write the run to `{}`: {e}", dir.display());
         return Err(ExitCode::from(2));
@@ -138,6 +147,7 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
                     "run_dir": dir.display().to_string(),
                     "passed": failed.is_empty(),
                     "verdicts": result.verdicts,
+                    "warnings": result.summary.warnings,
                     "end_time": result.summary.end_time,
                     "stats": result.stats,
                 });
@@ -185,6 +195,16 @@ fn short_summary(result: &conv_sim::SimResult, dir: &Path) -> String {
                 sig(value, 5)
             ));
         }
+    }
+    for w in &s.warnings {
+        out.push_str(&format!(
+            "  warning[{}]: {} at {} s: {} {}\n",
+            w.code,
+            w.place,
+            sig(w.time, 4),
+            sig(w.value, 4),
+            w.unit
+        ));
     }
     if !result.verdicts.is_empty() {
         out.push_str("  expectations:\n");

@@ -231,9 +231,23 @@ fn every_code_has_a_catalogue_entry() {
     );
 }
 
+/// The runtime codes (conv-sim's `codes.rs`) have no fixture - no source
+/// text causes them - but each needs a catalogue entry that `convc explain`
+/// finds.
+#[test]
+fn every_runtime_code_has_a_catalogue_entry() {
+    for code in conv_sim::codes::ALL {
+        assert!(code.starts_with("conv::sim::"), "{code}");
+        let text = convc::catalog::explain(code)
+            .unwrap_or_else(|| panic!("`convc explain {code}` finds nothing"));
+        assert!(text.lines().count() > 3, "{code}: the entry is too short");
+    }
+}
+
 #[test]
 fn every_catalogue_entry_is_a_real_code() {
-    let codes = every_code();
+    let mut codes = every_code();
+    codes.extend(conv_sim::codes::ALL.iter().map(|c| c.to_string()));
     let stale: Vec<&str> = convc::catalog::codes()
         .into_iter()
         .filter(|c| !codes.contains(*c))

@@ -1,0 +1,25 @@
+//! Every diagnostic code a run can produce, in one place: the errors that
+//! stop or fail a run and the warnings it records. Each has an entry in
+//! docs/diagnostics.md (`convc explain CODE`); a test in
+//! crates/convc/tests/fixtures.rs holds the two together. The checker's codes
+//! are in conv-sema's `codes.rs`; these are found only by running.
+
+/// The scenario passed the checker but the simulator cannot run it as given.
+pub const SIM_INVALID: &str = "conv::sim::invalid";
+/// The integrator (CVODE) gave up.
+pub const SIM_SOLVER: &str = "conv::sim::solver";
+/// The clutch locked and broke away again and again without progress.
+pub const SIM_CLUTCH_CHATTER: &str = "conv::sim::clutch_chatter";
+/// A loss rate came out negative beyond roundoff: an internal error.
+pub const SIM_SECOND_LAW: &str = "conv::sim::second_law";
+/// A belt element carried compression (warning; the belt is linear).
+pub const SIM_COMPRESSION: &str = "conv::sim::compression";
+
+/// Every runtime code, for the documentation test.
+pub const ALL: &[&str] = &[
+    SIM_INVALID,
+    SIM_SOLVER,
+    SIM_CLUTCH_CHATTER,
+    SIM_SECOND_LAW,
+    SIM_COMPRESSION,
+];
