@@ -42,6 +42,9 @@ fn a_belt_in_tension_has_no_warning() {
         .iter()
         .map(|e| e.min.value)
         .fold(f64::INFINITY, f64::min);
-    assert!(least > 0.0, "the small conveyor stays in tension: {least} N");
+    assert!(
+        least > 0.0,
+        "the small conveyor stays in tension: {least} N"
+    );
     assert!(r.summary.warnings.is_empty(), "{:?}", r.summary.warnings);
 }
