@@ -136,14 +136,19 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         recorder.note_pulley_slip_crossing(t, roots[ROOT_PULLEY_SLIP] < 0);
                     }
                     let mut changed = false;
-                    if roots[ROOT_LOCK] != 0 && !model.mode.locked {
+                    // Only a root function falling through zero is an event:
+                    // the slip reaching zero in its direction, the holding
+                    // limit falling below the torque. One rising from zero
+                    // (as right after a lock-up, when the torque the locked
+                    // system needs is just the limit) is not.
+                    if roots[ROOT_LOCK] < 0 && !model.mode.locked {
                         let (energy, locked) = lock_clutch(model, t, &mut y);
                         add_event_energy(&mut event_energy, energy, model, &y, t)?;
                         if locked {
                             recorder.note_lock(t, model.mode.step);
                         }
                         changed = true;
-                    } else if roots[ROOT_BREAKAWAY] != 0 && model.mode.locked {
+                    } else if roots[ROOT_BREAKAWAY] < 0 && model.mode.locked {
                         open_clutch(model, t, &y);
                         changed = true;
                     }
@@ -456,7 +461,15 @@ fn lock_clutch(model: &mut Model, t: f64, y: &mut [f64]) -> (f64, bool) {
     trial[l.input_speed] = common;
     model.mode.locked = true;
     let locked = model.drive_now(t, &trial);
-    if locked.clutch_torque.v.abs() > locked.clutch_limit {
+    // The root is located to within the slip resolution, so the torque the
+    // locked system needs is known only to within the motor curve's slope
+    // times that slip. This matters for a motor without inertia: at the
+    // root its speed is the curve's speed for the clutch torque, so the
+    // torque the locked system needs *is* the clutch's limit, and roundoff
+    // alone would decide between locking and a pass-through in the wrong
+    // direction.
+    let tolerance = locked.motor_torque.d[crate::dual::I_WM].abs() * model.slip_resolution;
+    if locked.clutch_torque.v.abs() > locked.clutch_limit + tolerance {
         // The clutch cannot hold the torque the locked system needs: it
         // slips in the direction of that torque (at a pass-through, the
         // opposite of the slip that just ended).

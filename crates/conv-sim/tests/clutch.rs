@@ -127,3 +127,23 @@ fn dry_clutch_opens_when_the_programme_opens_it() {
     assert_heat_never_falls(&r);
     assert_reaches_command(&r, 0.01);
 }
+
+#[test]
+fn dry_clutch_without_rotor_inertia_locks_at_the_end_of_its_holds() {
+    // Without rotor inertia the motor's speed is the Kloss curve's speed for
+    // the clutch torque, so where the slip reaches zero the torque the
+    // locked system needs is exactly the clutch's limit. Roundoff then made
+    // the lock fail, and a break-away root "found" at the same instant with
+    // the limit rising (not falling) opened it again; the clutch slipped on
+    // with its torque against the slip. The second-law check failed the
+    // fixture's run at 11.03 s in gear 1's hold.
+    let s = load("../../tests/fixtures/ok/dry_clutch.conv");
+    let r = run(&s);
+    assert_heat_never_falls(&r);
+    for (k, gear) in r.summary.gears.iter().enumerate() {
+        let lock = gear
+            .lock_time
+            .unwrap_or_else(|| panic!("gear {} never locked", k + 1));
+        assert!(lock <= gear.end, "gear {} locked at {lock} s", k + 1);
+    }
+}
