@@ -6,3 +6,4 @@ pub mod drive;
 pub mod modal;
 pub mod programme;
 pub mod ring;
+pub mod statics;

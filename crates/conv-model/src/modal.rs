@@ -10,10 +10,18 @@
 //! extension. The stiffness matrix `K` and the damping matrix `C` are
 //! assembled from these extensions; the mass matrix `M` is diagonal.
 //!
-//! Drive inertia. A drive pulley node carries no translating mass in the ring
-//! (its inertia belongs to the drive chain), but for small oscillations the
-//! drive chain moves with the pulley rim, so the node gets the chain's
-//! inertia reflected to the belt: `J / r_d^2` with
+//! Drive condition. Two boundary conditions at the drive pulley rim are
+//! offered. `belt_modes_held` holds the rim still: during a start the TCU's
+//! acceleration feedback, a locked motor on its Kloss curve (whose slope and
+//! gear-reflected rotor inertia are huge at the belt) or a VFD's speed loop
+//! impose the rim's motion, so this is the condition the run has, and the
+//! one the design check uses. `belt_modes` leaves the rim free with the bare
+//! drive chain's inertia, the condition of a shift with the clutch open.
+//!
+//! Drive inertia (free rim). A drive pulley node carries no translating mass
+//! in the ring (its inertia belongs to the drive chain), but for small
+//! oscillations the drive chain moves with the pulley rim, so the node gets
+//! the chain's inertia reflected to the belt: `J / r_d^2` with
 //! `J = J_pulley + J_r + i_r^2 (J_t + i_g1^2 J_i)`, gear 1 engaged (the
 //! first ramp, where the belt is least stretched and the waves matter most).
 //! The motor rotor is included only when the drive has no clutch: during a
@@ -162,10 +170,69 @@ pub fn belt_model(s: &Scenario, ring: &Ring) -> ModalModel {
     ModalModel { masses, springs }
 }
 
-/// Natural modes of the scenario's belt (see the module documentation).
+/// Natural modes of the scenario's belt with the drive pulleys free (see the
+/// module documentation).
 pub fn belt_modes(s: &Scenario, ring: &Ring) -> Modes {
     let model = belt_model(s, ring);
     solve_modes(&model.masses, &model.springs)
+}
+
+/// Natural modes of the scenario's belt with every drive pulley rim held
+/// (it does not move): the condition of a start, where the TCU's
+/// acceleration feedback, a locked motor on its steep Kloss curve behind the
+/// gearbox, or a VFD's speed loop impose the pulley's motion whatever the
+/// belt does. The rim's degrees of freedom are removed and the elements that
+/// end there are tied to ground. Holding a degree of freedom is the limit of
+/// an infinite mass there, and added mass only lowers frequencies, so the
+/// held fundamental period is never shorter than the free one. Shapes keep
+/// one entry per degree of freedom of `belt_model`, zero at the held rims.
+pub fn belt_modes_held(s: &Scenario, ring: &Ring) -> Modes {
+    let model = belt_model(s, ring);
+    let held: Vec<bool> = (0..model.masses.len())
+        .map(|i| {
+            ring.nodes
+                .get(i)
+                .is_some_and(|n| matches!(n.kind, NodeKind::DrivePulley { .. }))
+        })
+        .collect();
+    held_modes(&model, &held)
+}
+
+/// Modes of `model` with the degrees of freedom marked in `held` fixed.
+fn held_modes(model: &ModalModel, held: &[bool]) -> Modes {
+    let mut index = vec![None; model.masses.len()];
+    let mut masses = Vec::new();
+    for (i, &m) in model.masses.iter().enumerate() {
+        if !held[i] {
+            index[i] = Some(masses.len());
+            masses.push(m);
+        }
+    }
+    let springs: Vec<Spring> = model
+        .springs
+        .iter()
+        .filter_map(|s| {
+            let dofs: Vec<(usize, f64)> = s
+                .dofs
+                .iter()
+                .filter_map(|&(d, c)| index.get(d).copied().flatten().map(|r| (r, c)))
+                .collect();
+            (!dofs.is_empty()).then_some(Spring {
+                dofs,
+                stiffness: s.stiffness,
+                damping: s.damping,
+            })
+        })
+        .collect();
+    let mut modes = solve_modes(&masses, &springs);
+    for shape in &mut modes.shapes {
+        let reduced = std::mem::take(shape);
+        *shape = index
+            .iter()
+            .map(|r| r.and_then(|r| reduced.get(r).copied()).unwrap_or(0.0))
+            .collect();
+    }
+    modes
 }
 
 /// Assembles the symmetric matrix of `value(spring)` over the springs.

@@ -17,7 +17,7 @@
 //! head drive's tight side; element n-1 (last return node -> head) its loose
 //! side.
 
-use conv_sema::scenario::{BeltElement, DriveLocation, End, Per, Scenario, TakeUp};
+use conv_sema::scenario::{BeltElement, DriveLocation, End, Per, Scenario, Spread, TakeUp};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ring {
@@ -34,14 +34,18 @@ pub struct Node {
     /// `head`, `carry.unit[3]`, `tail`: how reports and probes name it.
     pub name: String,
     pub kind: NodeKind,
-    /// Translating mass, kg. Zero for a drive pulley node: the drive's
-    /// inertia belongs to the drive chain.
+    /// Inertial mass, kg: belt, load and the idler rolls' reduced mass of a
+    /// unit, or a loop pulley's equivalent mass. Zero for a drive pulley
+    /// node: the drive's inertia belongs to the drive chain.
     pub mass: f64,
+    /// The part of `mass` that travels along the route and so is lifted on
+    /// an incline: belt plus load, kg. Idler rolls and pulleys turn in place.
+    pub lifted_mass: f64,
     /// Magnitude of the Coulomb-like running resistance acting on this node, N.
     pub resistance: f64,
     /// The component of gravity along the belt that opposes travel at this
-    /// node, N (m g sin(delta)); negative where the belt runs downhill, zero on
-    /// level belts.
+    /// node, N (`lifted_mass g sin(delta)`); negative where the belt runs
+    /// downhill, zero on level belts.
     pub gravity_force: f64,
 }
 
@@ -55,6 +59,13 @@ pub enum NodeKind {
     Pulley { element: usize },
 }
 
+/// One Kelvin-Voigt element: the belt between two neighbouring nodes.
+///
+/// A unit sits at the centre of its equal share of the segment, and a
+/// pulley at the point between segments, so an element runs from the centre
+/// of one unit to the centre of the next (one unit's length), or from a
+/// pulley to the centre of the unit next to it (half a unit's length). The
+/// elements together are exactly as long as the loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Element {
     pub from: usize,
@@ -63,7 +74,7 @@ pub struct Element {
     pub stiffness: f64,
     /// N*s/m.
     pub damping: f64,
-    /// m, when the segment lengths are known.
+    /// m, when every segment's length is known.
     pub length: Option<f64>,
 }
 
@@ -105,14 +116,79 @@ impl Ring {
     pub fn total_resistance(&self) -> f64 {
         self.nodes.iter().map(|n| n.resistance).sum()
     }
+
+    /// The modelled loop's length, m: the sum of its elements' lengths, which
+    /// is the sum of the segments' lengths. `None` unless every segment has
+    /// a length.
+    pub fn loop_length(&self) -> Option<f64> {
+        self.elements.iter().map(|e| e.length).sum()
+    }
 }
 
 /// Standard gravity, m/s^2.
 pub const G: f64 = 9.80665;
 
+/// The half of a unit that one of its two elements takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct HalfUnit {
+    /// m (or notional units of length when not every segment has a length).
+    length: f64,
+    /// The share of one unit: 1/2 for a unit's half, 0 for a pulley.
+    unit_fraction: f64,
+}
+
+impl HalfUnit {
+    const NONE: HalfUnit = HalfUnit {
+        length: 0.0,
+        unit_fraction: 0.0,
+    };
+}
+
+/// An element's stiffness (or damping) from the belt's value and its
+/// meaning: the inverse of the summed compliance of the pieces of belt the
+/// element spans (see `discretise`).
+fn element_rate(spread: &Spread, pieces: &[HalfUnit], loop_length: f64) -> f64 {
+    let share: f64 = pieces
+        .iter()
+        .map(|h| match spread.per {
+            // Each piece's fraction of the loop.
+            Per::Loop if loop_length > 0.0 => h.length / loop_length,
+            Per::Loop => 0.0,
+            // Each piece's fraction of one unit.
+            Per::Unit => h.unit_fraction,
+            // Each piece's length in metres (EA per metre of belt).
+            Per::Metre => h.length,
+        })
+        .sum();
+    if share > 0.0 {
+        spread.value.si / share
+    } else {
+        // An element that spans no belt (two pulleys next to each other)
+        // would be rigid; the checker refuses such a loop, and an infinite
+        // rate makes any caller that bypasses it fail loudly.
+        f64::INFINITY
+    }
+}
+
 /// Cuts the scenario's belt into the ring. The head drive (the drive at
 /// `DriveLocation::Head`) is node 0; a drive at a loop pulley replaces that
 /// pulley's node.
+///
+/// Lengths. Segment `s` with `N_s` units of length `l_s = L_s / N_s` puts
+/// each unit at the centre of its share, so the element between two units
+/// of a segment is `l_s` long and the element between a pulley (or the head)
+/// and the unit next to it `l_s / 2` (two neighbouring segments without a
+/// pulley between give `l_a / 2 + l_b / 2`). The elements add up to the
+/// loop's length exactly. Without every segment's `length`, every unit counts
+/// as one notional unit of length (the only reading that needs none).
+///
+/// Stiffness and damping. An element is the series connection of the two
+/// half-units it spans, and each half-unit has its share of the compliance:
+/// `per loop` K is the whole loop's spring, so a piece of length `h` has
+/// compliance `h / (L_loop K)`; `per unit` k is the spring of one unit, so a
+/// half-unit has `1 / (2 k)`; `per metre` EA gives `h / EA`. The element's
+/// rate is the inverse of its pieces' summed compliance; damping is spread
+/// the same way (`element_rate`).
 pub fn discretise(s: &Scenario) -> Ring {
     let belt = &s.belt;
     let head_drive = s
@@ -127,11 +203,14 @@ pub fn discretise(s: &Scenario) -> Ring {
             .map_or_else(|| "head".to_string(), |d| d.name.clone()),
         kind: NodeKind::DrivePulley { drive: head_drive },
         mass: 0.0,
+        lifted_mass: 0.0,
         resistance: 0.0,
         gravity_force: 0.0,
     }];
-    // Lengths of the elements that end at each node (for per-metre values).
-    let mut lengths: Vec<Option<f64>> = vec![None];
+    // Half of each node's unit, the piece that each of its two elements
+    // takes: (length, fraction of a unit). Pulleys take no belt length.
+    let mut halves: Vec<HalfUnit> = vec![HalfUnit::NONE];
+    let real_lengths = belt.segments().all(|seg| seg.length.is_some());
 
     // Resistance: explicit per-segment values first, the rest of the belt's
     // total spread in proportion to moving mass over the other segments.
@@ -142,7 +221,7 @@ pub fn discretise(s: &Scenario) -> Ring {
     let shared_mass: f64 = belt
         .segments()
         .filter(|seg| seg.resistance.is_none())
-        .map(|seg| seg.mass.si + seg.load.si)
+        .map(|seg| seg.moving_mass())
         .sum();
     let remaining = belt.resistance.map_or(0.0, |r| r.si - explicit).max(0.0);
 
@@ -150,19 +229,24 @@ pub fn discretise(s: &Scenario) -> Ring {
         match element {
             BeltElement::Segment(seg) => {
                 let n = seg.units.max(1);
-                let unit_mass = (seg.mass.si + seg.load.si) / n as f64;
+                let unit_mass = seg.moving_mass() / n as f64;
+                let unit_lifted_mass = seg.travelling_mass() / n as f64;
                 let unit_resistance = match seg.resistance {
                     Some(r) => r.si / n as f64,
                     None if shared_mass > 0.0 => remaining * unit_mass / shared_mass,
                     None => 0.0,
                 };
-                let unit_length = seg.length.map(|l| l.si / n as f64);
+                let unit_length = match (real_lengths, seg.length) {
+                    (true, Some(l)) => l.si / n as f64,
+                    _ => 1.0,
+                };
                 // A positive lift means the segment rises from its listed start to
                 // its listed end; the belt travels from end to start, so it
                 // descends and gravity helps it along: the force opposing travel
-                // is -m g (lift / length) per unit.
+                // is -m g (lift / length) per unit, with m the mass that is
+                // lifted (the idler rolls stay where they are).
                 let gravity_force = match seg.length {
-                    Some(l) if l.si > 0.0 => -unit_mass * G * seg.lift.si / l.si,
+                    Some(l) if l.si > 0.0 => -unit_lifted_mass * G * seg.lift.si / l.si,
                     _ => 0.0,
                 };
                 for unit in 1..=n {
@@ -173,10 +257,14 @@ pub fn discretise(s: &Scenario) -> Ring {
                             unit,
                         },
                         mass: unit_mass,
+                        lifted_mass: unit_lifted_mass,
                         resistance: unit_resistance,
                         gravity_force,
                     });
-                    lengths.push(unit_length);
+                    halves.push(HalfUnit {
+                        length: unit_length / 2.0,
+                        unit_fraction: 0.5,
+                    });
                 }
             }
             BeltElement::Pulley(p) => {
@@ -191,35 +279,27 @@ pub fn discretise(s: &Scenario) -> Ring {
                         None => NodeKind::Pulley { element: index },
                     },
                     mass: p.mass.si,
+                    lifted_mass: 0.0,
                     resistance: 0.0,
                     gravity_force: 0.0,
                 });
-                lengths.push(None);
+                halves.push(HalfUnit::NONE);
             }
         }
     }
 
     let n = nodes.len();
-    let element_value = |spread: &conv_sema::scenario::Spread, length: Option<f64>| match spread.per
-    {
-        Per::Loop => spread.value.si * n as f64,
-        Per::Unit => spread.value.si,
-        Per::Metre => match length {
-            Some(l) if l > 0.0 => spread.value.si / l,
-            _ => spread.value.si,
-        },
-    };
+    let loop_length: f64 = halves.iter().map(|h| 2.0 * h.length).sum();
     let elements = (0..n)
         .map(|j| {
-            // The element from node j to node j+1 has the length of the unit it
-            // leads into (the unit at j+1), or of unit j on the way out.
-            let length = lengths[(j + 1) % n].or(lengths[j]);
+            let pieces = [halves[j], halves[(j + 1) % n]];
+            let length: f64 = pieces.iter().map(|h| h.length).sum();
             Element {
                 from: j,
                 to: (j + 1) % n,
-                stiffness: element_value(&belt.stiffness, length),
-                damping: element_value(&belt.damping, length),
-                length,
+                stiffness: element_rate(&belt.stiffness, &pieces, loop_length),
+                damping: element_rate(&belt.damping, &pieces, loop_length),
+                length: real_lengths.then_some(length),
             }
         })
         .collect();

@@ -662,6 +662,9 @@ impl Cx<'_> {
             );
             ok = false;
         }
+        if ok {
+            ok = self.belt_between_pulleys(&elements);
+        }
         let stiffness = f.num("stiffness").zip(f.per("stiffness"));
         let damping = f.num("damping").zip(f.per("damping"));
         for (name, per) in [
@@ -705,6 +708,49 @@ impl Cx<'_> {
         })
     }
 
+    /// Every loop pulley needs belt on both sides: the model joins
+    /// neighbouring nodes by elements as long as the belt between them, and
+    /// two pulleys with no segment between (or a pulley listed first or
+    /// last, next to the head pulley) would be joined by a rigid element of
+    /// no length. Returns false after reporting such a pulley.
+    fn belt_between_pulleys(&mut self, elements: &[BeltElement]) -> bool {
+        let mut ok = true;
+        // Each pair of neighbours round the loop once: element i and the one
+        // before it (the head pulley before the first), then the last element
+        // and the head pulley after it.
+        let pulley = |e: &BeltElement| match e {
+            BeltElement::Pulley(p) => Some(p.span),
+            BeltElement::Segment(_) => None,
+        };
+        for (i, e) in elements.iter().enumerate() {
+            let Some(span) = pulley(e) else { continue };
+            let before = match i.checked_sub(1).map(|j| &elements[j]) {
+                None => Some(("the head pulley".to_string(), None)),
+                Some(b) => pulley(b).map(|s| (format!("pulley `{}`", b.name()), Some(s))),
+            };
+            let after = (i + 1 == elements.len()).then(|| ("the head pulley".to_string(), None));
+            for (neighbour, neighbour_span) in before.into_iter().chain(after) {
+                let mut d = Diagnostic::error(
+                    codes::SCHEMA_MISPLACED,
+                    format!(
+                        "pulley `{}` has no belt between it and {neighbour}",
+                        e.name()
+                    ),
+                )
+                .with_primary(span, "no segment on this side");
+                if let Some(other) = neighbour_span {
+                    d = d.with_secondary(other, "its neighbour in the loop");
+                }
+                self.diags.push(d.with_help(format!(
+                    "every loop pulley sits between two segments; write the belt between `{}` and {neighbour} as a short `segment` with its own mass and `units`",
+                    e.name()
+                )));
+                ok = false;
+            }
+        }
+        ok
+    }
+
     fn segment(&mut self, f: &Fields, name: String, b: &MBlock) -> Option<Segment> {
         let length = f.num("length");
         let mut total = |field: &str| -> Option<Val> {
@@ -733,12 +779,14 @@ impl Cx<'_> {
         };
         let mass = total("mass");
         let load = total("load");
+        let idler_mass = total("idler_mass");
         let (units, units_span) = f.count("units")?;
         Some(Segment {
             name,
             span: b.header_span,
             mass: mass?,
             load: load?,
+            idler_mass: idler_mass?,
             units: units as usize,
             units_span,
             length,

@@ -246,12 +246,13 @@ impl Belt {
         })
     }
 
-    /// Every mass of the loop: segments (belt, rollers and load) and pulleys, kg.
+    /// Every mass the start accelerates in the loop: segments (belt, load
+    /// and the idler rolls' reduced mass) and pulleys, kg.
     pub fn total_mass(&self) -> f64 {
         self.elements
             .iter()
             .map(|e| match e {
-                BeltElement::Segment(s) => s.mass.si + s.load.si,
+                BeltElement::Segment(s) => s.moving_mass(),
                 BeltElement::Pulley(p) => p.mass.si,
             })
             .sum()
@@ -288,10 +289,15 @@ impl BeltElement {
 pub struct Segment {
     pub name: String,
     pub span: Span,
-    /// Belt plus idler rollers, kg (a per-metre input is already multiplied by the length).
+    /// The belt itself, kg (a per-metre input is already multiplied by the
+    /// length): it travels along the route, so it is accelerated and lifted.
     pub mass: Val,
-    /// Bulk load carried, kg.
+    /// Bulk load carried, kg: travels with the belt, accelerated and lifted.
     pub load: Val,
+    /// Rotating mass of the idler rolls reduced to the belt (each roll's
+    /// J / r^2), kg: it turns at belt speed, so it adds inertia and shares
+    /// the resistance, but it stays in place and is not lifted.
+    pub idler_mass: Val,
     /// Number of lumped units this segment is cut into.
     pub units: usize,
     pub units_span: Span,
@@ -301,6 +307,20 @@ pub struct Segment {
     pub lift: Val,
     /// This segment's share of the resistance, N, if given.
     pub resistance: Option<Val>,
+}
+
+impl Segment {
+    /// The mass that travels along the route and is lifted on an incline:
+    /// belt plus load, kg.
+    pub fn travelling_mass(&self) -> f64 {
+        self.mass.si + self.load.si
+    }
+
+    /// The mass the belt's speed moves: belt, load and the idler rolls'
+    /// reduced mass, kg (inertia, kinetic energy, share of the resistance).
+    pub fn moving_mass(&self) -> f64 {
+        self.travelling_mass() + self.idler_mass.si
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -321,10 +341,11 @@ pub struct Spread {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Per {
-    /// The spring rate of the whole loop: every one of the n elements in series
-    /// is n times stiffer.
+    /// The spring rate of the whole loop: the elements in series have
+    /// compliance 1 / value, each its share by length (`conv_model::ring`).
     Loop,
-    /// The spring rate of each element between two units.
+    /// The spring rate of one unit's length of belt: an element between two
+    /// units has it, a half-unit element next to a pulley twice it.
     Unit,
     /// The spring rate of one metre of belt (EA / 1 m): an element of length l
     /// has value / (l / 1 m).

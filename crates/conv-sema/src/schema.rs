@@ -562,7 +562,7 @@ pub static SEGMENT: BlockSpec = repeated(block(
             q(&["kg", "kg/m"]),
             Required,
             Range::NON_NEGATIVE,
-            "Belt plus idler rollers: total, or per metre with `length`.",
+            "Belt that travels (and is lifted): total, or per metre with `length`.",
         ),
         field(
             "load",
@@ -570,6 +570,13 @@ pub static SEGMENT: BlockSpec = repeated(block(
             Value(0.0, "0 kg"),
             Range::NON_NEGATIVE,
             "Bulk load carried: total, or per metre with `length`.",
+        ),
+        field(
+            "idler_mass",
+            q(&["kg", "kg/m"]),
+            Value(0.0, "0 kg"),
+            Range::NON_NEGATIVE,
+            "Rotating mass of the idler rolls reduced to the belt (J / r^2 per roll); turns with the belt but is not lifted: total, or per metre with `length`.",
         ),
         field(
             "units",

@@ -251,15 +251,9 @@ impl Model {
 
         // Static tensions at rest: the take-up element carries the strand
         // tension; walking away from it in both directions up to the drive
-        // pulley, each node's equilibrium T_{i-1} = T_i + G_i fixes the next.
-        let mut tension = vec![0.0; n];
-        tension[take_up_element] = s.take_up.strand_tension();
-        for j in take_up_element + 1..n {
-            tension[j] = tension[j - 1] - gravity[j];
-        }
-        for j in (0..take_up_element).rev() {
-            tension[j] = tension[j + 1] + gravity[j + 1];
-        }
+        // pulley, each node's equilibrium T_{i-1} = T_i + G_i fixes the next
+        // (the loop's statics, shared with the design checks).
+        let tension = conv_model::statics::rest_tensions(&ring, &s.take_up);
         let pre_extension: Vec<f64> = tension.iter().zip(&stiffness).map(|(t, k)| t / k).collect();
 
         let belt_mass = ring.total_mass();

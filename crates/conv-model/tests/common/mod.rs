@@ -151,6 +151,7 @@ pub fn paper(damping: f64, mu: f64) -> Fixture {
         span: sp.at(name),
         mass: sp.val(&format!("{name}.mass"), mass),
         load: sp.val(&format!("{name}.load"), load),
+        idler_mass: sp.val(&format!("{name}.idler_mass"), 0.0),
         units: 10,
         units_span: sp.at(&format!("{name}.units")),
         length: None,

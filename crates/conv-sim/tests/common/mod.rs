@@ -95,6 +95,7 @@ pub fn segment(name: &str, mass: f64, load: f64, units: usize) -> BeltElement {
         span: sp(),
         mass: v(mass),
         load: v(load),
+        idler_mass: v(0.0),
         units,
         units_span: sp(),
         length: None,
