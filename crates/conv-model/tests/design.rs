@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use conv_model::design::{self, breakdown_torque, implausible_drag, pulley_slip};
-use conv_model::modal::belt_modes;
+use conv_model::modal::{belt_modes, belt_modes_held};
 use conv_model::ring::discretise;
 use conv_sema::scenario::{CurveKind, Per, TakeUp};
 use conv_syntax::{Diagnostic, Severity, Span};
@@ -190,6 +190,7 @@ fn slip_margin_of_the_papers_own_parameters() {
     // m_b = 249,571 kg, a = 0.18 m/s^2, alpha = pi, mu = 0.35.
     let b = pulley_slip::SlipBudget {
         loose: 33_270.0,
+        strand: 33_270.0,
         resistance: 50_819.0,
         lift: 0.0,
         mass: 249_571.0,
@@ -282,24 +283,66 @@ fn pulley_slip_at_the_printed_mu_suggests_a_misplaced_factor() {
     assert!(diags[0].help.as_deref().unwrap_or("").contains("DIN 22101"));
 }
 
-#[test]
-fn a_fixed_take_up_gives_the_loose_side_its_pretension() {
+/// The paper's conveyor at mu = 0.5 with a fixed take-up of `pretension` at
+/// the loose side instead of the gravity one.
+fn fixed_take_up(pretension: f64) -> Fixture {
     let mut f = paper_holding();
     let at = f.s.take_up.at();
     let span = f.span("take_up.force");
     f.s.take_up = TakeUp::Fixed {
         span: f.span("take_up"),
-        pretension: conv_sema::scenario::Val::new(20_000.0, span),
+        pretension: conv_sema::scenario::Val::new(pretension, span),
         at,
     };
-    // Capacity 20,000 * 3.810477 = 76,210 N over 96,116 N: margin 0.793.
+    f
+}
+
+#[test]
+fn a_fixed_take_up_loses_loose_side_tension_at_the_peak() {
+    // A fixed take-up keeps the loop's length, so the loop's total stretch
+    // sum T_j / k_j stays what the pretension P made it: on the level belt,
+    // the compliance-weighted mean tension stays P. At the gear-1 peak every
+    // node carries its resistance and m_i a; walking upstream from the loose
+    // side F_2 the tension grows by the return strand's R_r = F_r + m_r a,
+    // then the tail's W_t = m_t a, then the carry strand's R_c. The 20 units
+    // are equally long (no lengths given), so with the units at the centres
+    // of their lengths the mean over the loop is 0.75 R_r + 0.5 W_t +
+    // 0.25 R_c, and F_2 = P - that.
+    let pretension = 100_000.0;
+    let f = fixed_take_up(pretension);
+    let (m_c, m_r, m_t) = (79_695.0 + 109_368.0, 57_876.0, 2_632.0);
+    let f_f = 50_819.0;
+    let r_c = f_f * m_c / (m_c + m_r) + m_c * A1;
+    let r_r = f_f * m_r / (m_c + m_r) + m_r * A1;
+    let w_t = m_t * A1;
+    let loose = pretension - 0.75 * r_r - 0.5 * w_t - 0.25 * r_c;
+    let (b, _) = pulley_slip::slip_budget(&f.s).expect("a head drive");
+    assert!(close(b.accel, A1, 1e-5));
+    assert!(close(b.loose, loose, 1e-4), "F_2 = {} vs {loose}", b.loose);
+    assert_eq!(b.strand, pretension);
+    // The tight side is F_2 + F_f + m_b a, and the margin follows from it:
+    // 100 kN - 35.36 kN = 64.64 kN, capacity 64.64 kN * (e^(0.5 pi) - 1) =
+    // 246.3 kN for 96.12 kN: margin 2.56 (the pretension alone would give
+    // 3.96).
+    assert!(close(b.tight(), loose + f_f + (m_c + m_r + m_t) * A1, 1e-4));
+    assert!(close(b.margin(), 2.562, 1e-3), "margin {}", b.margin());
+    assert!(pulley_slip::check(&f.s).is_empty());
+}
+
+#[test]
+fn a_low_fixed_pretension_slips_and_says_what_holds() {
+    // 40 kN of pretension leaves 40 - 35.36 = 4.64 kN on the loose side at
+    // the peak: margin 4.64 * 3.8105 / 96.12 = 0.18. The pretension that
+    // gives margin 1 is 96.12 / 3.8105 + 35.36 = 60.59 kN.
+    let f = fixed_take_up(40_000.0);
     let diags = pulley_slip::check(&f.s);
     assert_eq!(diags.len(), 1);
-    assert!(
-        diags[0].message.contains("slip margin 0.793"),
-        "{}",
-        diags[0].message
-    );
+    let d = &diags[0];
+    assert!(d.message.contains("slip margin 0.18"), "{}", d.message);
+    let help = d.help.as_deref().unwrap_or("");
+    assert!(help.contains("(pretension 60.5"), "{help}");
+    assert!(has_secondary(d, f.span("take_up.force")));
+    well_formed(&diags);
 }
 
 #[test]
@@ -518,10 +561,12 @@ fn horizon_warns_by_how_much_the_run_is_short() {
 
 #[test]
 fn belt_modes_of_a_uniform_fixed_take_up_loop() {
-    // One segment of n = 9 equal units of 1000 kg and a drive whose reflected
-    // mass is one unit too (J_r = m r^2 = 1000 * 0.25 = 250 kg*m^2, everything
-    // else without inertia and no gearbox): a ring of 10 equal masses with
-    // equal springs k_e = 10 * k_loop, so w_1 = 2 sqrt(k_e / m) sin(pi / 10).
+    // One segment of n = 9 equal units of 1000 kg, no pulleys, a fixed
+    // take-up and a drive without inertia (no gearbox, nothing turning): the
+    // drive pulley node carries no mass and joins its two half-unit elements
+    // (2 k_e each, k_e = 9 k_loop for a unit) into one unit's spring k_e, so
+    // the free belt is a ring of 9 equal masses and equal springs:
+    // w_1 = 2 sqrt(k_e / m) sin(pi / 9).
     let mut f = paper_resolved();
     let seg_span = f.span("carry");
     let mut seg = match &f.s.belt.elements[0] {
@@ -545,13 +590,13 @@ fn belt_modes_of_a_uniform_fixed_take_up_loop() {
     };
     let d = &mut f.s.drives[0];
     d.gearbox = None;
-    d.reducer.inertia.si = 250.0;
+    d.reducer.inertia.si = 0.0;
     let k_loop = 81_250.0;
     let c_loop = 11_928.0;
     let r = discretise(&f.s);
     assert_eq!(r.len(), 10);
     let modes = belt_modes(&f.s, &r);
-    let w1 = 2.0 * (10.0 * k_loop / 1000.0_f64).sqrt() * (PI / 10.0).sin();
+    let w1 = 2.0 * (9.0 * k_loop / 1000.0_f64).sqrt() * (PI / 9.0).sin();
     assert!(
         close(modes.omegas[0], w1, 1e-10),
         "{} vs {w1}",
@@ -569,7 +614,7 @@ fn belt_modes_of_a_uniform_fixed_take_up_loop() {
 fn belt_waves_warns_once_for_the_papers_short_ramps() {
     let f = paper_resolved();
     let r = discretise(&f.s);
-    let modes = belt_modes(&f.s, &r);
+    let modes = belt_modes_held(&f.s, &r);
     let t1 = modes.fundamental_period().expect("an elastic mode");
     let zeta = modes.fundamental_damping().expect("an elastic mode");
     // Stiffness and damping are both whole-loop values, so C = (c/k) K and
@@ -579,6 +624,14 @@ fn belt_waves_warns_once_for_the_papers_short_ramps() {
         11_928.0 / 81_250.0 * (2.0 * PI / t1) / 2.0,
         1e-9
     ));
+    // The check uses the held drive, whose period is the longer one.
+    let free = belt_modes(&f.s, &r)
+        .fundamental_period()
+        .expect("an elastic mode");
+    let fundamental = design::belt_waves::fundamental(&f.s).expect("a mode");
+    assert!(close(fundamental.period, t1, 1e-12));
+    assert_eq!(fundamental.free_period, Some(free));
+    assert!(t1 > free, "held {t1} s vs free {free} s");
     // "Several seconds" (reference section 10): longer than 1 s, and so long
     // that the paper's 4 s ramps last fewer than 3 periods.
     assert!(t1 > 1.0 && 4.0 < 3.0 * t1, "T_1 = {t1}");
@@ -602,6 +655,7 @@ fn belt_waves_warns_once_for_the_papers_short_ramps() {
         "{}",
         d.message
     );
+    assert!(d.message.contains("with the drive pulley held"));
     // Ramps of 3 T_1 or more are not labelled.
     for k in 1..=8 {
         let labelled = d
@@ -611,6 +665,37 @@ fn belt_waves_warns_once_for_the_papers_short_ramps() {
         assert_eq!(labelled, RAMPS[k - 1] < 3.0 * t1, "gear {k}");
     }
     well_formed(&diags);
+}
+
+#[test]
+fn belt_waves_flags_the_papers_gear_8_ramp_with_the_drive_held() {
+    // In the run the drive holds the pulley rim; the belt is then a chain from
+    // the rim round the loop to the take-up carriage (6785 kg) on the loose
+    // side. A lower bound on its period by hand: the Rayleigh quotient of any
+    // shape is at least w_1^2. Take the shape linear in the place along the
+    // loop, phi = s / L_loop (0 at the rim on the tight side, 1 at the loose
+    // side), with the carriage at -1/2 so that the take-up element stretches
+    // like the others. Every element of length l_j and rate k_b L_loop / l_j
+    // stretches by l_j / L_loop: the strain energy term is
+    // sum k_j (l_j / L_loop)^2 = k_b = 81,250 N/m. The 20 units sit at the
+    // centres of 20 equal lengths: sum m phi^2 = 18,906.3 kg * 332.5 / 400
+    // (carry) + 2,632 kg * 0.25 (tail) + 5,787.6 kg * 2,332.5 / 400 (return)
+    // + 6,785 kg / 4 (carriage) = 51,819 kg. So w_1^2 <= 1.568 s^-2 and
+    // T_1 >= 5.02 s: the 10 s ramp of gear 8 spans at most 1.99 periods,
+    // fewer than the 3 the check asks for. (With the drive free the check
+    // found T_1 = 3.3 s and passed gear 8's ramp at 3.06 periods.)
+    let f = paper_resolved();
+    let t1 = design::belt_waves::fundamental(&f.s)
+        .expect("a mode")
+        .period;
+    assert!(t1 >= 5.01, "T_1 = {t1} s");
+    let diags = design::belt_waves::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert!(
+        has_secondary(&diags[0], f.span("step[8].ramp")),
+        "gear 8's 10 s ramp is not flagged: {:?}",
+        diags[0].labels
+    );
 }
 
 #[test]
@@ -627,15 +712,15 @@ fn belt_waves_passes_a_hundred_times_stiffer_belt() {
         .period;
     assert!(close(stiff, t1 / 10.0, 1e-9), "{stiff} vs {t1}");
     assert!(design::belt_waves::check(&f.s).is_empty());
-    // Reading the stiffness per element instead of per loop makes each of the
-    // 22 elements 22 times softer: every period grows by sqrt(22), and the
-    // warning stays.
+    // Reading the stiffness per unit instead of per loop makes every piece of
+    // belt 20 times softer (a unit is a twentieth of the 20-unit loop): every
+    // period grows by sqrt(20), and the warning stays.
     let mut f = paper_resolved();
     f.s.belt.stiffness.per = Per::Unit;
     let unit = design::belt_waves::fundamental(&f.s)
         .expect("a mode")
         .period;
-    assert!(close(unit, t1 * 22.0_f64.sqrt(), 1e-9), "{unit} vs {t1}");
+    assert!(close(unit, t1 * 20.0_f64.sqrt(), 1e-9), "{unit} vs {t1}");
     assert_eq!(design::belt_waves::check(&f.s).len(), 1);
 }
 
@@ -711,7 +796,8 @@ fn breakdown_torque_of_a_vfd_curve_start() {
 
 #[test]
 fn belt_waves_on_a_curve_start() {
-    // 30 s is about 9 periods of 3.32 s: no warning. 8 s is 2.4 periods.
+    // With the drive held the paper's belt rings at about 5.6 s: 30 s is
+    // more than 5 periods, no warning; 8 s is fewer than 3.
     let f = vfd_sine(6000.0);
     assert!(design::belt_waves::check(&f.s).is_empty());
     let mut f = paper_holding();

@@ -1,18 +1,26 @@
 //! `conv::design::belt_waves` (warning): every ramp should last at least
 //! `limits.min_ramp_periods` fundamental periods of the belt.
 //!
-//! The modal analysis (`modal::belt_modes`) gives the lowest elastic mode of
-//! the discretised belt, period T_1 = 2 pi / w_1 and damping ratio zeta_1. An
-//! acceleration ramp that lasts only a few periods or less is, for that mode,
-//! close to a step: it excites the lowest belt mode, the rear of the belt
-//! lags and then overshoots the front, and the peak tensions and
-//! accelerations exceed the quasi-static design the other checks assume
-//! (reference section 10). Ramps much longer than T_1 let the belt follow the
-//! drive quasi-statically. One warning names the shortest offending ramp; the
-//! other offending ramps are secondary labels.
+//! The modal analysis (`modal::belt_modes_held`) gives the lowest elastic
+//! mode of the discretised belt, period T_1 = 2 pi / w_1 and damping ratio
+//! zeta_1, with the drive pulley held: during a ramp the TCU's acceleration
+//! feedback, a locked motor on its Kloss curve or a VFD's speed loop impose
+//! the pulley's motion, so the belt rings against a fixed rim. That is the
+//! condition the run has, and it is also the conservative one: a held rim is
+//! the limit of an infinite drive inertia, and added inertia only lengthens
+//! the periods, so the free-drive period (the drive's bare gear-1 inertia at
+//! the rim, `modal::belt_modes`) is never longer. The note gives both.
+//!
+//! An acceleration ramp that lasts only a few periods or less is, for that
+//! mode, close to a step: it excites the lowest belt mode, the rear of the
+//! belt lags and then overshoots the front, and the peak tensions and
+//! accelerations exceed the quasi-static design the other checks assume.
+//! Ramps much longer than T_1 let the belt follow the drive quasi-statically.
+//! One warning names the shortest offending ramp; the other offending ramps
+//! are secondary labels.
 
 use super::{gear_plan, num, secs};
-use crate::modal::{belt_model, belt_modes};
+use crate::modal::{belt_model, belt_modes, belt_modes_held};
 use crate::ring;
 use conv_sema::scenario::{Per, Scenario, Start, TakeUp, Val};
 use conv_syntax::Diagnostic;
@@ -20,27 +28,33 @@ use conv_units::sig;
 
 pub const CODE: &str = "conv::design::belt_waves";
 
-/// The lowest belt mode: period, s, and damping ratio.
+/// The lowest belt mode with the drive pulley held: period, s, and damping
+/// ratio; and for comparison the period with the drive free.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fundamental {
     pub period: f64,
     pub damping_ratio: f64,
+    /// The lowest period with the drive pulley free, carrying its drive
+    /// chain's gear-1 inertia, s (`None` without an elastic free mode).
+    pub free_period: Option<f64>,
 }
 
-/// The scenario's fundamental belt mode, if the belt has an elastic mode.
+/// The scenario's fundamental belt mode with the drive held, if the belt has
+/// an elastic mode.
 pub fn fundamental(s: &Scenario) -> Option<Fundamental> {
     let r = ring::discretise(s);
-    let modes = belt_modes(s, &r);
+    let held = belt_modes_held(s, &r);
     Some(Fundamental {
-        period: modes.fundamental_period()?,
-        damping_ratio: modes.fundamental_damping()?,
+        period: held.fundamental_period()?,
+        damping_ratio: held.fundamental_damping()?,
+        free_period: belt_modes(s, &r).fundamental_period(),
     })
 }
 
 fn per_text(per: Per) -> &'static str {
     match per {
         Per::Loop => "whole loop",
-        Per::Unit => "per element",
+        Per::Unit => "per unit",
         Per::Metre => "per metre",
     }
 }
@@ -72,7 +86,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     let mut diag = Diagnostic::warning(
         CODE,
         format!(
-            "{what}'s {} ramp spans only {} fundamental belt periods (T_1 = {}, damping ratio {}); at least {} are advised",
+            "{what}'s {} ramp spans only {} fundamental belt periods (T_1 = {} with the drive pulley held, damping ratio {}); at least {} are advised",
             secs(ramp.si),
             num(periods, 3),
             secs(f.period),
@@ -133,16 +147,17 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
             num(limit.si, 3)
         ))
         .with_note(format!(
-            "inputs: belt stiffness {} N/m ({}), damping {} N*s/m ({}), {} nodes, belt mass {} kg, drive inertia at the rim {} kg (gear 1), {take_up}; T_1 = {}, zeta_1 = {}; short ramps: {}",
+            "inputs: belt stiffness {} N/m ({}), damping {} N*s/m ({}), {} nodes, belt mass {} kg, {take_up}; drive pulley held (the start's controller or locked motor holds it): T_1 = {}, zeta_1 = {}; for comparison, drive free with its gear-1 inertia {} kg at the rim: T_1 = {}; short ramps: {}",
             sig(k.value.si, 5),
             per_text(k.per),
             sig(c.value.si, 5),
             per_text(c.per),
             r.len(),
             sig(r.total_mass(), 6),
-            sig(drive_mass, 4),
             secs(f.period),
             num(f.damping_ratio, 3),
+            sig(drive_mass, 4),
+            f.free_period.map_or_else(|| "no elastic mode".to_string(), secs),
             list.join(", ")
         ));
     vec![diag]

@@ -1,23 +1,32 @@
 //! `conv::design::pulley_slip`: the head drive pulley must transmit the
 //! start's peak drive force without slipping (Euler-Eytelwein, eq. 13-15, 19).
 //!
-//! - Loose side F_2: the take-up sits next to the head on the loose side, so
-//!   F_2 is the take-up's strand tension (F_t / 2 for a gravity take-up, which
-//!   carries two strands; the pretension for a fixed one). The resistance of
-//!   any belt between the take-up and the head is neglected.
-//! - Tight side at the designed peak acceleration a (the largest plateau of a
-//!   segmented start, the peak of a curve):
-//!   F_1 = F_2 + F_f + F_lift + m_b a, with m_b every mass of the loop (belt,
-//!   rollers, load, non-driven pulleys) and F_lift the gravity component of
-//!   inclined segments. The belt's internal spring and damper forces of
-//!   eq. 19 are left out: quasi-statically the whole belt moves together.
+//! - Quasi-statics at the designed peak acceleration a (the largest plateau
+//!   of a segmented start, the peak of a curve): the whole belt accelerates
+//!   together, so every node carries its resistance, its gravity force and
+//!   `m_i a`, and the loop's statics (`statics::running_tensions`, the same
+//!   tensions the simulator settles to) give every element's tension.
+//! - Loose side F_2: the element that runs onto the drive pulley. A gravity
+//!   take-up holds its own element at F_t / 2 (it carries two strands); a
+//!   fixed take-up holds the loop's length, so its pretension sets the loop's
+//!   total stretch and, running, the loose side falls below the pretension
+//!   by as much as the tight side rises (weighted by compliance).
+//! - Tight side F_1 = F_2 + F_f + F_lift + m_b a, with m_b every mass of the
+//!   loop the start accelerates (belt, load, idler rolls, non-driven
+//!   pulleys) and F_lift the gravity component of inclined segments. The
+//!   belt's internal spring and damper forces of eq. 19 are left out:
+//!   quasi-statically the whole belt moves together.
 //! - Capacity F_dmax = F_2 (e^(mu alpha) - 1) (eq. 14); margin =
 //!   F_dmax / (F_1 - F_2). The pulley slips when the margin is below 1; the
 //!   check errors below `limits.min_slip_margin`.
 //! - The least friction coefficient that holds: mu_min = ln(F_1 / F_2) / alpha.
+//!
+//! With several drives the split of the load between them is not known
+//! statically; the loose side is then the take-up's strand tension.
 
 use super::{accel, gear_plan, head_drive, kn, num};
 use crate::curves::peak_accel;
+use crate::{ring, statics};
 use conv_sema::scenario::{BeltElement, Scenario, Start, TakeUp};
 use conv_syntax::{Diagnostic, Span};
 use conv_units::sig;
@@ -32,8 +41,11 @@ const LOW_FRICTION: f64 = 0.1;
 /// The force balance of the drive pulley at the designed peak acceleration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SlipBudget {
-    /// F_2, N.
+    /// F_2 at the peak, N.
     pub loose: f64,
+    /// The take-up's strand tension at rest, N: F_t / 2 or the pretension.
+    /// `loose` moves one for one with it.
+    pub strand: f64,
     /// F_f, N.
     pub resistance: f64,
     /// Gravity against travel on inclined segments, N.
@@ -103,6 +115,28 @@ impl SlipBudget {
             margin * self.drive_force().max(0.0) / e
         }
     }
+
+    /// The take-up strand tension at rest that gives `margin`, N: the loop's
+    /// statics are linear, so the loose side at the peak moves one for one
+    /// with the strand tension.
+    pub fn strand_for_margin(&self, margin: f64) -> f64 {
+        self.loose_for_margin(margin) + (self.strand - self.loose)
+    }
+}
+
+/// The loose side F_2 at belt acceleration `accel`, N, from the loop's
+/// statics (see the module documentation); the take-up's strand tension
+/// with several drives.
+pub fn loose_side(s: &Scenario, accel: f64) -> f64 {
+    if s.drives.len() != 1 {
+        return s.take_up.strand_tension();
+    }
+    let r = ring::discretise(s);
+    let tensions = statics::running_tensions(&r, &s.take_up, accel);
+    tensions
+        .last()
+        .copied()
+        .unwrap_or_else(|| s.take_up.strand_tension())
 }
 
 /// Where the designed peak acceleration comes from.
@@ -158,7 +192,8 @@ pub fn slip_budget(s: &Scenario) -> Option<(SlipBudget, PeakSource)> {
     let load = super::BeltLoad::of(s);
     Some((
         SlipBudget {
-            loose: s.take_up.strand_tension(),
+            loose: loose_side(s, a),
+            strand: s.take_up.strand_tension(),
             resistance: load.resistance,
             lift: load.lift,
             mass: load.mass,
@@ -201,12 +236,19 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
                 kn(force.si),
                 kn(b.loose)
             ),
-            "gravity take-up force F_t",
+            "gravity take-up force F_t".to_string(),
         ),
         TakeUp::Fixed { pretension, .. } => (
             pretension.span,
-            format!("pretension F_2 = {}", kn(b.loose)),
-            "fixed take-up pretension",
+            format!(
+                "pretension {}; the loop's length is fixed, so at the peak the loose side falls to F_2 = {}",
+                kn(pretension.si),
+                kn(b.loose)
+            ),
+            format!(
+                "fixed take-up pretension {} (loop length fixed, loop statics at a)",
+                kn(pretension.si)
+            ),
         ),
     };
     let slips = margin < 1.0;
@@ -243,9 +285,9 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     };
     let raise = match &s.take_up {
         TakeUp::Gravity { .. } => {
-            format!("take-up force {}", kn(2.0 * b.loose_for_margin(limit.si)))
+            format!("take-up force {}", kn(2.0 * b.strand_for_margin(limit.si)))
         }
-        TakeUp::Fixed { .. } => "pretension".to_string(),
+        TakeUp::Fixed { .. } => format!("pretension {}", kn(b.strand_for_margin(limit.si))),
     };
     // A friction coefficient this low is no belt-on-pulley value (bare
     // steel gives about 0.25, lagging 0.35-0.4); it is usually DIN 22101's
