@@ -7,3 +7,4 @@ pub mod modal;
 pub mod programme;
 pub mod ring;
 pub mod runnable;
+pub mod statics;
