@@ -189,6 +189,35 @@ pub fn read(
             fields.values.insert(fs.name, v);
         }
     }
+    // A field that means nothing without another of its block is an error
+    // without it, rather than silently ignored.
+    for fs in spec.fields {
+        let Some(span) = fields.spans.get(fs.name).copied() else {
+            continue;
+        };
+        for needed in fs.needs {
+            if !seen.contains_key(*needed) {
+                let needed_doc = spec.field(needed).map_or("", |n| n.doc);
+                ev.diagnostics.push(
+                    Diagnostic::error(
+                        codes::SCHEMA_MISSING_FIELD,
+                        format!("`{}` needs `{needed}` in the same block", fs.name),
+                    )
+                    .with_primary(span, format!("means nothing without `{needed}`"))
+                    .with_secondary(
+                        block.header_span,
+                        format!("this `{}` has no `{needed}`", spec.kind),
+                    )
+                    .with_help(format!(
+                        "add `{needed} = {}` ({needed_doc}), or remove `{}`",
+                        spec.field(needed)
+                            .map_or_else(|| "...".to_string(), example_value),
+                        fs.name
+                    )),
+                );
+            }
+        }
+    }
     for fs in spec.fields {
         if fs.default == Default::Required && !seen.contains_key(fs.name) {
             ev.diagnostics.push(
@@ -465,6 +494,7 @@ fn expected_words(unit: &str) -> String {
 fn check_range(ev: &mut Evaluator<'_>, fs: &FieldSpec, v: f64, unit: &str, span: Span) {
     let r = fs.range;
     if r.contains(v) {
+        check_plausible(ev, fs, v, unit, span);
         return;
     }
     let bound = if r
@@ -493,5 +523,42 @@ fn check_range(ev: &mut Evaluator<'_>, fs: &FieldSpec, v: f64, unit: &str, span:
         )
         .with_primary(span, "out of range")
         .with_help(format!("`{}`: {}", fs.name, fs.doc)),
+    );
+}
+
+/// A value inside the field's range but outside where belt conveyors have
+/// it: a warning, since it is more often a unit slip (mm for m) than a
+/// design, and the model would otherwise run it without a word.
+fn check_plausible(ev: &mut Evaluator<'_>, fs: &FieldSpec, v: f64, unit: &str, span: Span) {
+    let Some(p) = fs.plausible else {
+        return;
+    };
+    if p.contains(v) {
+        return;
+    }
+    let (low, high) = (
+        p.min.unwrap_or(f64::NEG_INFINITY),
+        p.max.unwrap_or(f64::INFINITY),
+    );
+    let side = if v < low { "below" } else { "above" };
+    ev.diagnostics.push(
+        Diagnostic::warning(
+            codes::RANGE_IMPLAUSIBLE,
+            format!(
+                "`{}` is {}, {side} the plausible {} to {}",
+                fs.name,
+                show(v, unit),
+                show(low, unit),
+                show(high, unit)
+            ),
+        )
+        .with_primary(
+            span,
+            format!("{side} {}", show(if v < low { low } else { high }, unit)),
+        )
+        .with_help(format!(
+            "check the value and its unit (`{}`: {}); the simulator would run it as written",
+            fs.name, fs.doc
+        )),
     );
 }

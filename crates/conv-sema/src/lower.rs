@@ -322,10 +322,27 @@ impl Cx<'_> {
         let drive_names: Vec<String> = of(matched, "drive")
             .map(|(_, b)| b.first_label().unwrap_or_default())
             .collect();
+        let owners = SignalOwners {
+            drives: drive_names,
+            segments: belt
+                .as_ref()
+                .map(|b| {
+                    b.elements
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, e)| matches!(e, BeltElement::Segment(_)))
+                        .map(|(i, e)| (e.name().to_string(), i))
+                        .collect()
+                })
+                .unwrap_or_default(),
+            take_up_type: of(matched, "take_up")
+                .next()
+                .and_then(|(spec, _)| spec.type_name),
+        };
         let expectations = self.expectations(
             of(matched, "expect").map(|(_, b)| b).collect(),
             &probes,
-            &drive_names,
+            &owners,
         );
 
         let (name, title, span) = meta?;
@@ -684,6 +701,10 @@ impl Cx<'_> {
                 }
             }
         }
+        let resistance = f.num("resistance");
+        if let Some(total) = resistance {
+            self.check_resistance_shares(total, &elements, b);
+        }
         if !ok {
             return None;
         }
@@ -700,9 +721,55 @@ impl Cx<'_> {
                 value: damping,
                 per: damping_per,
             },
-            resistance: f.num("resistance"),
+            resistance,
             resistance_smoothing: f.num("resistance_smoothing")?,
         })
+    }
+
+    /// The belt's total resistance is shared by the segments that do not
+    /// give their own (`ring::discretise`). When every segment gives its
+    /// own, or their own add up to more than the total, the total (or part
+    /// of it) would be silently ignored; that is an error instead.
+    fn check_resistance_shares(&mut self, total: Val, elements: &[BeltElement], b: &MBlock) {
+        let segments: Vec<&Segment> = elements
+            .iter()
+            .filter_map(|e| match e {
+                BeltElement::Segment(s) => Some(s),
+                BeltElement::Pulley(_) => None,
+            })
+            .collect();
+        let own: Vec<Val> = segments.iter().filter_map(|s| s.resistance).collect();
+        if own.is_empty() {
+            return;
+        }
+        let sum: f64 = own.iter().map(|r| r.si).sum();
+        let all_own = own.len() == segments.len();
+        let agrees = (sum - total.si).abs() <= 1e-9 * total.si.abs().max(sum.abs());
+        let message = if all_own && !agrees {
+            format!(
+                "the belt's `resistance` of {} has no effect: every segment gives its own, {} in all",
+                show(total.si, "N"),
+                show(sum, "N")
+            )
+        } else if !all_own && sum > total.si && !agrees {
+            format!(
+                "the segments' own resistances add up to {}, more than the belt's total of {}",
+                show(sum, "N"),
+                show(total.si, "N")
+            )
+        } else {
+            return;
+        };
+        let mut d = Diagnostic::error(codes::SCHEMA_IGNORED_FIELD, message)
+            .with_primary(total.span, "the belt's total");
+        for r in &own {
+            d = d.with_secondary(r.span, "a segment's own");
+        }
+        self.diags.push(
+            d.with_secondary(b.header_span, "in this belt").with_help(
+                "the total is shared by moving mass among the segments without their own: remove the total, or make it the sum of every segment's resistance",
+            ),
+        );
     }
 
     fn segment(&mut self, f: &Fields, name: String, b: &MBlock) -> Option<Segment> {
@@ -1057,7 +1124,7 @@ impl Cx<'_> {
         &mut self,
         blocks: Vec<&MBlock>,
         probes: &Option<Vec<Probe>>,
-        drives: &[String],
+        owners: &SignalOwners,
     ) -> Option<Vec<Expectation>> {
         let mut out = Vec::new();
         let mut ok = true;
@@ -1065,7 +1132,7 @@ impl Cx<'_> {
             for e in &b.entries {
                 match e {
                     MEntry::Assert(file, a) => {
-                        match self.expectation(*file, a, probes.as_deref().unwrap_or(&[]), drives) {
+                        match self.expectation(*file, a, probes.as_deref().unwrap_or(&[]), owners) {
                             Some(x) => out.push(x),
                             None => ok = false,
                         }
@@ -1078,7 +1145,7 @@ impl Cx<'_> {
                             )
                             .with_primary(f.span, "a field")
                             .with_help(
-                                "write a comparison such as `max(front.acceleration) <= 0.3 m/s^2`",
+                                "write a comparison such as `max_abs(front.acceleration) <= 0.3 m/s^2`",
                             ),
                         );
                         ok = false;
@@ -1103,13 +1170,14 @@ impl Cx<'_> {
         file: FileId,
         a: &conv_syntax::ast::Assertion,
         probes: &[Probe],
-        drives: &[String],
+        owners: &SignalOwners,
     ) -> Option<Expectation> {
+        let drives = &owners.drives;
         let form = |cx: &mut Self, span: Span| {
             cx.diags.push(
                 Diagnostic::error(codes::EXPECT_FORM, "an expectation starts with `max`, `min`, `max_abs` or `final` of a signal")
-                    .with_primary(span, "expected e.g. `max(front.acceleration)`")
-                    .with_help("signals are PROBE.speed|acceleration|jerk|tension|position, belt.QUANTITY (over every probe), or DRIVE.slip_margin, DRIVE.tight_tension, ..."),
+                    .with_primary(span, "expected e.g. `max_abs(front.acceleration)`")
+                    .with_help("signals are PROBE.speed|acceleration|jerk|tension|position, belt.QUANTITY (over every probe), SEGMENT.QUANTITY (over the whole strand), take_up.position, or DRIVE.slip_margin, DRIVE.tight_tension, ..."),
             );
             None
         };
@@ -1161,6 +1229,22 @@ impl Cx<'_> {
                 return self.unknown_quantity(quantity, schema::PROBE_QUANTITIES);
             };
             (Signal::Belt(probe_quantity(&quantity.name)), unit)
+        } else if owner.name == "take_up" {
+            let Some((_, unit)) = pick(schema::TAKE_UP_QUANTITIES, &quantity.name) else {
+                return self.unknown_quantity(quantity, schema::TAKE_UP_QUANTITIES);
+            };
+            if owners.take_up_type != Some("gravity") {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::EXPECT_SIGNAL,
+                        format!("`take_up.{}` is recorded for a gravity take-up only", quantity.name),
+                    )
+                    .with_primary(args[0].span, "not recorded")
+                    .with_help("a fixed take-up does not move; judge the belt tension at it with a probe instead"),
+                );
+                return None;
+            }
+            (Signal::TakeUp(TakeUpQuantity::Position), unit)
         } else if let Some(i) = drives.iter().position(|d| *d == owner.name) {
             let Some((_, unit)) = pick(schema::DRIVE_QUANTITIES, &quantity.name) else {
                 return self.unknown_quantity(quantity, schema::DRIVE_QUANTITIES);
@@ -1172,14 +1256,27 @@ impl Cx<'_> {
                 },
                 unit,
             )
+        } else if let Some((_, element)) = owners.segments.iter().find(|(n, _)| *n == owner.name) {
+            let Some((_, unit)) = pick(schema::PROBE_QUANTITIES, &quantity.name) else {
+                return self.unknown_quantity(quantity, schema::PROBE_QUANTITIES);
+            };
+            (
+                Signal::Strand {
+                    element: *element,
+                    quantity: probe_quantity(&quantity.name),
+                },
+                unit,
+            )
         } else {
             let mut all = probe_names.clone();
             all.extend(drive_names.iter().copied());
+            all.extend(owners.segments.iter().map(|(n, _)| n.as_str()));
             all.push("belt");
+            all.push("take_up");
             self.diags.push(
                 Diagnostic::error(
                     codes::EXPECT_SIGNAL,
-                    format!("`{}` is not a probe or a drive", owner.name),
+                    format!("`{}` is not a probe, a drive or a segment", owner.name),
                 )
                 .with_primary(owner.span, "unknown")
                 .with_help(
@@ -1257,6 +1354,16 @@ impl Cx<'_> {
         );
         None
     }
+}
+
+/// What an expectation's signal may be owned by besides probes and `belt`.
+struct SignalOwners {
+    /// Drive names, in order.
+    drives: Vec<String>,
+    /// Segment names with their index into `Belt::elements`.
+    segments: Vec<(String, usize)>,
+    /// The take-up's type (`gravity`, `fixed`), when there is one.
+    take_up_type: Option<&'static str>,
 }
 
 fn probe_quantity(name: &str) -> ProbeQuantity {

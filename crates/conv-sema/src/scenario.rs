@@ -470,7 +470,7 @@ pub enum ProbeTarget {
     Pulley { element: usize },
 }
 
-/// `max(front.acceleration) <= 0.3 m/s^2`.
+/// `max_abs(front.acceleration) <= 0.3 m/s^2`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Expectation {
     pub span: Span,
@@ -504,6 +504,16 @@ pub enum Signal {
     },
     /// `belt.acceleration`, `belt.speed`, `belt.jerk`: over every probe.
     Belt(ProbeQuantity),
+    /// `carry.tension`, `return.speed`: a probe quantity over the whole of
+    /// belt segment `element` (index into `Belt::elements`) - every one of
+    /// its units, and for `tension` every element that touches one of them,
+    /// from pulley to pulley.
+    Strand {
+        element: usize,
+        quantity: ProbeQuantity,
+    },
+    /// `take_up.position`: the gravity take-up's carriage.
+    TakeUp(TakeUpQuantity),
     /// `head.slip_margin`, `head.tight_tension`, ... of drive `drive`.
     Drive {
         drive: usize,
@@ -517,6 +527,14 @@ pub enum ProbeQuantity {
     Acceleration,
     Jerk,
     Tension,
+    Position,
+}
+
+/// What is recorded of a gravity take-up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TakeUpQuantity {
+    /// Carriage travel from its initial position, m (positive: the
+    /// counterweight sinks, taking up belt).
     Position,
 }
 

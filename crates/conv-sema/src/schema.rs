@@ -100,6 +100,14 @@ pub struct FieldSpec {
     pub default: Default,
     pub range: Range,
     pub per: PerRule,
+    /// Fields of the same block this one means nothing without: writing
+    /// this field without them is `conv::schema::missing_field` (a `lift`
+    /// without the segment's `length` has no slope).
+    pub needs: &'static [&'static str],
+    /// Where the value is plausible for a belt conveyor (SI); outside it
+    /// is allowed but warned about (`conv::range::implausible`), since it
+    /// is more likely a unit slip than a design.
+    pub plausible: Option<Range>,
     pub doc: &'static str,
 }
 
@@ -162,8 +170,27 @@ const fn field(
         default,
         range,
         per: PerRule::None,
+        needs: &[],
+        plausible: None,
         doc,
     }
+}
+
+/// `f`, meaningful only together with the fields `needs` of its block.
+const fn needing(mut f: FieldSpec, needs: &'static [&'static str]) -> FieldSpec {
+    f.needs = needs;
+    f
+}
+
+/// `f`, warned about outside `[min, max]` (SI).
+const fn plausible(mut f: FieldSpec, min: f64, max: f64) -> FieldSpec {
+    f.plausible = Some(Range {
+        min: Some(min),
+        min_inclusive: true,
+        max: Some(max),
+        max_inclusive: true,
+    });
+    f
 }
 
 const fn q(units: &'static [&'static str]) -> FieldType {
@@ -502,7 +529,11 @@ pub static DRIVE_PULLEY: BlockSpec = required(block(
     None,
     LabelRule::None,
     &[
-        field("radius", q(&["m"]), Required, Range::POSITIVE, "r_d."),
+        plausible(
+            field("radius", q(&["m"]), Required, Range::POSITIVE, "r_d."),
+            0.05,
+            2.5,
+        ),
         field(
             "wrap",
             q(&["deg"]),
@@ -583,14 +614,17 @@ pub static SEGMENT: BlockSpec = repeated(block(
             q(&["m"]),
             Optional,
             Range::POSITIVE,
-            "Segment length; needed by per-metre values.",
+            "Segment length; needed by per-metre values and by `lift`.",
         ),
-        field(
-            "lift",
-            q(&["m"]),
-            Value(0.0, "0 m"),
-            Range::ANY,
-            "Height gained from the segment's listed start to its end.",
+        needing(
+            field(
+                "lift",
+                q(&["m"]),
+                Value(0.0, "0 m"),
+                Range::ANY,
+                "Height gained from the segment's listed start to its end; its slope is lift over `length`.",
+            ),
+            &["length"],
         ),
         field(
             "resistance",
@@ -625,6 +659,8 @@ const STIFFNESS: FieldSpec = FieldSpec {
     default: Required,
     range: Range::POSITIVE,
     per: PerRule::Required(&["loop", "unit", "metre"]),
+    needs: &[],
+    plausible: None,
     doc: "Belt spring rate, with its meaning: `per loop` (whole loop), `per unit` (each element), `per metre` (EA over 1 m).",
 };
 
@@ -634,6 +670,8 @@ const DAMPING: FieldSpec = FieldSpec {
     default: Required,
     range: Range::NON_NEGATIVE,
     per: PerRule::Required(&["loop", "unit", "metre"]),
+    needs: &[],
+    plausible: None,
     doc: "Belt damping, with its meaning as for `stiffness`.",
 };
 
@@ -903,7 +941,7 @@ pub static EXPECT: BlockSpec = BlockSpec {
     repeated: true,
     required: false,
     assertions: true,
-    doc: "Expectations on the simulated run: `max(front.acceleration) <= 0.3 m/s^2`.",
+    doc: "Expectations on the simulated run: `max_abs(front.acceleration) <= 0.3 m/s^2`.",
 };
 
 /// The blocks allowed at the top level of a scenario file.
@@ -951,7 +989,8 @@ pub fn all_specs() -> Vec<&'static BlockSpec> {
 
 /// Aggregates allowed on the left of an expectation.
 pub const AGGREGATES: &[&str] = &["max", "min", "max_abs", "final"];
-/// Quantities of a probe (and of `belt`, over every probe).
+/// Quantities of a probe (and of `belt`, over every probe, and of a
+/// segment, over the whole strand).
 pub const PROBE_QUANTITIES: &[(&str, &str)] = &[
     ("speed", "m/s"),
     ("acceleration", "m/s^2"),
@@ -959,6 +998,8 @@ pub const PROBE_QUANTITIES: &[(&str, &str)] = &[
     ("tension", "N"),
     ("position", "m"),
 ];
+/// Quantities of the take-up (`take_up.q`; a gravity take-up only).
+pub const TAKE_UP_QUANTITIES: &[(&str, &str)] = &[("position", "m")];
 /// Quantities of a drive.
 pub const DRIVE_QUANTITIES: &[(&str, &str)] = &[
     ("slip_margin", "1"),

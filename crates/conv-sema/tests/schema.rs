@@ -1,6 +1,8 @@
 //! The schema table is data: these tests keep it self-consistent.
 
-use conv_sema::schema::{all_specs, Default, FieldType, DRIVE_QUANTITIES, PROBE_QUANTITIES};
+use conv_sema::schema::{
+    all_specs, Default, FieldType, DRIVE_QUANTITIES, PROBE_QUANTITIES, TAKE_UP_QUANTITIES,
+};
 use conv_units::parse_unit;
 
 #[test]
@@ -22,7 +24,11 @@ fn every_unit_in_the_schema_parses() {
             }
         }
     }
-    for (name, u) in PROBE_QUANTITIES.iter().chain(DRIVE_QUANTITIES) {
+    for (name, u) in PROBE_QUANTITIES
+        .iter()
+        .chain(DRIVE_QUANTITIES)
+        .chain(TAKE_UP_QUANTITIES)
+    {
         assert!(parse_unit(u).is_ok(), "{name}: unit `{u}`");
     }
 }
@@ -68,5 +74,31 @@ fn every_stdlib_module_parses_cleanly() {
             "std::{name}: {:?}",
             parsed.diagnostics
         );
+    }
+}
+
+#[test]
+fn every_needed_field_exists_and_plausible_ranges_lie_inside_the_range() {
+    for spec in all_specs() {
+        for f in spec.fields {
+            for needed in f.needs {
+                assert!(
+                    spec.field(needed).is_some() && *needed != f.name,
+                    "{}.{} needs `{needed}`, which is not another field of the block",
+                    spec.kind,
+                    f.name
+                );
+            }
+            if let Some(p) = f.plausible {
+                for bound in [p.min, p.max].into_iter().flatten() {
+                    assert!(
+                        f.range.contains(bound),
+                        "{}.{}: plausible bound {bound} outside the range",
+                        spec.kind,
+                        f.name
+                    );
+                }
+            }
+        }
     }
 }

@@ -4,12 +4,12 @@
 //! builds it while the run goes, so that nothing but the trace is kept.
 
 use conv_model::programme::PhaseKind;
-use conv_sema::scenario::{ProbeTarget, Scenario};
+use conv_sema::scenario::{ProbeQuantity, ProbeTarget, Scenario, Signal};
 use serde::Serialize;
 
 use crate::layout;
 use crate::model::{Model, TakeUpModel};
-use crate::trace::{DriveSeries, ProbeSeries, Trace};
+use crate::trace::{DriveSeries, ProbeSeries, StrandSeries, Trace};
 use crate::verdict::Verdict;
 use crate::SolverStats;
 
@@ -170,11 +170,13 @@ impl Recorder {
     /// The belt nodes whose accelerations and jerks the trace and summary
     /// read: the probes', or the head's when there is no probe.
     pub fn recorded_nodes(&self) -> Vec<usize> {
-        if self.trace.probes.is_empty() {
+        let mut nodes: Vec<usize> = if self.trace.probes.is_empty() {
             vec![0]
         } else {
             self.trace.probes.iter().map(|p| p.node).collect()
-        }
+        };
+        nodes.extend(self.trace.strands.iter().flat_map(|s| s.nodes()));
+        nodes
     }
 
     pub fn new(s: &Scenario, model: &Model) -> Recorder {
@@ -237,10 +239,28 @@ impl Recorder {
             })
             .collect();
         let n = model.layout.nodes;
+        // Strand-wide signals are recorded only when an expectation asks.
+        let mut strands: Vec<StrandSeries> = Vec::new();
+        for e in &s.expectations {
+            if let Signal::Strand { element, quantity } = e.signal {
+                if !strands
+                    .iter()
+                    .any(|x| x.element == element && x.quantity == quantity)
+                {
+                    let name = format!(
+                        "{}.{}",
+                        s.belt.elements[element].name(),
+                        crate::verdict::probe_quantity_name(quantity)
+                    );
+                    strands.push(StrandSeries::new(name, element, quantity, &model.ring));
+                }
+            }
+        }
         Recorder {
             trace: Trace {
                 probes,
                 drives,
+                strands,
                 ..Trace::default()
             },
             gears,
@@ -333,6 +353,16 @@ impl Recorder {
             p.jerk.push(obs.node_jerk[p.node]);
             p.tension.push(obs.tensions[(p.node + n - 1) % n]);
             p.position.push(node_pos(p.node));
+        }
+        for strand in &mut tr.strands {
+            let q = strand.quantity;
+            strand.observe(t, |i| match q {
+                ProbeQuantity::Speed => node_speed(i),
+                ProbeQuantity::Acceleration => obs.node_accel[i],
+                ProbeQuantity::Jerk => obs.node_jerk[i],
+                ProbeQuantity::Tension => obs.tensions[i],
+                ProbeQuantity::Position => node_pos(i),
+            });
         }
         let tight = obs.tensions[0];
         let loose = obs.tensions[n - 1];

@@ -3,6 +3,8 @@
 //! memory is O(states + probes x samples).
 
 use conv_model::programme::PhaseKind;
+use conv_model::ring::{NodeKind, Ring};
+use conv_sema::scenario::ProbeQuantity;
 
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trace {
@@ -20,6 +22,113 @@ pub struct Trace {
     /// Gravity take-up carriage travel from its initial position, m (empty
     /// for a fixed take-up).
     pub take_up_position: Vec<f64>,
+    /// The strand-wide signals the expectations ask for (`carry.tension`).
+    pub strands: Vec<StrandSeries>,
+}
+
+/// A probe quantity over the whole of one belt segment (`carry.tension`):
+/// every unit of it, and for `tension` every element that touches one of
+/// its units (from pulley to pulley). Kept as running aggregates per place,
+/// not as series, so that memory grows with the strand's units and not with
+/// the samples; an expectation's verdict is the worst place.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StrandSeries {
+    /// `carry.tension`.
+    pub name: String,
+    /// Index of the segment in `Belt::elements`.
+    pub element: usize,
+    pub quantity: ProbeQuantity,
+    pub places: Vec<StrandPlace>,
+}
+
+/// The aggregates of one place of a strand, each with its time, s.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StrandPlace {
+    /// `carry.unit[3]`, or `carry.unit[2]-carry.unit[3]` for an element.
+    pub name: String,
+    /// Ring node, or for a tension ring element.
+    pub index: usize,
+    pub max: (f64, f64),
+    pub min: (f64, f64),
+    pub max_abs: (f64, f64),
+    /// The latest sample.
+    pub last: (f64, f64),
+    pub samples: usize,
+}
+
+impl StrandSeries {
+    /// The places of segment `element` in `ring` for `quantity`, in loop order.
+    pub fn new(name: String, element: usize, quantity: ProbeQuantity, ring: &Ring) -> StrandSeries {
+        let n = ring.len();
+        let units: Vec<usize> = (0..n)
+            .filter(|&j| matches!(ring.nodes[j].kind, NodeKind::Unit { element: e, .. } if e == element))
+            .collect();
+        let places: Vec<(String, usize)> = if quantity == ProbeQuantity::Tension {
+            // Element j joins node j and node j + 1: a unit's two elements
+            // are j - 1 and j.
+            let mut elements: Vec<usize> =
+                units.iter().flat_map(|&j| [(j + n - 1) % n, j]).collect();
+            elements.sort_unstable();
+            elements.dedup();
+            elements
+                .into_iter()
+                .map(|j| {
+                    let name = format!("{}-{}", ring.nodes[j].name, ring.nodes[(j + 1) % n].name);
+                    (name, j)
+                })
+                .collect()
+        } else {
+            units
+                .into_iter()
+                .map(|j| (ring.nodes[j].name.clone(), j))
+                .collect()
+        };
+        StrandSeries {
+            name,
+            element,
+            quantity,
+            places: places
+                .into_iter()
+                .map(|(name, index)| StrandPlace {
+                    name,
+                    index,
+                    max: (f64::NEG_INFINITY, 0.0),
+                    min: (f64::INFINITY, 0.0),
+                    max_abs: (f64::NEG_INFINITY, 0.0),
+                    last: (f64::NAN, 0.0),
+                    samples: 0,
+                })
+                .collect(),
+        }
+    }
+
+    /// The ring nodes whose values the strand reads (for a tension, none:
+    /// tensions are computed for every element anyway).
+    pub fn nodes(&self) -> Vec<usize> {
+        if self.quantity == ProbeQuantity::Tension {
+            Vec::new()
+        } else {
+            self.places.iter().map(|p| p.index).collect()
+        }
+    }
+
+    /// Adds one sample at time `t`; `value_at` gives the quantity at a place's index.
+    pub fn observe(&mut self, t: f64, value_at: impl Fn(usize) -> f64) {
+        for p in &mut self.places {
+            let v = value_at(p.index);
+            if v > p.max.0 {
+                p.max = (v, t);
+            }
+            if v < p.min.0 {
+                p.min = (v, t);
+            }
+            if v.abs() > p.max_abs.0 {
+                p.max_abs = (v.abs(), t);
+            }
+            p.last = (v, t);
+            p.samples += 1;
+        }
+    }
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]

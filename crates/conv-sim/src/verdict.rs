@@ -1,10 +1,16 @@
-//! The scenario's `expect` lines evaluated on the trace.
+//! The scenario's `expect` lines evaluated on the trace, and the verdicts
+//! every run carries (no slip on the drive pulley, the start completes).
 
-use conv_sema::scenario::{Aggregate, DriveQuantity, Expectation, ProbeQuantity, Scenario, Signal};
+use conv_sema::scenario::{
+    Aggregate, DriveQuantity, Expectation, ProbeQuantity, Scenario, Signal, TakeUpQuantity,
+};
 use conv_syntax::ast::Compare;
 use serde::Serialize;
 
-use crate::trace::Trace;
+use crate::trace::{StrandPlace, Trace};
+use conv_model::drive::DriveParams;
+use conv_model::programme::{head_drive_index, Programme};
+use conv_sema::fields::show;
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Verdict {
@@ -24,16 +30,27 @@ pub struct Verdict {
     pub margin: f64,
 }
 
+/// The name of a probe quantity as the language writes it (`tension`).
+pub fn probe_quantity_name(q: ProbeQuantity) -> &'static str {
+    match q {
+        ProbeQuantity::Speed => "speed",
+        ProbeQuantity::Acceleration => "acceleration",
+        ProbeQuantity::Jerk => "jerk",
+        ProbeQuantity::Tension => "tension",
+        ProbeQuantity::Position => "position",
+    }
+}
+
 fn probe_series(trace: &Trace, probe: usize, q: ProbeQuantity) -> Option<(String, &[f64])> {
     let p = trace.probes.get(probe)?;
-    let (suffix, values) = match q {
-        ProbeQuantity::Speed => ("speed", &p.speed),
-        ProbeQuantity::Acceleration => ("acceleration", &p.acceleration),
-        ProbeQuantity::Jerk => ("jerk", &p.jerk),
-        ProbeQuantity::Tension => ("tension", &p.tension),
-        ProbeQuantity::Position => ("position", &p.position),
+    let values = match q {
+        ProbeQuantity::Speed => &p.speed,
+        ProbeQuantity::Acceleration => &p.acceleration,
+        ProbeQuantity::Jerk => &p.jerk,
+        ProbeQuantity::Tension => &p.tension,
+        ProbeQuantity::Position => &p.position,
     };
-    Some((format!("{}.{suffix}", p.name), values))
+    Some((format!("{}.{}", p.name, probe_quantity_name(q)), values))
 }
 
 fn drive_series(trace: &Trace, drive: usize, q: DriveQuantity) -> Option<(String, &[f64])> {
@@ -73,6 +90,66 @@ fn aggregate(a: Aggregate, values: &[f64], time: &[f64]) -> Option<(f64, f64)> {
     }
 }
 
+/// The aggregate of one place of a strand, from its running aggregates.
+fn strand_aggregate(a: Aggregate, p: &StrandPlace) -> Option<(f64, f64)> {
+    if p.samples == 0 {
+        return None;
+    }
+    Some(match a {
+        Aggregate::Max => p.max,
+        Aggregate::Min => p.min,
+        Aggregate::MaxAbs => p.max_abs,
+        Aggregate::Final => p.last,
+    })
+}
+
+/// Every candidate an expectation is judged on, each with its aggregated
+/// value and time: one for a probe, drive or take-up signal; every probe for
+/// `belt.*`; every place of the strand for `SEGMENT.*`.
+fn candidates(e: &Expectation, trace: &Trace) -> Vec<(String, Option<(f64, f64)>)> {
+    let over_series = |(name, values): (String, &[f64])| {
+        let value = aggregate(e.aggregate, values, &trace.time);
+        (name, value)
+    };
+    match &e.signal {
+        Signal::Probe { probe, quantity } => probe_series(trace, *probe, *quantity)
+            .into_iter()
+            .map(over_series)
+            .collect(),
+        Signal::Belt(q) => (0..trace.probes.len())
+            .filter_map(|p| probe_series(trace, p, *q))
+            .map(over_series)
+            .collect(),
+        Signal::Drive { drive, quantity } => drive_series(trace, *drive, *quantity)
+            .into_iter()
+            .map(over_series)
+            .collect(),
+        Signal::TakeUp(TakeUpQuantity::Position) => {
+            if trace.take_up_position.is_empty() {
+                Vec::new()
+            } else {
+                vec![over_series((
+                    "take_up.position".to_string(),
+                    &trace.take_up_position[..],
+                ))]
+            }
+        }
+        Signal::Strand { element, quantity } => trace
+            .strands
+            .iter()
+            .filter(|s| s.element == *element && s.quantity == *quantity)
+            .flat_map(|s| {
+                s.places.iter().map(|p| {
+                    (
+                        format!("{} at {}", s.name, p.name),
+                        strand_aggregate(e.aggregate, p),
+                    )
+                })
+            })
+            .collect(),
+    }
+}
+
 /// Signed distance from the limit: positive when the comparison holds.
 fn margin(compare: Compare, value: f64, target: f64, tolerance: f64) -> f64 {
     match compare {
@@ -103,21 +180,11 @@ fn evaluate_one(e: &Expectation, trace: &Trace) -> Verdict {
         },
         |t| t.si,
     );
-    let candidates: Vec<(String, &[f64])> = match &e.signal {
-        Signal::Probe { probe, quantity } => {
-            probe_series(trace, *probe, *quantity).into_iter().collect()
-        }
-        Signal::Belt(q) => (0..trace.probes.len())
-            .filter_map(|p| probe_series(trace, p, *q))
-            .collect(),
-        Signal::Drive { drive, quantity } => {
-            drive_series(trace, *drive, *quantity).into_iter().collect()
-        }
-    };
-    // Over several probes the verdict is the worst one.
+    // Over several candidates (probes, places of a strand) the verdict is
+    // the worst one.
     let mut worst: Option<Verdict> = None;
-    for (series, values) in candidates {
-        let Some((value, time)) = aggregate(e.aggregate, values, &trace.time) else {
+    for (series, aggregated) in candidates(e, trace) {
+        let Some((value, time)) = aggregated else {
             continue;
         };
         let m = margin(e.compare, value, target, tolerance);
@@ -156,7 +223,77 @@ pub fn evaluate(s: &Scenario, trace: &Trace) -> Vec<Verdict> {
         .map(|e| evaluate_one(e, trace))
         .collect();
     out.extend(trace.drives.iter().map(|d| slip_verdict(s, d, &trace.time)));
+    out.extend(start_verdict(s, trace));
     out
+}
+
+/// Relative tolerance of the built-in verdict that the start completes: at
+/// `end_of_start` the belt at the drive pulley must run within 2 % of the
+/// programme's target speed. 2 % covers an induction motor's speed between
+/// rated and synchronous (1 % for the paper's 1485 of 1500 rpm) with room for
+/// the residual oscillation of the belt; a drive that stalls, a clutch that
+/// cannot hold the belt or a speed loop that droops by several per cent
+/// fails it (docs/model.md, section 4).
+pub const START_SPEED_TOLERANCE: f64 = 0.02;
+
+/// Every run must reach what its programme is for: the belt at the target
+/// speed (a segmented start's last designed speed, a curve's target) by the
+/// end of the start. The deciding value is the head drive's output-shaft
+/// speed at the first output at or after `end_of_start` (the trace's
+/// `DRIVE.output_speed`); the target is the target belt speed through
+/// `r_d / i_r`. A run that ends before the start does fails it.
+fn start_verdict(s: &Scenario, trace: &Trace) -> Option<Verdict> {
+    let head = head_drive_index(s);
+    let params = DriveParams::from_scenario(s.drives.get(head)?).ok()?;
+    let programme = Programme::from_scenario(s).ok()?;
+    let belt_target = programme.steps.last()?.designed_speed;
+    let rho = params.rim_per_output_radian();
+    let target = belt_target / rho;
+    let tolerance = START_SPEED_TOLERANCE * target.abs();
+    let drive = trace.drives.first()?;
+    let end = programme.end_of_start;
+    // Output times are multiples of the output interval, which need not
+    // divide end_of_start; roundoff must not skip the sample at it.
+    let at_end = trace
+        .time
+        .iter()
+        .position(|&t| t >= end - 1e-9 * end.abs().max(1.0));
+    let mut text = format!(
+        "the start completes: the belt at `{}` runs at {} +- {} % by end_of_start ({})",
+        drive.name,
+        show(belt_target, "m/s"),
+        START_SPEED_TOLERANCE * 100.0,
+        show(end, "s")
+    );
+    let (value, time, margin) = match at_end {
+        Some(i) => {
+            let value = drive.output_speed[i];
+            (value, trace.time[i], tolerance - (value - target).abs())
+        }
+        None => {
+            text.push_str(&format!(
+                "; the run ends at {}, before the start does",
+                show(trace.time.last().copied().unwrap_or(0.0), "s")
+            ));
+            let value = drive.output_speed.last().copied().unwrap_or(f64::NAN);
+            (
+                value,
+                trace.time.last().copied().unwrap_or(f64::NAN),
+                f64::NAN,
+            )
+        }
+    };
+    Some(Verdict {
+        text,
+        passed: margin >= 0.0,
+        value,
+        time,
+        series: format!("{}.output_speed", drive.name),
+        compare: "==",
+        target,
+        tolerance,
+        margin,
+    })
 }
 
 /// The model keeps the belt stuck to the drive pulley (docs/model.md), so a

@@ -149,8 +149,10 @@ fn paper_run_reproduces_the_settled_end_state() {
     assert!((rpm - 827.06).abs() < 0.005 * 827.06, "output {rpm} rpm");
     assert!((last(&d.tight_tension) - 84_033.0).abs() < 0.01 * 84_033.0);
     assert!((last(&d.loose_tension) - 33_214.0).abs() < 0.01 * 33_214.0);
-    // Two expectations plus the built-in slip verdict of the one drive.
-    assert_eq!(r.verdicts.len(), 3);
+    // Two expectations plus the built-in slip verdict of the one drive and
+    // the built-in verdict that the start completes.
+    assert_eq!(r.verdicts.len(), 4);
+    assert!(r.verdicts[3].passed, "{:?}", r.verdicts[3]);
     assert!(r.verdicts[0].passed, "{:?}", r.verdicts[0]);
     // The whole-loop belt overshoots 0.3 m/s^2 (reference section 10).
     assert!(!r.verdicts[1].passed);

@@ -70,6 +70,16 @@ fn row(f: &FieldSpec) -> String {
         let quals: Vec<String> = per.iter().map(|p| format!("`per {p}`")).collect();
         meaning.push_str(&format!(" Needs {}.", quals.join(", ")));
     }
+    if !f.needs.is_empty() {
+        let needs: Vec<String> = f.needs.iter().map(|n| format!("`{n}`")).collect();
+        meaning.push_str(&format!(" Only together with {}.", needs.join(", ")));
+    }
+    if let Some(p) = f.plausible {
+        meaning.push_str(&format!(
+            " Plausible (SI): {}; outside, a warning.",
+            range_text(p)
+        ));
+    }
     format!(
         "| `{}` | {} | {} | {} | {} |",
         f.name,
@@ -206,6 +216,7 @@ fn language_md_lists_every_recorded_signal_and_aggregate() {
     for (name, unit) in schema::PROBE_QUANTITIES
         .iter()
         .chain(schema::DRIVE_QUANTITIES)
+        .chain(schema::TAKE_UP_QUANTITIES)
     {
         let r = format!("| `{name}` | {unit} |");
         assert!(

@@ -20,6 +20,7 @@ pub mod a_max_mismatch;
 pub mod acceleration_limit;
 pub mod belt_waves;
 pub mod breakdown_torque;
+pub mod clutch_capacity;
 pub mod horizon;
 pub mod implausible_drag;
 pub mod programme;
@@ -40,6 +41,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     out.extend(a_max_mismatch::check(s));
     out.extend(pulley_slip::check(s));
     out.extend(breakdown_torque::check(s));
+    out.extend(clutch_capacity::check(s));
     out.extend(implausible_drag::check(s));
     out.extend(belt_waves::check(s));
     out
