@@ -460,8 +460,7 @@ pub enum DriveKind {
     VfdCurve,
 }
 
-/// Draws one conveyor. `budget` scales how long and how finely cut the
-/// generated cases are (1 = the CI set; larger for the extended run).
+/// Draws the conveyor of one seed.
 pub fn generate(seed: u64) -> Conveyor {
     let mut r = SplitMix64::new(seed ^ 0x5eed_c0de_0000_0000);
     let kind = {
@@ -669,7 +668,6 @@ pub fn generate(seed: u64) -> Conveyor {
 
     // Acceleration and programme.
     let a_peak;
-    let end_of_start;
     if amt {
         let n_gears = r.int(2, 10);
         let spread = if n_gears == 2 {
@@ -712,9 +710,6 @@ pub fn generate(seed: u64) -> Conveyor {
         } else {
             None
         };
-        let shift_total = shift.map_or(0.9, |s| s.iter().sum());
-        end_of_start =
-            steps.iter().map(|(a, b)| a + b).sum::<f64>() + shift_total * (steps.len() - 1) as f64;
         let input_inertia = r.uniform(0.05, 0.5);
         let output_inertia = r.uniform(1.0, 20.0);
         let efficiency = if r.chance(0.5) {
@@ -837,7 +832,6 @@ pub fn generate(seed: u64) -> Conveyor {
         let a = r.log_uniform(0.04, 0.22);
         let time = peak_factor * target_speed / a;
         a_peak = a;
-        end_of_start = time;
         c.start = StartSpec::Curve {
             kind: kind_name,
             n,
@@ -900,7 +894,6 @@ pub fn generate(seed: u64) -> Conveyor {
     };
     // Settling after the start: six decay times of the lowest mode, at
     // least 5 s.
-    let _ = end_of_start;
     // Without a hold after the last ramp the TCU closes the clutch's slip
     // over a quarter of that ramp, after the programme's end.
     let closing = match &c.start {
@@ -948,7 +941,6 @@ fn torque_need(c: &Conveyor, g: &GearboxSpec, m_b: f64, lift: f64, rated: f64) -
     let j_o =
         g.output_inertia + (c.reducer_inertia + c.pulley_inertia + m_b * r_d * r_d) / (i_r * i_r);
     let t_f = (c.resistance + lift.max(0.0)) * r_d / (i_r * c.reducer_efficiency);
-    let top = *g.gears.last().unwrap_or(&1.0);
     let mut previous = 0.0;
     let mut worst: f64 = 0.0;
     for (&i_g, &(ramp, _)) in g.gears.iter().zip(steps) {
@@ -964,7 +956,6 @@ fn torque_need(c: &Conveyor, g: &GearboxSpec, m_b: f64, lift: f64, rated: f64) -
             / (i_g * eta);
         worst = worst.max(need);
         previous = v;
-        let _ = top;
     }
     worst
 }

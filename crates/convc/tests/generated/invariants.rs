@@ -5,7 +5,7 @@
 //! values), so a fixture file needs nothing but its text.
 
 use conv_model::programme::PhaseKind;
-use conv_sema::scenario::{BeltElement, Clutch, Motor, Scenario, Start, TakeUp};
+use conv_sema::scenario::{Clutch, Motor, Scenario, Start, TakeUp};
 use conv_sim::SimResult;
 
 /// One broken invariant.
@@ -120,7 +120,7 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
         facts.lift = l;
     }
     energy(r, &mut out);
-    second_law(s, r, &facts, &mut out);
+    second_law(r, &facts, &mut out);
     clutch_programme(s, r, &facts, &mut out);
     settled_statics(s, r, &facts, &mut out);
     if let Some(l) = lift_override {
@@ -157,7 +157,9 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
 fn energy(r: &SimResult, out: &mut Vec<Violation>) {
     let e = &r.summary.energy;
     let (relative, gross) = gross_relative_residual(e);
-    if !(relative.abs() <= ENERGY_RESIDUAL) {
+    // A NaN residual fails too.
+    let within = relative.abs() <= ENERGY_RESIDUAL;
+    if !within {
         push(
             out,
             "energy balance",
@@ -184,10 +186,9 @@ pub fn gross_relative_residual(e: &conv_sim::summary::EnergyBalance) -> (f64, f6
     (e.residual / gross.max(f64::MIN_POSITIVE), gross)
 }
 
-/// No loss may be negative: the clutch heat never decreases and the clutch
-/// torque never opposes... rather, never acts against the slip; every loss
-/// integral ends non-negative.
-fn second_law(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
+/// No loss may be negative: the clutch heat never decreases, the clutch never
+/// passes torque against its slip, and every loss integral ends non-negative.
+fn second_law(r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
     let e = &r.summary.energy;
     let scale = e.motor_work.abs().max(1.0);
     for (name, value) in [
@@ -244,7 +245,6 @@ fn second_law(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) 
             break;
         }
     }
-    let _ = s;
 }
 
 /// The clutch follows the programme: open (no torque) when the shift
@@ -413,7 +413,6 @@ fn settled_statics(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violati
         }
         TakeUp::Gravity { .. } => {}
     }
-    let _ = BeltElement::Pulley;
 }
 
 /// The drive at the end: its torque balances the belt through the chain's
