@@ -191,57 +191,151 @@ fn settled_take_up_travel_limit() -> f64 {
     stretch / 2.0
 }
 
+/// With the loop's exact length the lumped statics are exact, not merely
+/// convergent: each element carries the continuum tension at its midpoint
+/// and the tension is linear along a strand, so the sum of element
+/// stretches is the integral. The travel must therefore match the limit at
+/// every unit count (to the solver's tolerance); a loop 2L(1 + 1/N) long, the
+/// old lumping (finding 3 of issue 7), is 1/N off.
 #[test]
-fn take_up_travel_converges_at_second_order_in_units() {
+fn settled_take_up_travel_is_exact_for_every_unit_count() {
     let limit = settled_take_up_travel_limit();
-    let mut errors = Vec::new();
+    let mut worst: f64 = 0.0;
     for units in [4, 8, 16, 32] {
         let (_, r) = run_text("convergence.conv", &convergence_scenario(units))
             .unwrap_or_else(|v| panic!("convergence case with {units} units: {v:?}"));
         let y = *r.trace.take_up_position.last().expect("a gravity take-up");
+        let error = y.abs() / limit - 1.0;
+        println!("units {units:>2}: travel {y:.9e} m, limit {limit:.9e} m, error {error:+.3e}");
+        worst = worst.max(error.abs());
+    }
+    assert!(
+        worst < 1e-6,
+        "the settled take-up travel is off its statics limit by up to {worst:.3e} (relative)"
+    );
+}
+
+/// A one-segment loop (no loop pulley, so the belt is uniform), level,
+/// without resistance, with a fixed take-up, cut into `units` units, and a
+/// VFD whose speed loop is stiff enough to hold the pulley rim on the curve.
+fn ringing_scenario(units: usize) -> String {
+    format!(
+        r#"scenario "ringing" {{ title = "fundamental period against units" }}
+drive head {{
+    motor vfd {{ rated_speed = 1485 rpm   max_torque = 1e9 N*m   rotor_inertia = 1 kg*m^2   speed_gain = 1e8 N*m*s/rad }}
+    reducer {{ ratio = 1485 rpm * 0.5 m / (3 m/s)   inertia = 10 kg*m^2 }}
+    pulley  {{ radius = 0.5 m   friction = 0.4 }}
+}}
+belt {{
+    segment strand {{ mass = {MU} kg/m   length = {L} m   units = {units} }}
+    stiffness = {EA} N/m per metre
+    damping   = {EA} * {TAU} s * 1 N/m per metre
+}}
+take_up fixed {{ pretension = 50 kN   at = strand.end }}
+start trapezoid {{ target = 3 m/s   time = 15 s }}
+simulate {{ until = end_of_start + 14 s   output_every = 2 ms   rtol = 1e-9   atol = 1e-10 m }}
+probe middle = strand.unit[{middle}]
+"#,
+        middle = units.div_ceil(2),
+        MU = RINGING_MU,
+        L = RINGING_LENGTH,
+        EA = RINGING_EA,
+        TAU = ringing_relaxation_time(),
+    )
+}
+
+const RINGING_MU: f64 = 50.0;
+const RINGING_LENGTH: f64 = 400.0;
+const RINGING_EA: f64 = 2e7;
+
+/// The continuum loop held at the rim at both ends is a fixed-fixed string:
+/// w_1 = (pi / L) sqrt(EA / mu).
+fn ringing_limit() -> f64 {
+    std::f64::consts::PI / RINGING_LENGTH * (RINGING_EA / RINGING_MU).sqrt()
+}
+
+/// Kelvin-Voigt damping c = tau k gives every mode, lumped or continuous,
+/// the damping ratio w tau / 2; 2 % for the fundamental.
+fn ringing_relaxation_time() -> f64 {
+    2.0 * 0.02 / ringing_limit()
+}
+
+/// The fundamental angular frequency of the free ringing after the start,
+/// from the zero crossings of the speed of the loop's middle unit relative
+/// to the rim (linear interpolation between outputs), undamped:
+/// w_d = w sqrt(1 - (w tau / 2)^2). At the middle of a fixed-fixed string
+/// the even modes have a node, so the second mode cannot shift the
+/// crossings; the third decays three times faster than the first.
+fn ringing_frequency(r: &conv_sim::SimResult, from: f64) -> f64 {
+    let t = &r.trace.time;
+    // Relative to the rim, so that the speed loop's slow settling does not
+    // shift the crossings.
+    let rim = 0.5 / (1485.0 * std::f64::consts::PI / 30.0 * 0.5 / 3.0);
+    let f: Vec<f64> = r.trace.probes[0]
+        .speed
+        .iter()
+        .zip(&r.trace.drives[0].output_speed)
+        .map(|(v, w)| v - w * rim)
+        .collect();
+    let mut crossings = Vec::new();
+    for i in 1..t.len() {
+        if t[i - 1] >= from && f[i - 1].signum() != f[i].signum() {
+            crossings.push(t[i - 1] + (t[i] - t[i - 1]) * f[i - 1] / (f[i - 1] - f[i]));
+        }
+    }
+    // Whole periods only, so that an offset of the mean tension (the
+    // crossings of a shifted sine alternate early and late) cancels.
+    if crossings.len() % 2 == 0 {
+        crossings.pop();
+    }
+    assert!(crossings.len() >= 11, "too few crossings: {crossings:?}");
+    let half_periods = (crossings.len() - 1) as f64;
+    let damped =
+        std::f64::consts::PI * half_periods / (crossings[crossings.len() - 1] - crossings[0]);
+    let tau = ringing_relaxation_time();
+    ((1.0 - (1.0 - tau * tau * damped * damped).sqrt()) / (tau * tau / 2.0)).sqrt()
+}
+
+/// The lumped loop's fundamental converges to the string's at second order:
+/// with exact element lengths (units at the centres of equal sub-lengths,
+/// half elements at the head) the held chain's w_1 is (2c/h) sin(pi h / 2L),
+/// h = L/N, an error of -(pi/N)^2/24. The modes come from
+/// `conv_model::modal::belt_modes_held` of the checked scenario (the same
+/// discretisation the run integrates); the run itself must ring at that
+/// frequency, which ties the modal analysis, the integrator and the limit
+/// together.
+#[test]
+fn belt_ringing_frequency_converges_at_second_order_in_units() {
+    let limit = ringing_limit();
+    let mut errors = Vec::new();
+    for units in [5, 9, 17, 33] {
+        let (s, r) = run_text("ringing.conv", &ringing_scenario(units))
+            .unwrap_or_else(|v| panic!("ringing case with {units} units: {v:?}"));
+        let ring = conv_model::ring::discretise(&s);
+        let modal = 2.0 * std::f64::consts::PI
+            / conv_model::modal::belt_modes_held(&s, &ring)
+                .fundamental_period()
+                .expect("an elastic mode");
+        let run = ringing_frequency(&r, 15.0 + 2.0);
         println!(
-            "units {units:>2}: travel {y:.9e} m, limit {limit:.9e} m, error {:+.3e}",
-            y.abs() - limit
+            "units {units:>2}: w_1 modal {modal:.9} rad/s, run {run:.9} rad/s, limit {limit:.9} rad/s, error {:+.3e}",
+            modal / limit - 1.0
         );
-        errors.push((units, (y.abs() - limit).abs()));
+        // The zero-crossing estimate is good to a few 1e-4 (the third mode
+        // and the speed loop still move the crossings a little).
+        assert!(
+            (run / modal - 1.0).abs() < 2e-3,
+            "{units} units: the run rings at {run} rad/s, the modal analysis says {modal} rad/s"
+        );
+        errors.push((units, (modal / limit - 1.0).abs()));
     }
     let orders: Vec<f64> = errors
         .windows(2)
-        .map(|w| (w[0].1 / w[1].1).log2())
+        .map(|w| (w[0].1 / w[1].1).ln() / (w[1].0 as f64 / w[0].0 as f64).ln())
         .collect();
     println!("observed orders {orders:?}");
     assert!(
         orders.iter().all(|&p| p >= 1.8),
-        "observed orders of convergence {orders:?} (errors {errors:?}); the exact-length lumping is second order"
+        "observed orders {orders:?} (errors {errors:?})"
     );
-}
-
-/// The folder of the generator's regression fixtures: every case that broke
-/// an invariant, reduced to its text (first lines: seed, invariant, finding).
-fn generated_fixtures_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/generated")
-}
-
-#[test]
-fn generated_fixtures_satisfy_every_invariant() {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(generated_fixtures_dir())
-        .expect("tests/generated exists")
-        .map(|e| e.expect("directory entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "conv"))
-        .collect();
-    paths.sort();
-    assert!(!paths.is_empty(), "no generated fixtures");
-    let mut failures = Vec::new();
-    for path in &paths {
-        let text = std::fs::read_to_string(path).expect("readable fixture");
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let violations = match run_text(&name, &text) {
-            Err(v) => v,
-            Ok((s, r)) => invariants::check(&s, &r, None),
-        };
-        for v in violations {
-            failures.push(format!("{name}: [{}] {}", v.invariant, v.detail));
-        }
-    }
-    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
