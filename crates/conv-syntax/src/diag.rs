@@ -3,6 +3,7 @@
 //! GitHub annotations or SARIF, and the language server turns them into LSP
 //! diagnostics - all from the same data.
 
+use crate::excerpt::{shown, Excerpt};
 use crate::source::SourceMap;
 use crate::span::Span;
 use std::fmt;
@@ -143,7 +144,7 @@ pub struct Rendered {
     severity: Severity,
     message: String,
     help: Option<String>,
-    source: Option<CharColumns>,
+    source: Option<Excerpt>,
     labels: Vec<miette::LabeledSpan>,
     related: Vec<Rendered>,
 }
@@ -151,36 +152,40 @@ pub struct Rendered {
 impl Rendered {
     fn new(diag: &Diagnostic, sources: &SourceMap) -> Rendered {
         let primary_file = diag.primary_span().map(|s| s.file);
-        let mut labels = Vec::new();
         let mut related = Vec::new();
+        let mut own: Vec<&Label> = Vec::new();
         for label in &diag.labels {
             if Some(label.span.file) == primary_file {
-                labels.push(miette_label(label));
+                own.push(label);
             } else {
                 let file = sources.get(label.span.file);
+                let (excerpt, ranges) = Excerpt::new(&file.name, file, &[label.span]);
                 related.push(Rendered {
                     code: diag.code,
                     severity: Severity::Advice,
-                    message: label.message.clone().unwrap_or_else(|| "related".into()),
+                    message: shown(label.message.as_deref().unwrap_or("related")),
                     help: None,
-                    source: Some(CharColumns::new(&file.name, &file.text)),
-                    labels: vec![miette_label(&Label {
-                        message: None,
-                        ..label.clone()
-                    })],
+                    source: Some(excerpt),
+                    labels: vec![miette_label(label.primary, None, ranges[0].clone())],
                     related: Vec::new(),
                 });
             }
         }
+        let mut labels = Vec::new();
         let source = primary_file.map(|f| {
             let file = sources.get(f);
-            CharColumns::new(&file.name, &file.text)
+            let spans: Vec<Span> = own.iter().map(|l| l.span).collect();
+            let (excerpt, ranges) = Excerpt::new(&file.name, file, &spans);
+            for (label, range) in own.iter().zip(ranges) {
+                labels.push(miette_label(label.primary, label.message.as_deref(), range));
+            }
+            excerpt
         });
         Rendered {
             code: diag.code,
             severity: diag.severity,
-            message: diag.message.clone(),
-            help: diag.help_text(),
+            message: shown(&diag.message),
+            help: diag.help_text().map(|h| shown(&h)),
             source,
             labels,
             related,
@@ -188,61 +193,17 @@ impl Rendered {
     }
 }
 
-/// Source text for miette whose reported columns count characters, not
-/// bytes: miette's own `str` source counts bytes, so the `file:line:col`
-/// header after non-ASCII text would disagree with what an editor, the
-/// GitHub annotations and SARIF (all character-based) say.
-#[derive(Debug)]
-struct CharColumns {
-    name: String,
-    text: String,
-}
-
-impl CharColumns {
-    fn new(name: &str, text: &str) -> CharColumns {
-        CharColumns {
-            name: name.to_string(),
-            text: text.to_string(),
-        }
-    }
-}
-
-impl miette::SourceCode for CharColumns {
-    fn read_span<'a>(
-        &'a self,
-        span: &miette::SourceSpan,
-        context_lines_before: usize,
-        context_lines_after: usize,
-    ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
-        let inner = self
-            .text
-            .read_span(span, context_lines_before, context_lines_after)?;
-        let start = inner.span().offset().min(self.text.len());
-        let column = if inner.column() == 0 {
-            0
-        } else {
-            let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
-            self.text
-                .get(line_start..start)
-                .map_or(inner.column(), |s| s.chars().count())
-        };
-        Ok(Box::new(miette::MietteSpanContents::new_named(
-            self.name.clone(),
-            inner.data(),
-            *inner.span(),
-            inner.line(),
-            column,
-            inner.line_count(),
-        )))
-    }
-}
-
-fn miette_label(label: &Label) -> miette::LabeledSpan {
-    let span = miette::SourceSpan::new((label.span.start as usize).into(), label.span.len());
-    if label.primary {
-        miette::LabeledSpan::new_primary_with_span(label.message.clone(), span)
+fn miette_label(
+    primary: bool,
+    message: Option<&str>,
+    range: std::ops::Range<usize>,
+) -> miette::LabeledSpan {
+    let span = miette::SourceSpan::new(range.start.into(), range.len());
+    let message = message.map(shown);
+    if primary {
+        miette::LabeledSpan::new_primary_with_span(message, span)
     } else {
-        miette::LabeledSpan::new_with_span(label.message.clone(), span)
+        miette::LabeledSpan::new_with_span(message, span)
     }
 }
 

@@ -4,6 +4,8 @@
 
 pub mod ast;
 pub mod diag;
+pub mod excerpt;
+pub mod limits;
 pub mod parser;
 pub mod source;
 pub mod span;

@@ -5,10 +5,12 @@
 
 use crate::ast::*;
 use crate::diag::Diagnostic;
+use crate::limits::*;
 use crate::span::{FileId, Span};
 use pest::iterators::Pair;
 use pest::pratt_parser::{Assoc, Op, PrattParser};
 use pest::Parser;
+use std::cell::{Cell, RefCell};
 use std::sync::OnceLock;
 
 #[derive(pest_derive::Parser)]
@@ -29,11 +31,25 @@ pub const CODE_UNTERMINATED_STRING: &str = "conv::syntax::unterminated_string";
 pub const CODE_UNCLOSED_BLOCK: &str = "conv::syntax::unclosed_block";
 
 pub fn parse(file: FileId, text: &str) -> Parsed {
+    let whole = Span::new(file, 0, text.len());
+    if text.len() > MAX_FILE_BYTES {
+        return Parsed {
+            file: File {
+                items: Vec::new(),
+                span: whole,
+            },
+            diagnostics: vec![file_too_large(file, text.len() as u64)],
+        };
+    }
     // Literal tokens ("`}`", "`=`") in messages need pest's attempt tracking.
     pest::set_error_detail(true);
     let mut items = Vec::new();
     let mut diagnostics = Vec::new();
+    let mut syntax_errors = 0usize;
     let mut pos = 0;
+    // The next stretch that nests too deep for pest; pest only ever sees the
+    // text before it.
+    let mut deep = find_deep_region(text, 0);
     loop {
         pos = match skip_trivia(text, pos) {
             Ok(p) => p,
@@ -49,7 +65,29 @@ pub fn parse(file: FileId, text: &str) -> Parsed {
         if pos >= text.len() {
             break;
         }
-        let rest = &text[pos..];
+        if syntax_errors >= MAX_SYNTAX_ERRORS {
+            diagnostics.push(
+                Diagnostic::error(
+                    CODE_TOO_MANY_ERRORS,
+                    format!("more than {MAX_SYNTAX_ERRORS} syntax errors; the rest of the file is not parsed"),
+                )
+                .with_primary(Span::new(file, pos, pos), "parsing stopped here")
+                .with_help("fix the errors above and check again"),
+            );
+            break;
+        }
+        let mut visible_end = text.len();
+        if let Some(region) = deep {
+            if pos >= region.start {
+                diagnostics.push(region.diagnostic(file, text));
+                syntax_errors += 1;
+                pos = pos.max(region.end);
+                deep = find_deep_region(text, pos);
+                continue;
+            }
+            visible_end = region.start;
+        }
+        let rest = &text[pos..visible_end];
         match ConvParser::parse(Rule::item_only, rest) {
             Ok(mut pairs) => {
                 let item_only = pairs.next().expect("item_only always yields one pair");
@@ -58,22 +96,29 @@ pub fn parse(file: FileId, text: &str) -> Parsed {
                     .next()
                     .expect("item_only holds one item");
                 let end = pair.as_span().end();
-                let builder = Builder { file, base: pos };
-                items.push(builder.item(pair));
+                let builder = Builder {
+                    file,
+                    base: pos,
+                    diagnostics: RefCell::new(Vec::new()),
+                    failed: Cell::new(false),
+                };
+                let item = builder.item(pair);
+                let built = builder.diagnostics.into_inner();
+                syntax_errors += built.len();
+                diagnostics.extend(built);
+                items.extend(item);
                 pos += end;
             }
             Err(err) => {
                 let (diag, at) = syntax_error(file, text, pos, &err);
                 diagnostics.push(diag);
+                syntax_errors += 1;
                 pos = resync(text, pos, at);
             }
         }
     }
     Parsed {
-        file: File {
-            items,
-            span: Span::new(file, 0, text.len()),
-        },
+        file: File { items, span: whole },
         diagnostics,
     }
 }
@@ -344,8 +389,15 @@ fn unclosed_brace(text: &str, from: usize) -> Option<usize> {
             }
         } else if c == b'"' {
             in_string = true;
-        } else if text[i..].starts_with("//") {
-            i = text[i..].find('\n').map_or(bytes.len(), |n| i + n);
+        } else if bytes[i..].starts_with(b"//") {
+            // Byte-wise, so a comment holding non-ASCII text never splits a character.
+            i = bytes[i..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(bytes.len(), |n| i + n);
+            continue;
+        } else if bytes[i..].starts_with(b"/*") {
+            i = skip_block_comment(bytes, i);
             continue;
         } else if c == b'{' {
             stack.push(i);
@@ -355,6 +407,28 @@ fn unclosed_brace(text: &str, from: usize) -> Option<usize> {
         i += 1;
     }
     stack.last().copied()
+}
+
+/// The offset after the (nested) block comment opening at `start`, or the
+/// end of the text when it is never closed.
+fn skip_block_comment(bytes: &[u8], start: usize) -> usize {
+    let mut depth = 0usize;
+    let mut i = start;
+    while i < bytes.len() {
+        if bytes[i..].starts_with(b"/*") {
+            depth += 1;
+            i += 2;
+        } else if bytes[i..].starts_with(b"*/") {
+            depth -= 1;
+            i += 2;
+            if depth == 0 {
+                return i;
+            }
+        } else {
+            i += 1;
+        }
+    }
+    bytes.len()
 }
 
 fn pratt() -> &'static PrattParser<Rule> {
@@ -387,6 +461,34 @@ fn children<'i>(pair: Pair<'i, Rule>) -> impl Iterator<Item = Pair<'i, Rule>> {
 struct Builder {
     file: FileId,
     base: usize,
+    /// Problems found while building (an expression too deep, a number too
+    /// large): each drops the entry it is in.
+    diagnostics: RefCell<Vec<Diagnostic>>,
+    /// Set when the expression being built reported a problem.
+    failed: Cell<bool>,
+}
+
+/// The first character of `span` (whose text is `text`): a label that stays
+/// short however long the expression.
+fn first_char(span: Span, text: &str) -> Span {
+    let width = text.chars().next().map_or(0, char::len_utf8);
+    span.with_end(span.start + width as u32)
+}
+
+/// An upper bound on the depth of the expression tree built from `pair`:
+/// every operator of a flat expression may add a level (a chain leans to one
+/// side), every bracket, call, list and index adds one. The recursion here
+/// follows brackets only, which the pre-scan has bounded.
+fn expression_depth(pair: &Pair<'_, Rule>) -> usize {
+    let mut operators = 0;
+    let mut deepest = 0;
+    for p in pair.clone().into_inner() {
+        match p.as_rule() {
+            Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow | Rule::neg => operators += 1,
+            _ => deepest = deepest.max(expression_depth(&p)),
+        }
+    }
+    1 + operators + deepest
 }
 
 impl Builder {
@@ -402,6 +504,50 @@ impl Builder {
         )
     }
 
+    fn report(&self, d: Diagnostic) {
+        self.failed.set(true);
+        self.diagnostics.borrow_mut().push(d);
+    }
+
+    /// A whole expression (a field's value, a constant, a probe, either side
+    /// of an expectation), or `None` when it is too deep to build or holds a
+    /// number that does not fit, which is reported.
+    fn checked_expr(&self, pair: Pair<'_, Rule>) -> Option<Expr> {
+        let depth = expression_depth(&pair);
+        if depth > MAX_EXPRESSION_DEPTH {
+            self.report(
+                Diagnostic::error(
+                    CODE_TOO_DEEP,
+                    format!("the expression is {depth} levels deep; the limit is {MAX_EXPRESSION_DEPTH}"),
+                )
+                .with_primary(
+                    first_char(self.span(&pair), pair.as_str()),
+                    "this expression has too many operators or brackets",
+                )
+                .with_help("split it into `let` constants that each hold a part"),
+            );
+            return None;
+        }
+        self.failed.set(false);
+        let expr = self.expr(pair);
+        (!self.failed.replace(false)).then_some(expr)
+    }
+
+    /// A whole-number label (`gear 2`); one too large to hold is reported.
+    fn label_integer(&self, pair: &Pair<'_, Rule>) -> u64 {
+        pair.as_str().parse().unwrap_or_else(|_| {
+            self.diagnostics.borrow_mut().push(
+                Diagnostic::error(
+                    CODE_NUMBER_TOO_LARGE,
+                    format!("the label `{}` is too large", pair.as_str()),
+                )
+                .with_primary(self.span(pair), "not a whole number convc can hold")
+                .with_help(format!("whole-number labels go up to {}", u64::MAX)),
+            );
+            u64::MAX
+        })
+    }
+
     fn ident(&self, pair: Pair<'_, Rule>) -> Ident {
         debug_assert_eq!(pair.as_rule(), Rule::ident);
         Ident {
@@ -410,9 +556,9 @@ impl Builder {
         }
     }
 
-    fn item(&self, pair: Pair<'_, Rule>) -> Item {
+    fn item(&self, pair: Pair<'_, Rule>) -> Option<Item> {
         let span = self.span(&pair);
-        match pair.as_rule() {
+        Some(match pair.as_rule() {
             Rule::use_decl => {
                 let mut inner = children(pair);
                 let first = inner.next().expect("use has a source");
@@ -433,7 +579,7 @@ impl Builder {
             Rule::let_decl => {
                 let mut inner = children(pair);
                 let name = self.ident(inner.next().expect("let name"));
-                let value = self.expr(inner.next().expect("let value"));
+                let value = self.checked_expr(inner.next().expect("let value"))?;
                 let span = span.with_end(value.span.end);
                 Item::Let(LetDecl { name, value, span })
             }
@@ -446,13 +592,13 @@ impl Builder {
             Rule::probe_decl => {
                 let mut inner = children(pair);
                 let name = self.ident(inner.next().expect("probe name"));
-                let target = self.expr(inner.next().expect("probe target"));
+                let target = self.checked_expr(inner.next().expect("probe target"))?;
                 let span = span.with_end(target.span.end);
                 Item::Probe(ProbeDecl { name, target, span })
             }
             Rule::block => Item::Block(self.block(pair)),
             other => unreachable!("grammar yields no item {other:?}"),
-        }
+        })
     }
 
     fn block(&self, pair: Pair<'_, Rule>) -> Block {
@@ -473,7 +619,7 @@ impl Builder {
                         Rule::string => {
                             LabelKind::Str(unescape(children(l).next().map_or("", |s| s.as_str())))
                         }
-                        Rule::integer => LabelKind::Int(l.as_str().parse().unwrap_or(u64::MAX)),
+                        Rule::integer => LabelKind::Int(self.label_integer(&l)),
                         _ => LabelKind::Ident(l.as_str().to_string()),
                     };
                     labels.push(BlockLabel { kind, span: lspan });
@@ -483,9 +629,9 @@ impl Builder {
                     header_end = ident.span.end;
                     from = Some(ident);
                 }
-                Rule::field => entries.push(Entry::Field(self.field(p))),
+                Rule::field => entries.extend(self.field(p).map(Entry::Field)),
                 Rule::block => entries.push(Entry::Block(self.block(p))),
-                Rule::assertion => entries.push(Entry::Assert(self.assertion(p))),
+                Rule::assertion => entries.extend(self.assertion(p).map(Entry::Assert)),
                 other => unreachable!("grammar yields no block entry {other:?}"),
             }
         }
@@ -504,11 +650,11 @@ impl Builder {
         }
     }
 
-    fn field(&self, pair: Pair<'_, Rule>) -> Field {
+    fn field(&self, pair: Pair<'_, Rule>) -> Option<Field> {
         let span = self.span(&pair);
         let mut inner = children(pair);
         let name = self.ident(inner.next().expect("field name"));
-        let value = self.expr(inner.next().expect("field value"));
+        let value = self.checked_expr(inner.next().expect("field value"))?;
         let per = inner
             .next()
             .map(|q| self.ident(children(q).next().expect("qualifier name")));
@@ -516,18 +662,18 @@ impl Builder {
         let span = span
             .to(value.span)
             .with_end(per.as_ref().map_or(value.span.end, |p| p.span.end));
-        Field {
+        Some(Field {
             name,
             value,
             per,
             span,
-        }
+        })
     }
 
-    fn assertion(&self, pair: Pair<'_, Rule>) -> Assertion {
+    fn assertion(&self, pair: Pair<'_, Rule>) -> Option<Assertion> {
         let span = self.span(&pair);
         let mut inner = children(pair);
-        let lhs = self.expr(inner.next().expect("assertion lhs"));
+        let lhs = self.checked_expr(inner.next().expect("assertion lhs"));
         let cmp = inner.next().expect("assertion compare");
         let compare_span = self.span(&cmp);
         let compare = match cmp.as_str() {
@@ -537,19 +683,21 @@ impl Builder {
             ">" => Compare::Gt,
             _ => Compare::Eq,
         };
-        let rhs = self.expr(inner.next().expect("assertion rhs"));
-        let tolerance = inner
-            .next()
-            .map(|t| self.expr(children(t).next().expect("tolerance value")));
+        let rhs = self.checked_expr(inner.next().expect("assertion rhs"));
+        let tolerance = match inner.next() {
+            Some(t) => Some(self.checked_expr(children(t).next().expect("tolerance value"))?),
+            None => None,
+        };
+        let (lhs, rhs) = (lhs?, rhs?);
         let span = span.with_end(tolerance.as_ref().map_or(rhs.span.end, |t| t.span.end));
-        Assertion {
+        Some(Assertion {
             lhs,
             compare,
             compare_span,
             rhs,
             tolerance,
             span,
-        }
+        })
     }
 
     fn expr(&self, pair: Pair<'_, Rule>) -> Expr {
@@ -597,6 +745,19 @@ impl Builder {
                 let number = inner.next().expect("quantity number");
                 let text = number.as_str().to_string();
                 let value = text.parse::<f64>().unwrap_or(f64::NAN);
+                if !value.is_finite() {
+                    self.report(
+                        Diagnostic::error(
+                            CODE_NUMBER_TOO_LARGE,
+                            format!("`{text}` is too large for a number"),
+                        )
+                        .with_primary(self.span(&number), "this overflows to infinity")
+                        .with_help(format!(
+                            "numbers must lie within ±{:e}; write the value in a larger unit",
+                            f64::MAX
+                        )),
+                    );
+                }
                 let unit = inner.next().map(|u| UnitText {
                     text: u.as_str().to_string(),
                     span: self.span(&u),

@@ -67,7 +67,12 @@ impl SourceFile {
         let offset = offset.min(self.text.len());
         let line = self.line_of(offset);
         let start = self.line_starts[line];
-        let column = self.text[start..offset.max(start)].chars().count();
+        // An offset inside a multi-byte character counts as that character.
+        let mut end = offset.max(start);
+        while !self.text.is_char_boundary(end) {
+            end -= 1;
+        }
+        let column = self.text[start..end].chars().count();
         (line + 1, column + 1)
     }
 
@@ -88,6 +93,17 @@ impl SourceFile {
             units += ch.len_utf16() as u32;
         }
         end
+    }
+
+    /// The byte range of 0-based line `line`, without its newline.
+    pub fn line_range(&self, line: usize) -> std::ops::Range<usize> {
+        let line = line.min(self.line_starts.len() - 1);
+        let start = self.line_starts[line];
+        let end = self
+            .line_starts
+            .get(line + 1)
+            .map_or(self.text.len(), |&next| next - 1);
+        start..end
     }
 
     pub fn line_count(&self) -> usize {
@@ -116,7 +132,9 @@ impl SourceMap {
     }
 
     pub fn text(&self, span: Span) -> &str {
-        &self.get(span.file).text[span.range()]
+        // A span that is not on character boundaries (it never should be)
+        // yields no text rather than a panic.
+        self.get(span.file).text.get(span.range()).unwrap_or("")
     }
 
     pub fn files(&self) -> impl Iterator<Item = (FileId, &SourceFile)> {
