@@ -57,7 +57,10 @@ pub struct Evaluator<'a> {
     pub fields: &'a HashMap<String, Binding>,
     pub diagnostics: Vec<Diagnostic>,
     memo: HashMap<Span, Option<Value>>,
+    /// The definitions being evaluated, outermost first, and where each
+    /// stands in that list (for cycle detection in constant time).
     in_progress: Vec<(String, Span)>,
+    in_progress_at: HashMap<Span, usize>,
     /// The end of the start programme, once known (for `end_of_start`).
     pub end_of_start: Option<f64>,
     /// True while the `simulate` block is evaluated: the only place where
@@ -107,6 +110,7 @@ impl<'a> Evaluator<'a> {
             diagnostics: Vec::new(),
             memo: HashMap::new(),
             in_progress: Vec::new(),
+            in_progress_at: HashMap::new(),
             end_of_start: None,
             in_simulate: false,
             unit_names,
@@ -253,7 +257,10 @@ impl<'a> Evaluator<'a> {
                     q(l.value - r.value, l.dim)
                 }
             }
-            BinOp::Mul => q(l.value * r.value, l.dim.mul(r.dim)),
+            BinOp::Mul => match l.dim.checked_mul(r.dim) {
+                Some(dim) => q(l.value * r.value, dim),
+                None => return self.exponent_overflow(op_span, lhs, l.dim, rhs, r.dim),
+            },
             BinOp::Div => {
                 if r.value == 0.0 {
                     return self.err(
@@ -262,7 +269,10 @@ impl<'a> Evaluator<'a> {
                             .with_help("check the divisor"),
                     );
                 }
-                q(l.value / r.value, l.dim.div(r.dim))
+                match l.dim.checked_div(r.dim) {
+                    Some(dim) => q(l.value / r.value, dim),
+                    None => return self.exponent_overflow(op_span, lhs, l.dim, rhs, r.dim),
+                }
             }
             BinOp::Pow => {
                 if !r.dim.is_dimensionless() {
@@ -308,6 +318,28 @@ impl<'a> Evaluator<'a> {
             }
         };
         self.finite(value, span)
+    }
+
+    /// A product or quotient whose unit exponents overflow: an error on the
+    /// expression, never a panic.
+    fn exponent_overflow(
+        &mut self,
+        op_span: Span,
+        lhs: &Expr,
+        l: Dimension,
+        rhs: &Expr,
+        r: Dimension,
+    ) -> Option<Value> {
+        self.err(
+            Diagnostic::error(
+                codes::EXPR_EXPONENT,
+                "the unit of this product or quotient has an exponent too large to hold",
+            )
+            .with_primary(op_span, "the exponents overflow here")
+            .with_secondary(lhs.span, dim_words(l))
+            .with_secondary(rhs.span, dim_words(r))
+            .with_help("no physical quantity has such a unit; check the powers that built it"),
+        )
     }
 
     fn finite(&mut self, v: Value, span: Span) -> Option<Value> {
@@ -407,7 +439,19 @@ impl<'a> Evaluator<'a> {
                         .with_help("check the sign of the argument"),
                     );
                 }
-                q(x.value.sqrt(), x.dim.sqrt())
+                match x.dim.checked_powr(Rational::new(1, 2)) {
+                    Some(dim) => q(x.value.sqrt(), dim),
+                    None => return self.err(
+                        Diagnostic::error(
+                            codes::EXPR_EXPONENT,
+                            "the square root's unit has an exponent too large to hold",
+                        )
+                        .with_primary(xspan, dim_words(x.dim))
+                        .with_help(
+                            "no physical quantity has such a unit; check the powers that built it",
+                        ),
+                    ),
+                }
             }
             "exp" => {
                 if !need_plain(self, false) {
@@ -504,16 +548,7 @@ impl<'a> Evaluator<'a> {
                 }
             }
         }
-        let binding = if rest.is_empty() {
-            self.scopes
-                .get(&file)
-                .and_then(|s| s.names.get(&root.name))
-                .cloned()
-        } else {
-            None
-        }
-        .or_else(|| self.fields.get(&dotted).cloned());
-        let Some(binding) = binding else {
+        let Some(binding) = self.resolve(file, root, rest, &dotted) else {
             let mut candidates: Vec<&str> = self
                 .scopes
                 .get(&file)
@@ -549,6 +584,132 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// What a name stands for: a constant of the file's scope, else a field
+    /// by its dotted path. The one lookup for evaluation and for ordering.
+    fn resolve(
+        &self,
+        file: FileId,
+        root: &conv_syntax::ast::Ident,
+        rest: &[PathSeg],
+        dotted: &str,
+    ) -> Option<Binding> {
+        if rest.is_empty() {
+            self.scopes
+                .get(&file)
+                .and_then(|s| s.names.get(&root.name))
+                .cloned()
+        } else {
+            None
+        }
+        .or_else(|| self.fields.get(dotted).cloned())
+    }
+
+    /// The definitions `expr` refers to and that are not evaluated yet, in
+    /// the order they appear. The walk uses its own stack.
+    fn pending_dependencies(&self, file: FileId, expr: &Expr) -> Vec<Pending> {
+        let mut out = Vec::new();
+        let mut todo = vec![expr];
+        while let Some(e) = todo.pop() {
+            match &e.kind {
+                ExprKind::Number { .. } | ExprKind::Str(_) => {}
+                ExprKind::Paren(inner) | ExprKind::Neg(inner) => todo.push(inner),
+                ExprKind::List(items) | ExprKind::Call { args: items, .. } => {
+                    todo.extend(items.iter().rev())
+                }
+                ExprKind::Binary { lhs, rhs, .. } => {
+                    todo.push(rhs);
+                    todo.push(lhs);
+                }
+                ExprKind::Path { root, rest } => {
+                    if rest.iter().any(|s| matches!(s, PathSeg::Index(_)))
+                        || (root.name == "end_of_start" && rest.is_empty())
+                    {
+                        continue;
+                    }
+                    let mut dotted = root.name.clone();
+                    for seg in rest {
+                        if let PathSeg::Member(m) = seg {
+                            dotted.push('.');
+                            dotted.push_str(&m.name);
+                        }
+                    }
+                    if let Some(
+                        Binding::Let {
+                            file: f,
+                            expr,
+                            span: def,
+                        }
+                        | Binding::Field {
+                            file: f,
+                            expr,
+                            span: def,
+                        },
+                    ) = self.resolve(file, root, rest, &dotted)
+                    {
+                        if !self.memo.contains_key(&def) && !self.in_progress_at.contains_key(&def)
+                        {
+                            out.push(Pending {
+                                name: dotted,
+                                file: f,
+                                expr,
+                                def,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn enter(&mut self, name: &str, def: Span) {
+        self.in_progress_at.insert(def, self.in_progress.len());
+        self.in_progress.push((name.to_string(), def));
+    }
+
+    fn leave(&mut self) {
+        if let Some((_, def)) = self.in_progress.pop() {
+            self.in_progress_at.remove(&def);
+        }
+    }
+
+    /// Evaluates, deepest first and with an explicit stack, every definition
+    /// `expr` depends on, so that evaluating `expr` itself finds them
+    /// memoised and never nests one definition's evaluation inside another's:
+    /// a chain of 3,000 constants costs no native stack. Cycles are left for
+    /// the evaluation to find, where the chain is known.
+    fn evaluate_dependencies_first(&mut self, file: FileId, expr: &Expr) {
+        let mut stack: Vec<(Pending, Vec<Pending>)> = Vec::new();
+        let mut deps = self.pending_dependencies(file, expr);
+        deps.reverse();
+        let mut current = deps;
+        loop {
+            match current.pop() {
+                Some(dep) => {
+                    if self.memo.contains_key(&dep.def)
+                        || self.in_progress_at.contains_key(&dep.def)
+                    {
+                        continue;
+                    }
+                    let mut inner = self.pending_dependencies(dep.file, &dep.expr);
+                    inner.reverse();
+                    self.enter(&dep.name, dep.def);
+                    stack.push((dep, std::mem::replace(&mut current, inner)));
+                }
+                None => {
+                    let Some((done, outer)) = stack.pop() else {
+                        return;
+                    };
+                    // Every dependency is memoised now (or on the stack, a cycle).
+                    let v = self.eval(done.file, &done.expr);
+                    self.leave();
+                    self.memo.entry(done.def).or_insert(v);
+                    current = outer;
+                }
+            }
+        }
+    }
+
     /// Evaluates a field or constant definition once (memoised by its span),
     /// reporting a cycle when it depends on itself.
     pub fn eval_def(
@@ -562,31 +723,59 @@ impl<'a> Evaluator<'a> {
         if let Some(v) = self.memo.get(&def) {
             return v.clone();
         }
-        if let Some(pos) = self.in_progress.iter().position(|(_, s)| *s == def) {
-            let chain: Vec<String> = self.in_progress[pos..]
-                .iter()
-                .map(|(n, _)| n.clone())
-                .chain([name.to_string()])
-                .collect();
+        if let Some(&pos) = self.in_progress_at.get(&def) {
+            let chain = cycle_text(
+                self.in_progress[pos..]
+                    .iter()
+                    .map(|(n, _)| n.as_str())
+                    .chain([name]),
+            );
             let d = Diagnostic::error(
                 codes::EXPR_CYCLE,
                 format!("`{name}` is defined in terms of itself"),
             )
             .with_primary(use_span, "this refers back")
             .with_secondary(def, "defined here")
-            .with_note(format!("cycle: {}", chain.join(" -> ")))
+            .with_note(format!("cycle: {chain}"))
             .with_help("give one of these a value that does not depend on the others");
             self.diagnostics.push(d);
             self.memo.insert(def, None);
             return None;
         }
-        self.in_progress.push((name.to_string(), def));
+        self.enter(name, def);
+        self.evaluate_dependencies_first(file, expr);
         let v = self.eval(file, expr);
-        self.in_progress.pop();
+        self.leave();
         // A cycle found deeper may have memoised this definition as failed already.
         self.memo.entry(def).or_insert(v);
         self.memo.get(&def).cloned().flatten()
     }
+}
+
+/// A definition still to evaluate.
+struct Pending {
+    name: String,
+    file: FileId,
+    expr: Expr,
+    def: Span,
+}
+
+/// The most names a cycle note lists; a longer cycle shows its ends.
+const CYCLE_NAMES_SHOWN: usize = 12;
+
+/// `a -> b -> c -> a`; a long cycle as its first and last names with the count between.
+fn cycle_text<'n>(names: impl Iterator<Item = &'n str>) -> String {
+    let names: Vec<&str> = names.collect();
+    if names.len() <= CYCLE_NAMES_SHOWN {
+        return names.join(" -> ");
+    }
+    let half = CYCLE_NAMES_SHOWN / 2;
+    format!(
+        "{} -> ... ({} more) ... -> {}",
+        names[..half].join(" -> "),
+        names.len() - 2 * half,
+        names[names.len() - half..].join(" -> ")
+    )
 }
 
 trait NumberText {

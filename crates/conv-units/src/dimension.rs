@@ -184,13 +184,14 @@ impl Dimension {
                 continue;
             }
             let positive = e.num() > 0;
-            let mag = if positive { e } else { -e };
-            let text = if mag == Rational::ONE {
+            // In i64: the magnitude of `i32::MIN` does not fit an i32.
+            let mag = i64::from(e.num()).abs();
+            let text = if mag == 1 && e.is_integer() {
                 SYMBOLS[i].to_string()
-            } else if mag.is_integer() {
+            } else if e.is_integer() {
                 format!("{}^{}", SYMBOLS[i], mag)
             } else {
-                format!("{}^({})", SYMBOLS[i], mag)
+                format!("{}^({}/{})", SYMBOLS[i], mag, e.den())
             };
             if positive {
                 numer.push(text);
