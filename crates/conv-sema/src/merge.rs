@@ -40,6 +40,9 @@ impl MBlock {
     }
 }
 
+/// The longest chain of templates starting from one another.
+pub const MAX_TEMPLATE_DEPTH: usize = 32;
+
 /// Templates visible in each file: name -> (defining file, block).
 pub type Templates = HashMap<FileId, HashMap<String, (FileId, Block)>>;
 
@@ -49,15 +52,18 @@ pub fn merge(
     templates: &Templates,
     diags: &mut Vec<Diagnostic>,
 ) -> MBlock {
-    merge_depth(block, file, templates, diags, 0)
+    merge_chain(block, file, templates, diags, &mut Vec::new())
 }
 
-fn merge_depth(
+/// `chain`: the templates being applied, outermost first (their header
+/// spans identify them across files), so that a real cycle is told apart
+/// from a merely long chain.
+fn merge_chain(
     block: &Block,
     file: FileId,
     templates: &Templates,
     diags: &mut Vec<Diagnostic>,
-    depth: usize,
+    chain: &mut Vec<(String, Span)>,
 ) -> MBlock {
     let own = MBlock {
         file,
@@ -68,7 +74,7 @@ fn merge_depth(
             .iter()
             .map(|e| match e {
                 Entry::Field(f) => MEntry::Field(file, f.clone()),
-                Entry::Block(b) => MEntry::Block(merge_depth(b, file, templates, diags, depth)),
+                Entry::Block(b) => MEntry::Block(merge_chain(b, file, templates, diags, chain)),
                 Entry::Assert(a) => MEntry::Assert(file, a.clone()),
             })
             .collect(),
@@ -97,14 +103,33 @@ fn merge_depth(
         );
         return own;
     };
-    if depth > 16 {
+    if let Some(pos) = chain.iter().position(|(_, s)| *s == tblock.header_span) {
+        let names: Vec<&str> = chain[pos..]
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .chain([from.name.as_str()])
+            .collect();
         diags.push(
             Diagnostic::error(
                 codes::EXPR_CYCLE,
                 format!("template `{}` starts from itself", from.name),
             )
             .with_primary(from.span, "templates form a cycle")
+            .with_note(format!("cycle: {}", names.join(" -> ")))
             .with_help("a template may start from another, but not from itself"),
+        );
+        return own;
+    }
+    if chain.len() >= MAX_TEMPLATE_DEPTH {
+        diags.push(
+            Diagnostic::error(
+                codes::TEMPLATE_TOO_DEEP,
+                format!("templates start from one another more than {MAX_TEMPLATE_DEPTH} deep"),
+            )
+            .with_primary(from.span, "this template is not applied")
+            .with_help(
+                "flatten the chain: let a template hold the fields of the ones it starts from",
+            ),
         );
         return own;
     }
@@ -135,7 +160,9 @@ fn merge_depth(
         );
         return own;
     }
-    let base = merge_depth(tblock, *tfile, templates, diags, depth + 1);
+    chain.push((from.name.clone(), tblock.header_span));
+    let base = merge_chain(tblock, *tfile, templates, diags, chain);
+    chain.pop();
     overlay(base, own)
 }
 
