@@ -444,7 +444,10 @@ pub struct Stats {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CvodeError {
     /// A CVODE routine returned a failure flag.
-    #[error("{routine} failed with {name} ({flag}) at t = {t}: {message} (likely cause: {cause})")]
+    // Times at fixed significant digits: `{t}` printed 1e-300 with 300 decimals.
+    #[error(
+        "{routine} failed with {name} ({flag}) at t = {t:.6e}: {message} (likely cause: {cause})"
+    )]
     Solver {
         /// The SUNDIALS routine that failed, e.g. `"CVode"`.
         routine: &'static str,
@@ -460,7 +463,7 @@ pub enum CvodeError {
         cause: &'static str,
     },
     /// A user callback reported [`RhsError::Fatal`] or panicked.
-    #[error("model callback failed at t = {t}: {message}")]
+    #[error("model callback failed at t = {t:.6e}: {message}")]
     Callback {
         /// The time argument of the failing callback.
         t: f64,
@@ -537,7 +540,7 @@ fn flag_name(family: Family, flag: c_int) -> &'static str {
 fn likely_cause(name: &str) -> &'static str {
     match name {
         "CV_TOO_MUCH_WORK" => {
-            "the solver needed more than max_steps steps; raise max_steps or check for a very stiff or chattering model"
+            "the solver reached its step limit before the output time: the model is very stiff or chatters (a clutch locking and slipping in turn), or the largest step allowed is far too small for the horizon"
         }
         "CV_TOO_MUCH_ACC" => {
             "the requested accuracy is finer than machine precision allows; loosen rtol/atol"
@@ -546,7 +549,7 @@ fn likely_cause(name: &str) -> &'static str {
             "repeated local error test failures, usually a discontinuity or a near-singularity in the model; stop at the event and reinit"
         }
         "CV_CONV_FAILURE" => {
-            "the Newton iteration kept failing to converge, usually a wrong analytic Jacobian or a discontinuous right-hand side"
+            "the Newton iteration kept failing to converge: the right-hand side jumps (a switch that no event stops at) or changes too fast for the tolerances; try tighter rtol/atol or a smaller largest step"
         }
         "CV_LSETUP_FAIL" => {
             "the linear solver setup failed: the Jacobian callback failed or the Newton matrix is singular"
@@ -1519,6 +1522,21 @@ mod tests {
     fn flag_names() {
         assert_eq!(flag_name(Family::Cv, -1), "CV_TOO_MUCH_WORK");
         assert_eq!(flag_name(Family::Ls, -1), "CVLS_MEM_NULL");
-        assert!(likely_cause("CV_TOO_MUCH_WORK").contains("max_steps"));
+        assert!(likely_cause("CV_TOO_MUCH_WORK").contains("step limit"));
+    }
+
+    #[test]
+    fn failure_times_print_at_fixed_significant_digits() {
+        let err = CvodeError::Solver {
+            routine: "CVode",
+            flag: -1,
+            name: "CV_TOO_MUCH_WORK",
+            t: 1e-300,
+            message: String::new(),
+            cause: likely_cause("CV_TOO_MUCH_WORK"),
+        };
+        let text = err.to_string();
+        assert!(text.contains("at t = 1.000000e-300:"), "{text}");
+        assert!(text.len() < 400, "{text}");
     }
 }
