@@ -336,8 +336,8 @@ fn read_value(
             let Value::Num(q) = value else {
                 return wrong(ev, "a whole number", &value);
             };
-            if !q.dim.is_dimensionless() || q.value < 0.0 || q.value.fract() != 0.0 || q.value > 1e9
-            {
+            // Whether it is whole, first; whether it is in range is the range's business.
+            if !q.dim.is_dimensionless() || q.value < 0.0 || q.value.fract() != 0.0 {
                 ev.diagnostics.push(
                     Diagnostic::error(
                         codes::SCHEMA_WRONG_KIND,
@@ -348,7 +348,22 @@ fn read_value(
                 );
                 return None;
             }
-            check_range(ev, fs, q.value, "1", span);
+            let in_range = check_range(ev, fs, q.value, "1", span);
+            if in_range && q.value > COUNT_MAX {
+                ev.diagnostics.push(
+                    Diagnostic::error(
+                        codes::RANGE_OUT_OF_RANGE,
+                        format!(
+                            "`{}` must be at most {COUNT_MAX:e}, found {}",
+                            fs.name,
+                            sig(q.value, 4)
+                        ),
+                    )
+                    .with_primary(span, "out of range")
+                    .with_help(format!("`{}`: {}", fs.name, fs.doc)),
+                );
+                return None;
+            }
             Some(FieldVal::Count {
                 n: q.value as u64,
                 span,
@@ -434,12 +449,16 @@ pub fn report_mismatch(
         // Say what is missing as a unit factor, which is what the user has
         // to add or remove ("a factor of 1/s"), when that factor is simple
         // enough to be the likely slip; otherwise just name the unit.
-        let ratio = first.div(found);
-        let weight: i32 = ratio
-            .exponents()
-            .iter()
-            .map(|e| e.num().abs() * if e.den() == 1 { 1 } else { 2 })
-            .sum();
+        // Checked: the found unit comes from the user and may have huge exponents.
+        let ratio = first.checked_div(found);
+        let weight: i64 = ratio.map_or(i64::MAX, |ratio| {
+            ratio
+                .exponents()
+                .iter()
+                .map(|e| i64::from(e.num()).abs() * if e.den() == 1 { 1 } else { 2 })
+                .sum()
+        });
+        let ratio = ratio.unwrap_or(Dimension::NONE);
         (weight <= 2).then(|| {
             format!(
                 "the value is in {} but `{field}` needs {}: a factor of {} is missing (or extra)",
@@ -462,10 +481,14 @@ fn expected_words(unit: &str) -> String {
     format!("{name} [{unit}]")
 }
 
-fn check_range(ev: &mut Evaluator<'_>, fs: &FieldSpec, v: f64, unit: &str, span: Span) {
+/// The largest whole number any count field holds, whatever its range.
+const COUNT_MAX: f64 = 1e9;
+
+/// Reports `v` outside the field's range; true when it is inside.
+fn check_range(ev: &mut Evaluator<'_>, fs: &FieldSpec, v: f64, unit: &str, span: Span) -> bool {
     let r = fs.range;
     if r.contains(v) {
-        return;
+        return true;
     }
     let bound = if r
         .min
@@ -494,4 +517,5 @@ fn check_range(ev: &mut Evaluator<'_>, fs: &FieldSpec, v: f64, unit: &str, span:
         .with_primary(span, "out of range")
         .with_help(format!("`{}`: {}", fs.name, fs.doc)),
     );
+    false
 }

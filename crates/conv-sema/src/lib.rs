@@ -11,6 +11,7 @@ pub mod fields;
 pub mod loader;
 pub mod lower;
 pub mod merge;
+pub mod resources;
 pub mod scenario;
 pub mod schema;
 pub mod suggest;
@@ -31,12 +32,37 @@ pub struct Checked {
     pub diagnostics: Vec<Diagnostic>,
 }
 
+/// What a check may allow beyond the defaults (the CLI's `--allow-*` flags).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CheckOptions {
+    /// `use` may reach files outside the scenario's folder tree.
+    pub allow_import_outside: bool,
+    /// The run may record more than [`resources::MAX_OUTPUT_VALUES`] values.
+    pub allow_large_output: bool,
+}
+
 /// Checks source text (from disk, stdin or an editor buffer).
 pub fn check_source(root: SourceFile, fs: &dyn FileSystem) -> Checked {
-    let (loaded, root_id) = loader::load(root, fs);
-    let lowered = lower::lower(&loaded, root_id);
+    check_source_with(root, fs, CheckOptions::default())
+}
+
+/// [`check_source`] with explicit options.
+pub fn check_source_with(root: SourceFile, fs: &dyn FileSystem, options: CheckOptions) -> Checked {
+    let load_options = loader::LoadOptions {
+        allow_import_outside: options.allow_import_outside,
+    };
+    let (loaded, root_id) = loader::load_with(root, fs, load_options);
+    let mut lowered = lower::lower(&loaded, root_id);
     let mut diagnostics = loaded.diagnostics.clone();
-    diagnostics.extend(lowered.diagnostics);
+    diagnostics.append(&mut lowered.diagnostics);
+    if let Some(scenario) = &lowered.scenario {
+        let limits = resources::check(scenario, options.allow_large_output);
+        if limits.iter().any(|d| d.is_error()) {
+            // A scenario beyond the limits is never handed on to be modelled.
+            lowered.scenario = None;
+        }
+        diagnostics.extend(limits);
+    }
     sort_diagnostics(&mut diagnostics);
     Checked {
         sources: loaded.sources,
@@ -48,11 +74,34 @@ pub fn check_source(root: SourceFile, fs: &dyn FileSystem) -> Checked {
 
 /// Reads and checks a file on disk.
 pub fn check_file(path: &Path) -> std::io::Result<Checked> {
-    let text = std::fs::read_to_string(path)?;
+    check_file_with(path, CheckOptions::default())
+}
+
+/// [`check_file`] with explicit options. The file is read like an import:
+/// a regular file only, of bounded size (see [`loader::read_source_file`]).
+pub fn check_file_with(path: &Path, options: CheckOptions) -> std::io::Result<Checked> {
     let canonical = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-    Ok(check_source(
+    let bytes = std::fs::metadata(&canonical)?.len();
+    if bytes > conv_syntax::limits::MAX_FILE_BYTES as u64 {
+        // Not read at all; the limit is a diagnostic like any other.
+        let mut sources = SourceMap::new();
+        let root = sources.add(SourceFile::new(
+            path.display().to_string(),
+            Some(canonical),
+            "",
+        ));
+        return Ok(Checked {
+            sources,
+            root,
+            scenario: None,
+            diagnostics: vec![conv_syntax::limits::file_too_large(root, bytes)],
+        });
+    }
+    let text = loader::read_source_file(path)?;
+    Ok(check_source_with(
         SourceFile::new(path.display().to_string(), Some(canonical), text),
         &RealFs,
+        options,
     ))
 }
 

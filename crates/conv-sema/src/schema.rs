@@ -50,6 +50,13 @@ impl Range {
         max: None,
         max_inclusive: true,
     };
+    /// (0, 10000]: a segment's lumped units (`resources::MAX_UNITS_PER_SEGMENT`).
+    pub const UNITS_PER_SEGMENT: Range = Range {
+        min: Some(0.0),
+        min_inclusive: false,
+        max: Some(crate::resources::MAX_UNITS_PER_SEGMENT as f64),
+        max_inclusive: true,
+    };
     pub const NON_NEGATIVE: Range = Range {
         min: Some(0.0),
         min_inclusive: true,
@@ -575,7 +582,7 @@ pub static SEGMENT: BlockSpec = repeated(block(
             "units",
             FieldType::Count,
             Required,
-            Range::POSITIVE,
+            Range::UNITS_PER_SEGMENT,
             "How many lumped units this segment is cut into.",
         ),
         field(

@@ -25,6 +25,28 @@ pub struct Args {
     /// figures), `md`, `text` or `json`; may be repeated.
     #[arg(long, value_name = "FORMAT")]
     pub report: Vec<String>,
+    #[command(flatten)]
+    pub allow: Allow,
+}
+
+/// The limits a user may lift on purpose (docs/reliability.md).
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+pub struct Allow {
+    /// Let `use` import files outside the scenario's folder tree.
+    #[arg(long)]
+    pub allow_import_outside: bool,
+    /// Let a run record more than 20 million values (samples x series).
+    #[arg(long)]
+    pub allow_large_output: bool,
+}
+
+impl Allow {
+    pub fn options(self) -> conv_sema::CheckOptions {
+        conv_sema::CheckOptions {
+            allow_import_outside: self.allow_import_outside,
+            allow_large_output: self.allow_large_output,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -40,7 +62,7 @@ pub struct RunOutcome {
 }
 
 pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
-    let report = match crate::check_path(&args.file) {
+    let report = match crate::check_path_with(&args.file, args.allow.options()) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: cannot read `{}`: {e}", args.file.display());

@@ -44,6 +44,23 @@ pub fn check_path(path: &Path) -> std::io::Result<CheckReport> {
     conv_sema::check_file(path).map(finish)
 }
 
+/// [`check_source`] with the CLI's `--allow-*` options.
+pub fn check_source_with(file: SourceFile, options: conv_sema::CheckOptions) -> CheckReport {
+    finish(conv_sema::check_source_with(
+        file,
+        &conv_sema::RealFs,
+        options,
+    ))
+}
+
+/// [`check_path`] with the CLI's `--allow-*` options.
+pub fn check_path_with(
+    path: &Path,
+    options: conv_sema::CheckOptions,
+) -> std::io::Result<CheckReport> {
+    conv_sema::check_file_with(path, options).map(finish)
+}
+
 fn finish(checked: conv_sema::Checked) -> CheckReport {
     let mut diagnostics = checked.diagnostics;
     if let Some(s) = &checked.scenario {

@@ -32,6 +32,8 @@ enum Command {
         /// Treat warnings as errors (`--deny warnings`).
         #[arg(long, value_name = "warnings")]
         deny: Option<Deny>,
+        #[command(flatten)]
+        allow: convc::cmd_simulate::Allow,
     },
     /// Check, then simulate a scenario with CVODE and write trace.csv and summary.json.
     ///
@@ -61,7 +63,8 @@ fn main() -> ExitCode {
             files,
             format,
             deny,
-        } => check(&files, format, deny.is_some()),
+            allow,
+        } => check(&files, format, deny.is_some(), allow.options()),
         Command::Simulate(args) => match convc::cmd_simulate::run(&args, colour_wanted()) {
             Ok(outcome) => outcome.exit,
             Err(code) => code,
@@ -76,20 +79,35 @@ fn colour_wanted() -> bool {
     std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
 }
 
-fn check(files: &[PathBuf], format: Format, deny_warnings: bool) -> ExitCode {
+fn check(
+    files: &[PathBuf],
+    format: Format,
+    deny_warnings: bool,
+    options: conv_sema::CheckOptions,
+) -> ExitCode {
     let mut worst = 0u8;
     let mut stdout = std::io::stdout().lock();
     let mut all_sarif = Vec::new();
     for path in files {
         let report = if path.as_os_str() == "-" {
-            let mut text = String::new();
-            if let Err(e) = std::io::stdin().read_to_string(&mut text) {
-                eprintln!("error: cannot read standard input: {e}");
-                return ExitCode::from(2);
-            }
-            convc::check_source(conv_syntax::SourceFile::new("<stdin>", None, text))
+            // At most one byte more than a source file may have: the parser
+            // then reports the file as too large without reading on forever.
+            let limit = conv_syntax::limits::MAX_FILE_BYTES as u64 + 1;
+            let mut bytes = Vec::new();
+            let text = std::io::stdin()
+                .take(limit)
+                .read_to_end(&mut bytes)
+                .and_then(|_| conv_sema::loader::utf8_text(bytes));
+            let text = match text {
+                Ok(text) => text,
+                Err(e) => {
+                    eprintln!("error: cannot read standard input: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            convc::check_source_with(conv_syntax::SourceFile::new("<stdin>", None, text), options)
         } else {
-            match convc::check_path(path) {
+            match convc::check_path_with(path, options) {
                 Ok(r) => r,
                 Err(e) => {
                     eprintln!("error: cannot read `{}`: {e}", path.display());

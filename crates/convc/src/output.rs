@@ -12,7 +12,15 @@ pub enum Format {
     Sarif,
 }
 
+/// The most diagnostics the human output prints per file; the rest are
+/// counted in one line (the machine formats list them all).
+pub const MAX_HUMAN_DIAGNOSTICS_PER_FILE: usize = 200;
+
 /// Renders for a terminal; `colour` picks the themed or the plain handler.
+/// Each diagnostic shows only the lines around its labels, long lines cut
+/// around the label and control characters made visible (see
+/// `conv_syntax::excerpt`), so the output is bounded by the number of
+/// diagnostics, never by the size of a line or file.
 pub fn human(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String {
     let theme = if colour {
         miette::GraphicalTheme::unicode()
@@ -23,10 +31,28 @@ pub fn human(diags: &[Diagnostic], sources: &SourceMap, colour: bool) -> String 
         .with_width(100)
         .with_links(false);
     let mut out = String::new();
+    let mut shown_per_file: std::collections::HashMap<Option<u32>, usize> = Default::default();
+    let mut hidden_per_file: std::collections::BTreeMap<Option<u32>, usize> = Default::default();
     for d in diags {
+        let file = d.primary_span().map(|s| s.file.0);
+        let shown = shown_per_file.entry(file).or_default();
+        if *shown >= MAX_HUMAN_DIAGNOSTICS_PER_FILE {
+            *hidden_per_file.entry(file).or_default() += 1;
+            continue;
+        }
+        *shown += 1;
         let rendered = d.render(sources);
         // Rendering into a String cannot fail.
         let _ = handler.render_report(&mut out, &rendered);
+    }
+    for (file, hidden) in hidden_per_file {
+        let name = file.map_or_else(
+            || "(no file)".to_string(),
+            |f| conv_syntax::excerpt::shown(&sources.get(conv_syntax::FileId(f)).name),
+        );
+        out.push_str(&format!(
+            "{name}: {hidden} more diagnostic(s) not shown (at most {MAX_HUMAN_DIAGNOSTICS_PER_FILE} per file; `--format json` lists all)\n"
+        ));
     }
     out
 }
@@ -72,7 +98,8 @@ pub fn json_lines(diags: &[Diagnostic], sources: &SourceMap) -> String {
 
 /// Escapes a GitHub workflow-command property or message.
 fn gh_escape(s: &str, property: bool) -> String {
-    let mut out = s
+    // Control characters from the source (escape sequences) never reach the log raw.
+    let mut out = conv_syntax::excerpt::shown(s)
         .replace('%', "%25")
         .replace('\r', "%0D")
         .replace('\n', "%0A");

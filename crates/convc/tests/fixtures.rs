@@ -204,6 +204,10 @@ fn every_code() -> BTreeSet<String> {
         conv_syntax::parser::CODE_UNTERMINATED_COMMENT,
         conv_syntax::parser::CODE_UNTERMINATED_STRING,
         conv_syntax::parser::CODE_UNCLOSED_BLOCK,
+        conv_syntax::limits::CODE_FILE_TOO_LARGE,
+        conv_syntax::limits::CODE_TOO_DEEP,
+        conv_syntax::limits::CODE_TOO_MANY_ERRORS,
+        conv_syntax::limits::CODE_NUMBER_TOO_LARGE,
     ] {
         codes.insert(c.to_string());
     }
@@ -244,9 +248,20 @@ fn every_catalogue_entry_is_a_real_code() {
     );
 }
 
+/// Codes whose inputs are too big to commit (megabytes, or hundreds of
+/// files): tests in crates/convc/tests/limits.rs generate them instead.
+const GENERATED_IN_LIMITS_TESTS: &[&str] = &[
+    "conv::syntax::file_too_large",
+    "conv::import::too_deep",
+    "conv::import::too_many",
+];
+
 #[test]
 fn every_code_has_a_fixture() {
-    let mut covered = BTreeSet::new();
+    let mut covered: BTreeSet<String> = GENERATED_IN_LIMITS_TESTS
+        .iter()
+        .map(|c| c.to_string())
+        .collect();
     for rel in all_fixtures() {
         let text = std::fs::read_to_string(workspace().join(&rel)).expect("readable fixture");
         covered.extend(header_codes(&text, "expect"));

@@ -1,0 +1,107 @@
+//! Bounds on what a checked scenario may ask of the machine, enforced before
+//! any design check builds a model or the simulator allocates a trace: the
+//! number of lumped belt units, and the size of the recorded output. Both
+//! are errors on the text that sets them, so `convc check` never says ok to
+//! a run that would exhaust memory. docs/reliability.md lists the limits.
+
+use crate::codes;
+use crate::scenario::{BeltElement, Scenario, TakeUp};
+use conv_syntax::{Diagnostic, Span};
+use conv_units::sig;
+
+/// The most lumped units one segment may be cut into (the schema's range of
+/// `units`; see `schema.rs`).
+pub const MAX_UNITS_PER_SEGMENT: usize = 10_000;
+
+/// The most lumped units of the whole belt. The simulator's cost grows
+/// linearly in units; 20,000 is the largest size its benchmark runs.
+pub const MAX_UNITS_TOTAL: usize = 20_000;
+
+/// The most recorded values (samples x series) a run may produce without
+/// `--allow-large-output`: 20 million values are 160 MB in memory and about
+/// 400 MB of trace.csv.
+pub const MAX_OUTPUT_VALUES: f64 = 2.0e7;
+
+/// The series recorded at every output sample. This mirrors the recorder
+/// (conv-sim's `Trace`: time, phase, gear, commanded acceleration and speed;
+/// five per probe; twelve per drive; the gravity take-up's travel, counted
+/// whenever the take-up is a gravity one, so the count may be one above what
+/// is recorded, never below); a test in crates/convc/tests/limits.rs
+/// compares it with a real trace.
+pub fn recorded_series(scenario: &Scenario) -> usize {
+    const ALWAYS: usize = 5;
+    const PER_PROBE: usize = 5;
+    const PER_DRIVE: usize = 12;
+    let take_up = usize::from(matches!(scenario.take_up, TakeUp::Gravity { .. }));
+    ALWAYS + PER_PROBE * scenario.probes.len() + PER_DRIVE * scenario.drives.len() + take_up
+}
+
+/// The number of output samples: one every `output_every` from 0 to `until`.
+pub fn output_samples(scenario: &Scenario) -> f64 {
+    let every = scenario.simulate.output_every.si;
+    let until = scenario.simulate.until.si;
+    if every > 0.0 && until.is_finite() {
+        (until / every).floor() + 1.0
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The resource limits of a checked scenario, as diagnostics.
+pub fn check(scenario: &Scenario, allow_large_output: bool) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let segments: Vec<(usize, Span)> = scenario
+        .belt
+        .elements
+        .iter()
+        .filter_map(|e| match e {
+            BeltElement::Segment(s) => Some((s.units, s.units_span)),
+            BeltElement::Pulley(_) => None,
+        })
+        .collect();
+    let total: usize = segments.iter().map(|(n, _)| *n).sum();
+    if total > MAX_UNITS_TOTAL {
+        let mut d = Diagnostic::error(
+            codes::LIMIT_UNITS,
+            format!("the belt has {total} units in all; the limit is {MAX_UNITS_TOTAL}"),
+        )
+        .with_help("cut the segments into fewer, longer units: the model's size and the solver's cost grow with the unit count");
+        let mut largest = segments.clone();
+        largest.sort_by_key(|(n, _)| std::cmp::Reverse(*n));
+        for (i, (n, span)) in largest.iter().take(3).enumerate() {
+            d = if i == 0 {
+                d.with_primary(*span, format!("{n} units"))
+            } else {
+                d.with_secondary(*span, format!("{n} units"))
+            };
+        }
+        out.push(d);
+    }
+    let samples = output_samples(scenario);
+    let series = recorded_series(scenario);
+    let values = samples * series as f64;
+    if !allow_large_output && values > MAX_OUTPUT_VALUES {
+        let sim = &scenario.simulate;
+        let mut d = Diagnostic::error(
+            codes::LIMIT_OUTPUT_SIZE,
+            format!(
+                "the run would record {} values ({} samples of {series} series); the limit is {}",
+                sig(values, 3),
+                sig(samples, 3),
+                sig(MAX_OUTPUT_VALUES, 3)
+            ),
+        )
+        .with_help("raise `output_every`, shorten `until` or record fewer probes; `--allow-large-output` lifts the limit");
+        // Point at what the user wrote: the sampling interval if given, else the horizon.
+        d = match (sim.output_every.defaulted, sim.until.defaulted) {
+            (false, true) => d.with_primary(sim.output_every.span, "one sample this often"),
+            (false, false) => d
+                .with_primary(sim.output_every.span, "one sample this often")
+                .with_secondary(sim.until.span, "until this time"),
+            (true, false) => d.with_primary(sim.until.span, "until this time"),
+            (true, true) => d.with_primary(sim.span, "this simulation"),
+        };
+        out.push(d);
+    }
+    out
+}
