@@ -386,3 +386,23 @@ fn the_output_size_estimate_counts_the_series_the_simulator_records() {
     let samples = conv_sema::resources::output_samples(scenario);
     assert_eq!(samples as usize, run.trace.len());
 }
+
+#[test]
+fn the_deepest_accepted_expression_checks_on_a_test_thread() {
+    // 31 brackets around a sum of 90 terms: 122 levels, just inside the
+    // limit of 128, through the parser, the evaluator and the lowering.
+    let sum = vec!["0.005 m"; 90].join(" + ");
+    let deep = format!("{}{sum}{}", "(".repeat(31), ")".repeat(31));
+    let text = minimal().replace("radius = 0.5 m", "radius = r").replace(
+        "scenario \"minimal\"",
+        &format!("let r = {deep} + 0.05 m\n\nscenario \"minimal\""),
+    );
+    let report = check_text(text);
+    assert_eq!(report.errors(), 0, "{:?}", codes(&report));
+    let radius = report.scenario.as_ref().expect("checked").drives[0]
+        .pulley
+        .radius
+        .si;
+    // 90 x 5 mm + 50 mm.
+    assert!((radius - 0.5).abs() < 1e-12, "{radius}");
+}
