@@ -10,11 +10,12 @@ pub mod layout;
 pub mod model;
 mod output;
 mod run;
+pub mod run_dir;
 pub mod summary;
 pub mod trace;
 pub mod verdict;
 
-pub use output::write_outputs;
+pub use output::{scenario_hash, write_data, write_outputs};
 pub use run::simulate;
 pub use summary::Summary;
 pub use trace::Trace;

@@ -1,6 +1,6 @@
-//! `trace.csv` and `summary.json`, each written to a temporary file in the
-//! target directory and renamed into place, so that a reader never sees a
-//! half-written file and an interrupted run leaves the previous files intact.
+//! `trace.csv` and `summary.json`. A run directory is written as one unit
+//! (see [`crate::run_dir`]): the files go into a temporary directory that
+//! replaces the target only when everything is written.
 
 use std::fs;
 use std::io::{self, BufWriter, Write};
@@ -8,50 +8,52 @@ use std::path::{Path, PathBuf};
 
 use conv_sema::scenario::Scenario;
 
+use crate::run_dir::{Fnv1a, StagedRun, DATA_FILES};
 use crate::SimResult;
 
+/// Writes a whole run directory at `dir` (trace, summary, manifest),
+/// replacing an earlier run there as a unit. `convc simulate` uses
+/// [`StagedRun`] directly, to claim the directory before simulating and to
+/// add reports before the swap.
 pub fn write_outputs(
     result: &SimResult,
-    _scenario: &Scenario,
+    scenario: &Scenario,
     dir: &Path,
 ) -> io::Result<Vec<PathBuf>> {
-    fs::create_dir_all(dir)?;
-    let trace = dir.join("trace.csv");
-    write_atomically(&trace, |w| write_csv(result, w))?;
-    let summary = dir.join("summary.json");
-    write_atomically(&summary, |w| {
-        serde_json::to_writer_pretty(&mut *w, &result.summary).map_err(io::Error::other)?;
-        writeln!(w)
-    })?;
-    Ok(vec![trace, summary])
+    let staged = StagedRun::begin(dir).map_err(io::Error::other)?;
+    write_data(result, staged.path())?;
+    let target = staged.commit(&scenario.name, &scenario_hash(scenario))?;
+    Ok(DATA_FILES.iter().map(|n| target.join(n)).collect())
 }
 
-fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-) -> io::Result<()> {
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("output");
-    let temp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let file = fs::File::create(&temp)?;
-        let mut w = BufWriter::new(file);
-        write(&mut w)?;
-        // Flush and close before the rename, so a write error is reported.
-        drop(w.into_inner().map_err(|e| e.into_error())?);
-        // No fsync: the rename is what makes the file appear whole to a
-        // reader; surviving a power cut is not this tool's promise, and the
-        // sync cost up to 10 ms per file.
-        fs::rename(&temp, path)
-    })();
-    if result.is_err() {
-        // Do not leave the temporary file behind; the original error is the
-        // one worth reporting.
-        let _ = fs::remove_file(&temp);
-    }
-    result
+/// Writes `trace.csv` and `summary.json` into a (temporary) directory.
+pub fn write_data(result: &SimResult, dir: &Path) -> io::Result<()> {
+    write_file(&dir.join("trace.csv"), |w| write_csv(result, w))?;
+    write_file(&dir.join("summary.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, &result.summary).map_err(io::Error::other)?;
+        writeln!(w)
+    })
+}
+
+/// The manifest's scenario hash: FNV-1a over the checked scenario as it is
+/// simulated (every value in SI units; its `Debug` form lists every field in
+/// declaration order, so equal scenarios hash equal within one convc
+/// version, which the manifest records beside it).
+pub fn scenario_hash(scenario: &Scenario) -> String {
+    let mut hash = Fnv1a::default();
+    hash.update(format!("{scenario:?}").as_bytes());
+    hash.hex()
+}
+
+fn write_file(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<()> {
+    let file = fs::File::create(path)?;
+    let mut w = BufWriter::new(file);
+    write(&mut w)?;
+    // Flush and close here, so that a write error is reported. No fsync:
+    // the directory rename is what makes the run appear whole to a reader;
+    // surviving a power cut is not this tool's promise.
+    drop(w.into_inner().map_err(|e| e.into_error())?);
+    Ok(())
 }
 
 fn write_csv(result: &SimResult, w: &mut dyn Write) -> io::Result<()> {

@@ -183,6 +183,13 @@ fn outputs_are_written() {
         serde_json::from_str(&std::fs::read_to_string(&files[1]).unwrap()).unwrap();
     assert_eq!(json["scenario"], "small");
     assert!(json["gears"].as_array().unwrap().len() == 2);
-    // Nothing but the two outputs is left in the directory.
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+    // Nothing but the two outputs and the manifest is in the directory.
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["manifest.json", "summary.json", "trace.csv"]);
+    let manifest = conv_sim::run_dir::verify(dir.path()).expect("a whole run");
+    assert_eq!(manifest.scenario, "small");
 }

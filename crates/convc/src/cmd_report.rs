@@ -1,5 +1,6 @@
 //! `convc report RUN_DIR`: the reports of a run directory written by
-//! `convc simulate` (trace.csv + summary.json). The same code path as
+//! `convc simulate` (trace.csv + summary.json, checked against the
+//! directory's manifest.json first). The same code path as
 //! `convc simulate --report FORMAT`, which calls
 //! [`conv_report::render_dir`] on the run directory it has just written.
 
@@ -34,8 +35,15 @@ fn parse_format(s: &str) -> Result<Format, String> {
 
 /// Exit status: 0 when the reports were written and every expectation
 /// passed, 1 when an expectation failed, 2 when the run directory could not
-/// be read or a report not written.
+/// be read, is incomplete or mixed (`conv::run::incomplete`,
+/// `conv::run::mixed`), or a report could not be written.
 pub fn run(args: &Args) -> ExitCode {
+    // A directory that is not one finished run (interrupted, or with files
+    // of different runs) is refused before anything is drawn from it.
+    if let Err(e) = conv_sim::run_dir::verify(&args.run_dir) {
+        eprintln!("{e}");
+        return ExitCode::from(2);
+    }
     let options = Options {
         out_dir: args.out.clone(),
         scenario: args.scenario.clone(),

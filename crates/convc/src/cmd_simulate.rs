@@ -70,6 +70,18 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    let formats = report_formats(&args.report)?;
+    // The run directory is claimed before simulating: an unwritable `-o` is
+    // refused now, not after the whole simulation (docs/reliability.md,
+    // "Run directories").
+    let staged = match conv_sim::run_dir::StagedRun::begin(&dir) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            return Err(ExitCode::from(2));
+        }
+    };
+    install_interrupt_cleanup();
 
     let until = scenario.simulate.until.si;
     let bar = indicatif::ProgressBar::new((until * 1000.0).round().max(1.0) as u64);
@@ -95,37 +107,41 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
             return Err(ExitCode::from(3));
         }
     };
-    if let Err(e) = conv_sim::write_outputs(&result, scenario, &dir) {
-        eprintln!("error: cannot write the run to `{}`: {e}", dir.display());
+    // Everything is written into the staged directory, reports included;
+    // only the finished directory replaces the old run.
+    if let Err(e) = conv_sim::write_data(&result, staged.path()) {
+        eprintln!(
+            "error[{}]: cannot write the run to `{}`: {e}",
+            conv_sim::run_dir::CODE_UNWRITABLE,
+            dir.display()
+        );
         return Err(ExitCode::from(2));
     }
-    let mut formats = Vec::new();
-    for name in &args.report {
-        match conv_report::Format::parse(name) {
-            Some(f) => {
-                formats.push(f);
-                if f == conv_report::Format::Html {
-                    formats.extend([conv_report::Format::Svg, conv_report::Format::Png]);
-                }
-            }
-            None => {
-                eprintln!("error: unknown report format `{name}` (html, md, text, json, svg, png)");
-                return Err(ExitCode::from(2));
-            }
-        }
-    }
+    let mut report_files = Vec::new();
     if !formats.is_empty() {
-        match conv_report::render_dir(&dir, &formats) {
-            Ok(paths) if !args.quiet => {
-                for p in paths {
-                    eprintln!("wrote {}", p.display());
-                }
-            }
-            Ok(_) => {}
+        match conv_report::render_dir(staged.path(), &formats) {
+            Ok(paths) => report_files = paths,
             Err(e) => {
                 eprintln!("error: cannot write the reports: {e}");
                 return Err(ExitCode::from(2));
             }
+        }
+    }
+    let staged_path = staged.path().to_path_buf();
+    if let Err(e) = staged.commit(&scenario.name, &conv_sim::scenario_hash(scenario)) {
+        eprintln!(
+            "error[{}]: cannot move the finished run into `{}`: {e}",
+            conv_sim::run_dir::CODE_UNWRITABLE,
+            dir.display()
+        );
+        return Err(ExitCode::from(2));
+    }
+    if !args.quiet {
+        for p in report_files {
+            let shown = p
+                .strip_prefix(&staged_path)
+                .map_or(p.clone(), |rel| dir.join(rel));
+            eprintln!("wrote {}", shown.display());
         }
     }
     let failed: Vec<_> = result.verdicts.iter().filter(|v| !v.passed).collect();
@@ -156,6 +172,45 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
             ExitCode::from(1)
         },
     })
+}
+
+/// The report formats of `--report`, checked before anything is simulated;
+/// `html` brings its SVG and PNG figures.
+fn report_formats(names: &[String]) -> Result<Vec<conv_report::Format>, ExitCode> {
+    let mut formats = Vec::new();
+    for name in names {
+        match conv_report::Format::parse(name) {
+            Some(f) => {
+                formats.push(f);
+                if f == conv_report::Format::Html {
+                    formats.extend([conv_report::Format::Svg, conv_report::Format::Png]);
+                }
+            }
+            None => {
+                eprintln!("error: unknown report format `{name}` (html, md, text, json, svg, png)");
+                return Err(ExitCode::from(2));
+            }
+        }
+    }
+    Ok(formats)
+}
+
+/// On Ctrl-C or SIGTERM, removes the run directory being written before the
+/// process ends (status 130, as a shell reports SIGINT). Installed once per
+/// process; a second installation attempt (tests running `run` twice in one
+/// process) keeps the first handler, which does the same.
+fn install_interrupt_cleanup() {
+    static INSTALLED: std::sync::Once = std::sync::Once::new();
+    INSTALLED.call_once(|| {
+        let installed = ctrlc::set_handler(|| {
+            conv_sim::run_dir::remove_staged_runs();
+            eprintln!("interrupted; the run directory was left as it was");
+            std::process::exit(130);
+        });
+        if let Err(e) = installed {
+            eprintln!("warning: cannot clean up on Ctrl-C: {e}");
+        }
+    });
 }
 
 /// A few lines for the terminal; the full report is `convc report`.

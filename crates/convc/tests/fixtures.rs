@@ -207,6 +207,7 @@ fn every_code() -> BTreeSet<String> {
     ] {
         codes.insert(c.to_string());
     }
+    codes.extend(run_directory_codes());
     let design = root.join("crates/conv-model/src/design");
     for entry in std::fs::read_dir(&design).expect("design checks folder") {
         let path = entry.expect("entry").path();
@@ -216,6 +217,15 @@ fn every_code() -> BTreeSet<String> {
         }
     }
     codes
+}
+
+/// The run-directory codes (conv-sim/src/run_dir.rs). They are about files
+/// on disk, not about a scenario's text, so no `.conv` fixture can show them;
+/// tests/run_dir.rs runs `convc` on directories that do.
+fn run_directory_codes() -> BTreeSet<String> {
+    let source = std::fs::read_to_string(workspace().join("crates/conv-sim/src/run_dir.rs"))
+        .expect("run_dir.rs");
+    code_literals(&source).into_iter().collect()
 }
 
 #[test]
@@ -251,9 +261,10 @@ fn every_code_has_a_fixture() {
         let text = std::fs::read_to_string(workspace().join(&rel)).expect("readable fixture");
         covered.extend(header_codes(&text, "expect"));
     }
+    let on_disk = run_directory_codes();
     let missing: Vec<String> = every_code()
         .into_iter()
-        .filter(|c| !covered.contains(c))
+        .filter(|c| !covered.contains(c) && !on_disk.contains(c))
         .collect();
     assert!(
         missing.is_empty(),
