@@ -219,6 +219,7 @@ fn every_code() -> BTreeSet<String> {
     ));
     // The codes of a run, which `convc simulate` reports.
     codes.extend(convc::catalog::RUN_CODES.iter().map(|c| c.to_string()));
+    codes.extend(run_directory_codes());
     let design = root.join("crates/conv-model/src/design");
     for entry in std::fs::read_dir(&design).expect("design checks folder") {
         let path = entry.expect("entry").path();
@@ -228,6 +229,15 @@ fn every_code() -> BTreeSet<String> {
         }
     }
     codes
+}
+
+/// The run-directory codes (conv-sim/src/run_dir.rs). They are about files
+/// on disk, not about a scenario's text, so no `.conv` fixture can show them;
+/// tests/run_dir.rs runs `convc` on directories that do.
+fn run_directory_codes() -> BTreeSet<String> {
+    let source = std::fs::read_to_string(workspace().join("crates/conv-sim/src/run_dir.rs"))
+        .expect("run_dir.rs");
+    code_literals(&source).into_iter().collect()
 }
 
 #[test]
@@ -288,10 +298,16 @@ fn every_code_has_a_fixture() {
         let text = std::fs::read_to_string(workspace().join(&rel)).expect("readable fixture");
         covered.extend(header_codes(&text, "expect"));
     }
-    // A run's codes have no text that shows them (see `RUN_CODES`).
+    // A run's codes have no text that shows them (see `RUN_CODES`), nor do
+    // the run directory's.
+    let on_disk = run_directory_codes();
     let missing: Vec<String> = every_code()
         .into_iter()
-        .filter(|c| !covered.contains(c) && !convc::catalog::RUN_CODES.contains(&c.as_str()))
+        .filter(|c| {
+            !covered.contains(c)
+                && !on_disk.contains(c)
+                && !convc::catalog::RUN_CODES.contains(&c.as_str())
+        })
         .collect();
     assert!(
         missing.is_empty(),
