@@ -690,7 +690,7 @@ fn too_few_steps_gives_too_much_work() {
             assert!(t > 0.0 && t < 100.0);
             assert_eq!(s.t(), t);
             assert!(message.contains("mxstep"), "{message}");
-            assert!(cause.contains("max_steps"));
+            assert!(cause.contains("step limit"), "{cause}");
         }
         other => panic!("expected CV_TOO_MUCH_WORK, got {other:?}"),
     }

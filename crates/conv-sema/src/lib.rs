@@ -94,7 +94,7 @@ pub fn check_file_with(path: &Path, options: CheckOptions) -> std::io::Result<Ch
             sources,
             root,
             scenario: None,
-            diagnostics: vec![conv_syntax::limits::file_too_large(root, bytes)],
+            diagnostics: vec![conv_syntax::limits::file_too_large(root, Some(bytes))],
         });
     }
     let text = loader::read_source_file(path)?;

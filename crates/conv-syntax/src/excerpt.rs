@@ -302,7 +302,12 @@ impl miette::SourceCode for Excerpt {
         let column = if context_lines_before == 0 {
             let prefix = if line.cut_before { CUT.len() } else { 0 };
             let shown_from = (line.range.start + prefix).min(start);
-            line.column + self.text[shown_from..start.max(shown_from)].chars().count()
+            // `get`: a span miette made up that splits a character counts no further.
+            line.column
+                + self
+                    .text
+                    .get(shown_from..start.max(shown_from))
+                    .map_or(0, |s| s.chars().count())
         } else {
             0
         };

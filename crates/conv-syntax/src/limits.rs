@@ -28,16 +28,21 @@ pub const CODE_TOO_DEEP: &str = "conv::syntax::too_deep";
 pub const CODE_TOO_MANY_ERRORS: &str = "conv::syntax::too_many_errors";
 pub const CODE_NUMBER_TOO_LARGE: &str = "conv::syntax::number_too_large";
 
-/// The diagnostic for a file of `bytes` bytes, over [`MAX_FILE_BYTES`].
-pub fn file_too_large(file: FileId, bytes: u64) -> Diagnostic {
-    Diagnostic::error(
+/// The diagnostic for a file over [`MAX_FILE_BYTES`]; `bytes`, its size
+/// when known (a stream is read only up to one byte past the limit).
+pub fn file_too_large(file: FileId, bytes: Option<u64>) -> Diagnostic {
+    let d = Diagnostic::error(
         CODE_FILE_TOO_LARGE,
-        format!("the file has {bytes} bytes; the limit is {MAX_FILE_BYTES}"),
+        format!("the file is larger than {MAX_FILE_BYTES} bytes, the limit"),
     )
     .with_primary(Span::new(file, 0, 0), "this file is not parsed")
     .with_help(
         "a scenario is a few kilobytes: split shared definitions into files imported with `use`",
-    )
+    );
+    match bytes {
+        Some(bytes) => d.with_note(format!("the file has {bytes} bytes")),
+        None => d,
+    }
 }
 
 /// A stretch of text that nests deeper than [`MAX_NESTING_DEPTH`]: the

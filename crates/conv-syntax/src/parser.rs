@@ -38,7 +38,8 @@ pub fn parse(file: FileId, text: &str) -> Parsed {
                 items: Vec::new(),
                 span: whole,
             },
-            diagnostics: vec![file_too_large(file, text.len() as u64)],
+            // The text may be a stream cut one byte past the limit: no size.
+            diagnostics: vec![file_too_large(file, None)],
         };
     }
     // Literal tokens ("`}`", "`=`") in messages need pest's attempt tracking.
