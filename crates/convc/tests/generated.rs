@@ -339,3 +339,33 @@ fn belt_ringing_frequency_converges_at_second_order_in_units() {
         "observed orders {orders:?} (errors {errors:?})"
     );
 }
+
+/// The folder of the generator's regression fixtures: every case that broke
+/// an invariant, reduced to its text (first lines: seed, invariant, finding).
+fn generated_fixtures_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/generated")
+}
+
+#[test]
+fn generated_fixtures_satisfy_every_invariant() {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(generated_fixtures_dir())
+        .expect("tests/generated exists")
+        .map(|e| e.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "conv"))
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty(), "no generated fixtures");
+    let mut failures = Vec::new();
+    for path in &paths {
+        let text = std::fs::read_to_string(path).expect("readable fixture");
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let violations = match run_text(&name, &text) {
+            Err(v) => v,
+            Ok((s, r)) => invariants::check(&s, &r, None),
+        };
+        for v in violations {
+            failures.push(format!("{name}: [{}] {}", v.invariant, v.detail));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
