@@ -920,12 +920,15 @@ pub fn generate(seed: u64) -> Conveyor {
             let inertia = rotor_inertia
                 + (reducer_inertia + pulley_inertia) / (ratio * ratio)
                 + m_b * rim * rim;
-            inertia / gain
+            // A PI loop (integral time T_i, 1 s by default) on an inertia:
+            // J s^2 + K s + K / T_i = 0 decays at K / 2J when underdamped and
+            // near 1 / T_i when overdamped.
+            (2.0 * inertia / gain).max(1.0)
         }
         MotorSpec::Kloss { .. } => 0.0,
     };
     c.settle = (6.0 / (zeta * omega))
-        .max(6.0 * speed_loop)
+        .max(12.0 * speed_loop)
         .clamp(5.0, 150.0)
         + closing;
     c
