@@ -135,9 +135,9 @@ fn run_inner(args: &Args) -> Result<(), String> {
         cmp = cmp.with_programme(&name, p);
     }
     match args.format {
-        TableFormat::Text => print!("{}", cmp.render_text()),
-        TableFormat::Md => print!("{}", cmp.table().to_markdown()),
-        TableFormat::Json => print!("{}", cmp.render_json()),
+        TableFormat::Text => crate::print_stdout(&cmp.render_text()),
+        TableFormat::Md => crate::print_stdout(&cmp.table().to_markdown()),
+        TableFormat::Json => crate::print_stdout(&cmp.render_json()),
     }
     if let Some(out) = &args.output {
         let svg = cmp.render_svg().map_err(|e| e.to_string())?;

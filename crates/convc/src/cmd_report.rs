@@ -65,7 +65,7 @@ pub fn run(args: &Args) -> ExitCode {
         }
     };
     if !args.quiet {
-        print!("{}", conv_report::text::render_text(&report));
+        crate::print_stdout(&conv_report::text::render_text(&report));
         let files: Vec<String> = written
             .iter()
             .filter(|p| p.parent().and_then(|d| d.file_name()) != Some("figures".as_ref()))

@@ -178,7 +178,7 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
     let failed: Vec<_> = result.verdicts.iter().filter(|v| !v.passed).collect();
     if !args.quiet {
         match args.format {
-            SummaryFormat::Text => print!("{}", short_summary(&result, &dir)),
+            SummaryFormat::Text => crate::print_stdout(&short_summary(&result, &dir)),
             SummaryFormat::Json => {
                 let doc = serde_json::json!({
                     "scenario": scenario.name,
@@ -189,7 +189,7 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
                     "end_time": result.summary.end_time,
                     "stats": result.stats,
                 });
-                println!("{doc}");
+                crate::print_stdout(&format!("{doc}\n"));
             }
         }
     }

@@ -87,3 +87,17 @@ fn finish(checked: conv_sema::Checked) -> CheckReport {
         scenario: checked.scenario,
     }
 }
+
+/// Writes `text` to standard output. A closed pipe (`convc explain CODE |
+/// head`) ends the output quietly instead of panicking as `print!` does:
+/// the reader has all it wanted. Other write errors are reported on
+/// standard error.
+pub fn print_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        Err(e) => eprintln!("error: cannot write to standard output: {e}"),
+    }
+}

@@ -190,13 +190,13 @@ fn summary(errors: usize, warnings: usize, failed: bool) -> String {
 fn explain(code: &str) -> ExitCode {
     if code == "list" {
         for c in convc::catalog::codes() {
-            println!("{c}");
+            convc::print_stdout(&format!("{c}\n"));
         }
         return ExitCode::SUCCESS;
     }
     match convc::catalog::explain(code) {
         Some(text) => {
-            println!("{text}");
+            convc::print_stdout(&format!("{text}\n"));
             ExitCode::SUCCESS
         }
         None => {

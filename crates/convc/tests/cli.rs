@@ -372,3 +372,26 @@ fn simulate_reports_compression_with_its_code() {
     assert_eq!(status(&e), 0);
     assert!(stdout(&e).starts_with("## `conv::sim::compression`"));
 }
+
+/// `convc explain CODE | head`: the reader closes the pipe early. The output
+/// then ends quietly; before, `println!` panicked ("failed printing to
+/// stdout: Broken pipe") and the process exited 101.
+#[test]
+fn a_closed_stdout_pipe_ends_output_quietly() {
+    for args in [&["explain", "conv::units::mismatch"][..], &["explain", "list"]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_convc"))
+            .args(args)
+            .current_dir(workspace())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("convc starts");
+        // The read end is closed at once, long before the new process has
+        // started and written anything, so its first write meets a closed pipe.
+        drop(child.stdout.take());
+        let output = child.wait_with_output().expect("convc ends");
+        let err = String::from_utf8_lossy(&output.stderr);
+        assert!(!err.contains("panicked"), "convc {args:?} panicked: {err}");
+        assert_eq!(output.status.code(), Some(0), "convc {args:?}: {err}");
+    }
+}
