@@ -1,5 +1,5 @@
 //! Start-up acceleration curves: the four classical soft-start curves of
-//! reference section 2 (eq. 1-4) and the paper's segmented curve, one N = 4
+//! Li & Li (2022), section 2 (eq. 1-4) and the paper's segmented curve, one N = 4
 //! trapezoid per gear (eq. 5).
 //!
 //! Every function takes the target speed `v_b` (m/s), the start time

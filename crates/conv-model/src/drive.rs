@@ -457,7 +457,7 @@ impl DriveParams {
     }
 
     /// The designed belt speed in gear `gear` (0-based) at the motor's rated
-    /// speed: `n_rated / (i_g i_r) * r_d`, m/s (reference section 7).
+    /// speed: `n_rated / (i_g i_r) * r_d`, m/s (Li & Li 2022, section 4.1).
     pub fn designed_belt_speed(&self, gear: usize) -> f64 {
         self.motor.rated_speed() / (self.gearbox.ratios[gear] * self.reducer.ratio)
             * self.pulley.radius

@@ -2,7 +2,7 @@
 //!
 //! A segmented start (eq. 5) becomes, per gear step k: `Ramp` (one N = 4
 //! trapezoid), `Hold`, and - between gears - the upshift sequence of
-//! reference section 7: `Release`, `Open`, `Neutral`, `Select`,
+//! Li & Li 2022, section 4.1: `Release`, `Open`, `Neutral`, `Select`,
 //! `EngageGear`, `CloseGap`, `Touch`. After the last hold a `Run` phase lasts
 //! to `simulate.until`. A curve start (eq. 1-4) is one `Ramp` of the classical
 //! curve followed by `Run`. The commanded belt acceleration, jerk and speed

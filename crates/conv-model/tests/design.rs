@@ -1,4 +1,4 @@
-//! Design checks against the paper's conveyor (reference sections 6, 7, 9)
+//! Design checks against the paper's conveyor (Li & Li 2022, section 4.1 and table 2, read as docs/model.md section 8 says)
 //! and variants of it: every check has a passing and a failing case, with the
 //! expected numbers worked out by hand from the paper's inputs.
 
@@ -186,7 +186,7 @@ fn a_max_mismatch_accepts_rounding_and_rejects_a_wrong_value() {
 
 #[test]
 fn slip_margin_of_the_papers_own_parameters() {
-    // Reference section 9.2: F_2 = 33,270 N, F_f = 50,819 N,
+    // Li & Li 2022, section 4.2 and table 2: F_2 = 33,270 N, F_f = 50,819 N,
     // m_b = 249,571 kg, a = 0.18 m/s^2, alpha = pi, mu = 0.35.
     let b = pulley_slip::SlipBudget {
         loose: 33_270.0,
@@ -632,7 +632,7 @@ fn belt_waves_warns_once_for_the_papers_short_ramps() {
     assert!(close(fundamental.period, t1, 1e-12));
     assert_eq!(fundamental.free_period, Some(free));
     assert!(t1 > free, "held {t1} s vs free {free} s");
-    // "Several seconds" (reference section 10): longer than 1 s, and so long
+    // "Several seconds" (docs/validation.md): longer than 1 s, and so long
     // that the paper's 4 s ramps last fewer than 3 periods.
     assert!(t1 > 1.0 && 4.0 < 3.0 * t1, "T_1 = {t1}");
     let diags = design::belt_waves::check(&f.s);

@@ -169,7 +169,7 @@ impl Comparison {
     /// The plain-text comparison.
     pub fn render_text(&self) -> String {
         format!(
-            "Start curves to {} m/s in {} s (reference section 2)\n{}",
+            "Start curves to {} m/s in {} s (Li & Li 2022, section 2)\n{}",
             sig(self.target_speed, 4),
             sig(self.time, 4),
             self.table().to_text("")
@@ -277,7 +277,7 @@ impl Comparison {
 
 #[cfg(test)]
 mod tests {
-    //! The paper's rankings (reference section 2) from first principles: the
+    //! The paper's rankings (Li & Li 2022, section 2) from first principles: the
     //! curves are written out again here from the reference's table and
     //! their peaks found by dense sampling, independent of conv-model's
     //! closed-form peaks; then the comparison's own rows must agree.
@@ -375,7 +375,7 @@ mod tests {
 
     #[test]
     fn reference_peak_values_for_n_4() {
-        // Reference section 2: a in units of v_b/T, j in units of v_b/T^2.
+        // Li & Li 2022, section 2: a in units of v_b/T, j in units of v_b/T^2.
         let c = compare(1.0, 1.0, 4);
         let expect = [(1.571, 4.935), (2.0, 4.0), (1.333, 5.333), (1.5, 6.0)];
         for (row, (a, j)) in c.rows.iter().zip(expect) {

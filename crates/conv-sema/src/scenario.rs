@@ -129,7 +129,7 @@ pub struct VfdMotor {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Clutch {
     /// Delivers the torque the TCU's eq. 23 law asks for, up to `capacity`
-    /// (the paper's own simulation, reference section 4).
+    /// (the paper's own simulation, Li & Li 2022, section 4.1).
     TorqueControlled { span: Span, capacity: Val },
     /// Torque from actuator travel, eq. 7: mu [K1 d + K2 d^2 + K3 d^3], d = x - x0.
     Dry(DryClutch),
@@ -170,7 +170,7 @@ pub struct Gearbox {
     pub shift: ShiftTiming,
 }
 
-/// The upshift sequence of reference section 7, each phase a duration in s.
+/// The upshift sequence of Li & Li 2022, section 4.1, each phase a duration in s.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShiftTiming {
     pub span: Span,

@@ -452,7 +452,7 @@ pub static SHIFT: BlockSpec = block(
         ),
     ],
     &[],
-    "The upshift sequence (reference section 7); defaults are the paper's.",
+    "The upshift sequence (Li & Li 2022, section 4.1); defaults are the paper's.",
 );
 
 pub static GEARBOX_AMT: BlockSpec = block(

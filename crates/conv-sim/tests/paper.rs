@@ -1,12 +1,12 @@
 //! The paper's dynamics against the rigid limit: a stiffness sweep
-//! (reference section 10).
+//! (docs/validation.md).
 
 mod common;
 
 #[test]
 fn gear_1_peak_tension_approaches_the_rigid_belt_value() {
     // Quasi-static front tension at gear 1's plateau for a rigid belt:
-    // loose side + F_f + m_b a_max (reference section 8).
+    // loose side + F_f + m_b a_max (Li & Li 2022, section 4.2).
     let a_max = 1485.0 * common::RPM / (14.28 * 10.0) * 0.5 / 3.0;
     let rigid = 66_540.0 / 2.0 + 50_819.0 + 249_571.0 * a_max;
     let mut peaks = Vec::new();

@@ -142,7 +142,7 @@ fn paper_run_reproduces_the_settled_end_state() {
     let r = run(&s);
     let d = &r.trace.drives[0];
     let front = last(&r.trace.probes[0].speed);
-    // Statics (reference section 8): the final tight side is loose + F_f,
+    // Statics (Li & Li 2022, section 4.2): the final tight side is loose + F_f,
     // the loose side F_t / 2, the speed set by the motor's Kloss curve in
     // gear 8.
     assert!((front - 4.32).abs() < 0.01 * 4.32, "final speed {front}");
@@ -155,10 +155,10 @@ fn paper_run_reproduces_the_settled_end_state() {
     assert_eq!(r.verdicts.len(), 4);
     assert!(r.verdicts[3].passed, "{:?}", r.verdicts[3]);
     assert!(r.verdicts[0].passed, "{:?}", r.verdicts[0]);
-    // The whole-loop belt overshoots 0.3 m/s^2 (reference section 10).
+    // The whole-loop belt overshoots 0.3 m/s^2 (docs/validation.md).
     assert!(!r.verdicts[1].passed);
     assert!(r.summary.energy.relative_residual.abs() < 1e-3);
-    // mu = 0.35 is not enough for this start (reference section 9.2), so
+    // mu = 0.35 is not enough for this start (docs/model.md section 8), so
     // the run fails its slip verdict at the first slip.
     assert!(r.summary.slip.first_slip_time.is_some());
     assert!(!r.verdicts[2].passed);

@@ -1,4 +1,4 @@
-//! The paper's start programme as a timeline (reference section 7).
+//! The paper's start programme as a timeline (Li & Li 2022, section 4.1).
 
 mod common;
 

@@ -292,7 +292,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     // A friction coefficient this low is no belt-on-pulley value (bare
     // steel gives about 0.25, lagging 0.35-0.4); it is usually DIN 22101's
     // fictitious friction factor f of the idlers written in the wrong place
-    // (reference section 9.2).
+    // (docs/model.md section 8).
     let low_mu = if b.friction < LOW_FRICTION {
         format!(
             "; mu = {} is far below any belt-on-pulley friction (0.25-0.4) and looks like a rolling-resistance factor (DIN 22101's f)",

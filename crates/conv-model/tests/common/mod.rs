@@ -2,12 +2,12 @@
 //! dummy span per input so that a test can assert which input a diagnostic
 //! points at.
 //!
-//! `paper(..)` is the conveyor of Li & Li (2022) (reference sections 6, 7):
+//! `paper(..)` is the conveyor of Li & Li (2022) (Li & Li 2022, section 4.1 and table 2):
 //! table 2's parameters, eta = 1, the eight-gear programme of section 7. The
 //! paper gives m_p only as the total of all pulleys, so it sits on the tail
 //! pulley; the loop has 22 nodes (head, 10 carry units, tail, 10 return units)
-//! and so 22 elements, like the lumped model of reference section 10. k_b and
-//! C_b are whole-loop values (reference section 9.3). The gravity take-up sits
+//! and so 22 elements, like the paper's lumped model (Li & Li 2022, section 4.1: ten units per strand). k_b and
+//! C_b are whole-loop values (docs/model.md section 8). The gravity take-up sits
 //! on the loose side next to the head; its moving mass is the counterweight
 //! F_t / g, since a gravity take-up's force is its counterweight's weight.
 //! Inputs the paper does not give and no static check reads (the clutch's
@@ -249,7 +249,7 @@ pub fn paper_printed() -> Fixture {
 }
 
 /// The project's resolution: C_i = C_o = 0.03 N*m*s/rad, a typical lagged
-/// pulley's mu = 0.35 (which slips, reference section 9.2).
+/// pulley's mu = 0.35 (which slips, docs/model.md section 8).
 pub fn paper_resolved() -> Fixture {
     paper(RESOLVED_DAMPING, 0.35)
 }

@@ -1,5 +1,5 @@
 //! Scenarios built by hand for the simulator's tests: the paper's conveyor
-//! (reference sections 6 and 7, with the readings of section 9 that
+//! (Li & Li 2022, section 4.1 and table 2, with the readings of docs/model.md section 8 that
 //! docs/model.md documents) and a small conveyor for fast physics checks.
 
 #![allow(dead_code)]
