@@ -108,7 +108,8 @@ pub struct InductionMotor {
     pub critical_slip: Val,
     /// kg*m^2.
     pub rotor_inertia: Val,
-    /// Rated power, W, if given (used in messages only).
+    /// Rated power, W, if given; the design check `motor_nameplate` holds it
+    /// against the Kloss curve.
     pub rated_power: Option<Val>,
 }
 

@@ -306,7 +306,7 @@ pub static MOTOR_INDUCTION: BlockSpec = required(block(
             q(&["W"]),
             Optional,
             Range::POSITIVE,
-            "Nameplate power, for reports.",
+            "Nameplate power; checked against the Kloss curve's torque at the rated speed (conv::design::motor_nameplate).",
         ),
     ],
     &[],

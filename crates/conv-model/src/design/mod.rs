@@ -23,6 +23,7 @@ pub mod breakdown_torque;
 pub mod clutch_capacity;
 pub mod horizon;
 pub mod implausible_drag;
+pub mod motor_nameplate;
 pub mod programme;
 pub mod pulley_slip;
 
@@ -43,6 +44,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     out.extend(breakdown_torque::check(s));
     out.extend(clutch_capacity::check(s));
     out.extend(implausible_drag::check(s));
+    out.extend(motor_nameplate::check(s));
     out.extend(belt_waves::check(s));
     out
 }
