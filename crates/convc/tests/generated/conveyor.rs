@@ -700,6 +700,13 @@ pub fn generate(seed: u64) -> Conveyor {
             steps.push((ramp, hold));
             previous = v;
         }
+        // A start completes by the end of its programme (the built-in
+        // verdict of issue 7, finding 11): the top gear's hold must give the
+        // TCU time to close the remaining slip, which it does over half the
+        // hold (over a quarter of the ramp after the programme without one).
+        if let Some(last) = steps.last_mut() {
+            last.1 = last.1.max(1.0).max(last.0 / 4.0);
+        }
         a_peak = peak;
         let shift = if r.chance(0.3) {
             let mut s = [0.0; 7];
