@@ -378,7 +378,10 @@ fn simulate_reports_compression_with_its_code() {
 /// stdout: Broken pipe") and the process exited 101.
 #[test]
 fn a_closed_stdout_pipe_ends_output_quietly() {
-    for args in [&["explain", "conv::units::mismatch"][..], &["explain", "list"]] {
+    for args in [
+        &["explain", "conv::units::mismatch"][..],
+        &["explain", "list"],
+    ] {
         let mut child = Command::new(env!("CARGO_BIN_EXE_convc"))
             .args(args)
             .current_dir(workspace())
