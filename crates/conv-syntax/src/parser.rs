@@ -363,8 +363,12 @@ fn unclosed_brace(text: &str, from: usize) -> Option<usize> {
             }
         } else if c == b'"' {
             in_string = true;
-        } else if text[i..].starts_with("//") {
-            i = text[i..].find('\n').map_or(bytes.len(), |n| i + n);
+        } else if bytes[i..].starts_with(b"//") {
+            // Byte-wise, so a comment holding non-ASCII text never splits a character.
+            i = bytes[i..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(bytes.len(), |n| i + n);
             continue;
         } else if c == b'{' {
             stack.push(i);
