@@ -352,7 +352,7 @@ fn ten_thousand_random_edits_keep_the_text_in_sync() {
     });
     let mut oracle = Oracle(EXAMPLE.encode_utf16().collect());
     client.open(URI, EXAMPLE, 1);
-    let mut random = Random(0x5EED_0F_C0_4E_C0);
+    let mut random = Random(0x5EED_0FC0_4EC0);
     let mut version = 1;
     let mut edits = 0;
     let mut requests = Vec::new();

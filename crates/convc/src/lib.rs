@@ -40,6 +40,12 @@ pub fn check_source(file: SourceFile) -> CheckReport {
     finish(conv_sema::check_source(file, &conv_sema::RealFs))
 }
 
+/// [`check_source`] with `use` imports read through `fs` instead of the
+/// disk (the fuzz targets give it a file system without files).
+pub fn check_source_with_fs(file: SourceFile, fs: &dyn conv_sema::FileSystem) -> CheckReport {
+    finish(conv_sema::check_source(file, fs))
+}
+
 pub fn check_path(path: &Path) -> std::io::Result<CheckReport> {
     conv_sema::check_file(path).map(finish)
 }

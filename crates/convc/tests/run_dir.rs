@@ -196,7 +196,7 @@ fn report_refuses_incomplete_and_mixed_directories() {
         stderr(&whole)
     );
 
-    // The 42 s trace of run a beside the 32 s summary of run b.
+    // The 40 s trace of run a beside the 32 s summary of run b.
     std::fs::copy(a.join("trace.csv"), b.join("trace.csv")).unwrap();
     let mixed = report(&b);
     assert_eq!(mixed.status.code(), Some(2), "{}", stderr(&mixed));
