@@ -14,6 +14,7 @@ mod run;
 pub mod run_dir;
 pub mod second_law;
 pub mod summary;
+pub mod synchroniser;
 pub mod trace;
 pub mod verdict;
 

@@ -286,7 +286,8 @@ fn absolute_tolerances(model: &Model, s: &Scenario) -> Vec<f64> {
 
 /// Switches the model into `phase` at its start and applies the phase's
 /// discontinuities to the state `y`. Returns the kinetic energy the
-/// synchroniser removes (positive) or adds (negative), J.
+/// phase's events dissipate (the synchroniser's impact, a lock-up's speed
+/// alignment), J: never negative beyond roundoff.
 fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
     let l = model.layout.clone();
     let t = phase.start;
@@ -294,7 +295,8 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
     let before = model.drive_now(t, y);
     let mut energy = 0.0;
     let old_gear = model.mode.gear;
-    // The synchroniser acts on the input shaft alone: a clutch still locked
+    // The synchroniser acts on the input shaft and the output side, not on
+    // the motor: a clutch still locked
     // when a new gear is engaged is opened first, so that the motor keeps
     // its speed (the jump then creates the slip whose sign sets the
     // direction below). An ideal clutch is open whenever the programme
@@ -320,14 +322,21 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
         let ratio = model.drive.gearbox.ratios[g];
         model.mode.ratio = ratio;
         if old_gear != Some(g) {
-            // The synchroniser has matched the input shaft to the new gear:
-            // its speed jumps to i_g w_o, and its kinetic energy changes by
-            // what the synchroniser cone dissipated.
-            let ji = model.drive.gearbox.input_inertia;
-            let new_speed = ratio * y[l.output_speed];
-            let old_speed = y[l.input_speed];
-            energy += 0.5 * ji * (old_speed * old_speed - new_speed * new_speed);
-            y[l.input_speed] = new_speed;
+            // The synchroniser brings the input shaft and the output side to
+            // one speed in the new gear: a plastic impact that conserves the
+            // angular momentum about the output shaft (the clutch is open,
+            // so the motor takes no part), and the cone dissipates the
+            // energy of the relative motion (`synchroniser::impact`).
+            let jump = crate::synchroniser::impact(
+                model.drive.gearbox.input_inertia,
+                model.drive.output_side_inertia(),
+                ratio,
+                y[l.input_speed],
+                y[l.output_speed],
+            );
+            energy += jump.energy;
+            y[l.output_speed] = jump.output_speed;
+            y[l.input_speed] = jump.input_speed;
         }
     }
     match phase.kind {

@@ -18,9 +18,11 @@
 //!   speeds each known to its absolute tolerance, so a slip within
 //!   `Model::slip_resolution` of zero has no reliable sign. The bound is
 //!   `|T_c| * slip_resolution`;
-//! * the energy of an event (a lock-up's speed alignment, the synchroniser)
-//!   is a kinetic-energy difference `1/2 J (w_before^2 - w_after^2)`; its
-//!   bound is `J |w| * slip_resolution` for the same reason.
+//! * the energy of an event is a kinetic-energy difference: a lock-up's
+//!   speed alignment `1/2 J (w_before^2 - w_after^2)`, whose bound is
+//!   `J |w| * slip_resolution` for the same reason, or the synchroniser's
+//!   impact, written as `1/2 J_red w_rel^2` and so never negative
+//!   (`synchroniser::impact`).
 
 use conv_model::programme::PhaseKind;
 
