@@ -42,8 +42,28 @@ pub struct Mode {
     /// the measured speed at the ramp start; 1 in gear 1).
     pub accel_scale: f64,
     /// Output-shaft acceleration the TCU asks for while it closes the
-    /// remaining clutch slip in a hold or run, rad/s^2.
+    /// remaining clutch slip in a hold or run, rad/s^2 (a motor without
+    /// rotor inertia; see `closing_feedback`).
     pub closing_accel: f64,
+    /// The TCU closes the measured slip (a motor with rotor inertia, whose
+    /// speed moves during the hold): set at the hold's entry when a slip
+    /// remains to be closed.
+    pub closing_feedback: Option<SlipClosing>,
+}
+
+/// The TCU's slip-closing law for a motor with rotor inertia
+/// (docs/model.md, "Closing the slip"): the commanded output acceleration is
+/// `(max(w_m - w_i, 0) + bias) / (i_g max(end - t, shortest))`, which closes
+/// the slip the TCU measures, wherever the motor's speed goes, by `end`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlipClosing {
+    /// When the slip is to be closed, s.
+    pub end: f64,
+    /// The shortest remaining time the law divides by, s.
+    pub shortest: f64,
+    /// The slip the law aims beyond zero, rad/s (so that the slip crosses
+    /// zero and the lock root fires, rather than approaching it).
+    pub bias: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -269,6 +289,7 @@ impl Model {
             release_torque: 0.0,
             accel_scale: 1.0,
             closing_accel: 0.0,
+            closing_feedback: None,
         };
         let mut model = Model {
             total_resistance: ring.total_resistance(),
@@ -480,7 +501,7 @@ impl Model {
 
     /// Commanded output-shaft acceleration in the current phase (eq. 20/21:
     /// `w_o_dot = a_b i_r / r_d`), as a dual in time.
-    fn commanded_output_accel(&self, t: D) -> D {
+    fn commanded_output_accel(&self, t: D, slip: D) -> D {
         match self.mode.phase {
             PhaseKind::Ramp => {
                 let scale = self.mode.accel_scale / self.rho;
@@ -489,7 +510,17 @@ impl Model {
                     scale * self.programme.jerk(t.v),
                 )
             }
-            PhaseKind::Hold | PhaseKind::Run => D::c(self.mode.closing_accel),
+            PhaseKind::Hold | PhaseKind::Run => match self.mode.closing_feedback {
+                Some(c) => {
+                    let remaining = if c.end - t.v > c.shortest {
+                        D::c(c.end) - t
+                    } else {
+                        D::c(c.shortest)
+                    };
+                    (slip.clamp(0.0, f64::INFINITY) + c.bias) / (remaining * self.mode.ratio)
+                }
+                None => D::c(self.mode.closing_accel),
+            },
             _ => D::c(0.0),
         }
     }
@@ -499,7 +530,7 @@ impl Model {
     /// for a given clutch torque (for the feedback on measured acceleration);
     /// `None` means the clutch torque does not follow the request at once
     /// (dry clutch), and `measured` is used instead.
-    fn clutch_request(&self, t: D, wo: D, load: D, measured: Option<D>) -> D {
+    fn clutch_request(&self, t: D, wo: D, slip: D, load: D, measured: Option<D>) -> D {
         let phase = self.mode.phase;
         let tau = |t: D| {
             (t - self.mode.phase_start) / (self.mode.phase_end - self.mode.phase_start).max(1e-12)
@@ -509,7 +540,7 @@ impl Model {
         // phase so that the torque reaches the law's value at the ramp start
         // without a step.
         let law = |share: D| -> D {
-            let alpha = self.commanded_output_accel(t);
+            let alpha = self.commanded_output_accel(t, slip);
             let ff = self.feed_forward_torque(alpha, wo);
             let g = self.mode.ratio;
             let k = self.feedback_gain * self.feed_forward.inertia_term(g);
@@ -629,7 +660,10 @@ impl Model {
         );
         let jout = p.output_side_inertia();
         let in_gear = self.mode.gear.is_some();
-        let commanded_output_accel = self.commanded_output_accel(t).v;
+        // The slip the TCU measures (a state difference; only used by the
+        // slip-closing law of a motor with rotor inertia).
+        let slip = wm - wi;
+        let commanded_output_accel = self.commanded_output_accel(t, slip).v;
         let zero = D::c(0.0);
 
         // Actuator travel of a dry clutch follows its command with a first-order lag.
@@ -678,7 +712,7 @@ impl Model {
                     // torque (or, at the latest, when the opening phases
                     // begin: `run::enter_phase`).
                     let command = if self.mode.phase == PhaseKind::Release {
-                        dry_travel_for(self.clutch_request(t, wo, load, Some(zero)))
+                        dry_travel_for(self.clutch_request(t, wo, slip, load, Some(zero)))
                     } else if crate::run::clutch_commanded_open(self.mode.phase) {
                         zero
                     } else {
@@ -708,7 +742,7 @@ impl Model {
         let (clutch_torque, limit, actuator_dot) = match &p.clutch {
             ClutchModel::TorqueControlled { capacity } => {
                 let request = if in_gear {
-                    self.clutch_request(t, wo, load, None)
+                    self.clutch_request(t, wo, slip, load, None)
                 } else {
                     zero
                 };
@@ -719,7 +753,7 @@ impl Model {
                 let capacity = xa.map(d.torque_at(xa.v), d.torque_slope(xa.v));
                 let tc = capacity * self.mode.slip_dir;
                 let request = if in_gear {
-                    self.clutch_request(t, wo, load, Some(plant_accel(tc)))
+                    self.clutch_request(t, wo, slip, load, Some(plant_accel(tc)))
                 } else {
                     zero
                 };

@@ -344,9 +344,11 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
             let speed = model.rho * y[l.output_speed];
             model.mode.accel_scale = ramp_scale(&model.programme, phase.step, speed);
             model.mode.closing_accel = 0.0;
+            model.mode.closing_feedback = None;
         }
         PhaseKind::Hold | PhaseKind::Run => {
             model.mode.closing_accel = 0.0;
+            model.mode.closing_feedback = None;
             if !model.mode.locked && model.mode.gear.is_some() {
                 // Close the remaining slip at a constant output acceleration
                 // over half the hold (a quarter of the ramp when there is no
@@ -360,6 +362,21 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
                 };
                 let slip = (before.motor_speed - y[l.input_speed]) / model.mode.ratio;
                 model.mode.closing_accel = slip.max(0.0) / closing_time;
+                if model.drive.motor_inertia > 0.0 && slip > 0.0 {
+                    // A motor with rotor inertia does not stay at the speed
+                    // it had at the hold's start: relieved of the ramp's
+                    // torque it speeds up (a VFD's speed loop even
+                    // overshoots), so a constant acceleration planned from
+                    // the slip at the start falls short. The TCU closes the
+                    // slip it measures instead, by the same time; aiming a
+                    // tenth of the initial slip beyond zero makes the slip
+                    // cross zero (the lock root) rather than creep towards it.
+                    model.mode.closing_feedback = Some(crate::model::SlipClosing {
+                        end: t + closing_time,
+                        shortest: closing_time / 10.0,
+                        bias: 0.25 * slip * model.mode.ratio,
+                    });
+                }
             }
         }
         PhaseKind::Release => {
