@@ -1224,6 +1224,19 @@ impl Gradient {
 /// The designed accel scale for a ramp that starts at measured belt speed
 /// `speed`: the TCU re-plans the plateau so that the ramp ends at the
 /// designed speed in spite of the speed lost during the shift.
+/// How long the TCU takes to close the clutch slip that remains at the end
+/// of a gear's ramp (docs/model.md, "Closing the slip"): half the hold, or a
+/// quarter of the ramp when the gear has no hold (the slip is then closed in
+/// the next phase, for the last gear in the run after `end_of_start`).
+pub fn slip_closing_time(plan: &conv_model::programme::StepPlan) -> f64 {
+    let hold = plan.hold_end - (plan.ramp_start + plan.ramp);
+    if hold > 0.0 {
+        hold / 2.0
+    } else {
+        plan.ramp / 4.0
+    }
+}
+
 pub fn ramp_scale(programme: &Programme, step: usize, speed: f64) -> f64 {
     let Some(plan) = programme.steps.get(step) else {
         return 1.0;

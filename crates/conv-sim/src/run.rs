@@ -354,12 +354,7 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
                 // over half the hold (a quarter of the ramp when there is no
                 // hold), so that the clutch locks gently.
                 let plan = model.programme.steps[phase.step.min(model.programme.steps.len() - 1)];
-                let hold = plan.hold_end - (plan.ramp_start + plan.ramp);
-                let closing_time = if hold > 0.0 {
-                    hold / 2.0
-                } else {
-                    plan.ramp / 4.0
-                };
+                let closing_time = crate::model::slip_closing_time(&plan);
                 let slip = (before.motor_speed - y[l.input_speed]) / model.mode.ratio;
                 model.mode.closing_accel = slip.max(0.0) / closing_time;
                 if model.drive.motor_inertia > 0.0 && slip > 0.0 {

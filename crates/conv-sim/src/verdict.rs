@@ -239,31 +239,45 @@ pub const START_SPEED_TOLERANCE: f64 = 0.02;
 /// Every run must reach what its programme is for: the belt at the target
 /// speed (a segmented start's last designed speed, a curve's target) by the
 /// end of the start. The deciding value is the head drive's output-shaft
-/// speed at the first output at or after `end_of_start` (the trace's
+/// speed at the first output at or after `end_of_start` - or after the
+/// TCU's closing of the last slip when the last gear has no hold - (the trace's
 /// `DRIVE.output_speed`); the target is the target belt speed through
 /// `r_d / i_r`. A run that ends before the start does fails it.
 fn start_verdict(s: &Scenario, trace: &Trace) -> Option<Verdict> {
     let head = head_drive_index(s);
     let params = DriveParams::from_scenario(s.drives.get(head)?).ok()?;
     let programme = Programme::from_scenario(s).ok()?;
-    let belt_target = programme.steps.last()?.designed_speed;
+    let last = *programme.steps.last()?;
+    let belt_target = last.designed_speed;
     let rho = params.rim_per_output_radian();
     let target = belt_target / rho;
     let tolerance = START_SPEED_TOLERANCE * target.abs();
     let drive = trace.drives.first()?;
-    let end = programme.end_of_start;
+    // The TCU closes the slip left at the end of the last ramp within the
+    // last hold; a last gear without a hold has it closed in the run, over
+    // a quarter of its ramp after end_of_start (`slip_closing_time`), and
+    // until then the belt runs at the speed the ramp's tracking reached.
+    let closing_end = last.ramp_start + last.ramp + crate::model::slip_closing_time(&last);
+    let end = programme.end_of_start.max(closing_end);
     // Output times are multiples of the output interval, which need not
     // divide end_of_start; roundoff must not skip the sample at it.
     let at_end = trace
         .time
         .iter()
         .position(|&t| t >= end - 1e-9 * end.abs().max(1.0));
+    let by = if end > programme.end_of_start {
+        format!(
+            "by the end of the TCU's slip closing after end_of_start ({}; the last gear has no hold)",
+            show(end, "s")
+        )
+    } else {
+        format!("by end_of_start ({})", show(end, "s"))
+    };
     let mut text = format!(
-        "the start completes: the belt at `{}` runs at {} +- {} % by end_of_start ({})",
+        "the start completes: the belt at `{}` runs at {} +- {} % {by}",
         drive.name,
         show(belt_target, "m/s"),
         START_SPEED_TOLERANCE * 100.0,
-        show(end, "s")
     );
     let (value, time, margin) = match at_end {
         Some(i) => {
