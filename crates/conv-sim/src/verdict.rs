@@ -2,7 +2,7 @@
 //! every run carries (no slip on the drive pulley, the start completes).
 
 use conv_sema::scenario::{
-    Aggregate, DriveQuantity, Expectation, ProbeQuantity, Scenario, Signal, TakeUpQuantity,
+    Aggregate, DriveQuantity, Expectation, ProbeQuantity, Scenario, Signal, Start, TakeUpQuantity,
 };
 use conv_syntax::ast::Compare;
 use serde::Serialize;
@@ -239,8 +239,9 @@ pub const START_SPEED_TOLERANCE: f64 = 0.02;
 /// Every run must reach what its programme is for: the belt at the target
 /// speed (a segmented start's last designed speed, a curve's target) by the
 /// end of the start. The deciding value is the head drive's output-shaft
-/// speed at the first output at or after `end_of_start` - or after the
-/// TCU's closing of the last slip when the last gear has no hold - (the trace's
+/// speed at the first output at or after `end_of_start` at which the clutch
+/// is locked, at the latest when the TCU's closing of the last slip ends
+/// (later than `end_of_start` only for a last gear without a hold; the trace's
 /// `DRIVE.output_speed`); the target is the target belt speed through
 /// `r_d / i_r`. A run that ends before the start does fails it.
 fn start_verdict(s: &Scenario, trace: &Trace) -> Option<Verdict> {
@@ -256,22 +257,33 @@ fn start_verdict(s: &Scenario, trace: &Trace) -> Option<Verdict> {
     // The TCU closes the slip left at the end of the last ramp within the
     // last hold; a last gear without a hold has it closed in the run, over
     // a quarter of its ramp after end_of_start (`slip_closing_time`), and
-    // until then the belt runs at the speed the ramp's tracking reached.
-    let closing_end = last.ramp_start + last.ramp + crate::model::slip_closing_time(&last);
-    let end = programme.end_of_start.max(closing_end);
+    // until then the belt runs at the speed the ramp's tracking reached. So
+    // the belt is judged at the first output at or after end_of_start at
+    // which the clutch is locked, and at the latest when that closing ends.
+    let end_of_start = programme.end_of_start;
+    // Only a segmented start through a clutch has a TCU closing a slip.
+    let tcu_closes = matches!(s.start, Start::Segmented(_))
+        && s.drives.get(head).is_some_and(|d| d.clutch.is_some());
+    let closing_end = if tcu_closes {
+        (last.ramp_start + last.ramp + crate::model::slip_closing_time(&last)).max(end_of_start)
+    } else {
+        end_of_start
+    };
     // Output times are multiples of the output interval, which need not
     // divide end_of_start; roundoff must not skip the sample at it.
-    let at_end = trace
-        .time
-        .iter()
-        .position(|&t| t >= end - 1e-9 * end.abs().max(1.0));
-    let by = if end > programme.end_of_start {
+    let reached = |t: f64, limit: f64| t >= limit - 1e-9 * limit.abs().max(1.0);
+    let at_end = (0..trace.time.len()).find(|&i| {
+        let t = trace.time[i];
+        reached(t, end_of_start) && (drive.clutch_slip[i] == 0.0 || reached(t, closing_end))
+    });
+    let by = if closing_end > end_of_start {
         format!(
-            "by the end of the TCU's slip closing after end_of_start ({}; the last gear has no hold)",
-            show(end, "s")
+            "by end_of_start ({}), or once its clutch has locked after it, by {} (the last gear has no hold: the TCU closes its slip in the run)",
+            show(end_of_start, "s"),
+            show(closing_end, "s")
         )
     } else {
-        format!("by end_of_start ({})", show(end, "s"))
+        format!("by end_of_start ({})", show(end_of_start, "s"))
     };
     let mut text = format!(
         "the start completes: the belt at `{}` runs at {} +- {} % {by}",

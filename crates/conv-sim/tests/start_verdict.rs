@@ -1,7 +1,8 @@
 //! The built-in verdict "the start completes" judges the belt where the
 //! programme, as the TCU runs it, has reached its goal: at end_of_start, or,
-//! when the last gear has no hold, when the TCU has closed the last slip in
-//! the run (a quarter of the last ramp later; docs/model.md, section 4).
+//! when the last gear has no hold, once the TCU has closed the last slip in
+//! the run (the clutch locks, within a quarter of the last ramp;
+//! docs/model.md, section 4).
 
 mod common;
 
@@ -35,13 +36,14 @@ fn a_last_gear_without_a_hold_is_judged_after_the_tcu_has_closed_its_slip() {
         .find(|v| v.text.starts_with("the start completes"))
         .expect("the built-in start verdict");
     assert!(
-        verdict.time >= closing_end - 1e-9 && verdict.time < closing_end + 0.05,
-        "judged at {} s, the slip closing ends at {closing_end} s",
-        verdict.time
+        verdict.time > programme.end_of_start + 1.0 && verdict.time <= closing_end + 1e-9,
+        "judged at {} s: after end_of_start {} s, when the clutch has locked, by {closing_end} s",
+        verdict.time,
+        programme.end_of_start
     );
     assert!(verdict.text.contains("no hold"), "{}", verdict.text);
     assert!(verdict.passed, "{verdict:?}");
-    // At that time the TCU's closing is over: the clutch is locked.
+    // At that time the clutch has locked: the TCU's closing is over.
     let t = &r.trace;
     let i = t
         .time
