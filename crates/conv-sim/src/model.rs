@@ -19,6 +19,11 @@ pub const ROOT_BREAKAWAY: usize = 1;
 pub const ROOT_PULLEY_SLIP: usize = 2;
 const ROOTS: usize = 3;
 
+/// How many time constants of the synchroniser's slip decay fit into the
+/// `EngageGear` phase (e^-6: 0.25 % of the slip is left for the impact at
+/// `CloseGap`).
+const SYNCHRONISER_TIME_CONSTANTS: f64 = 6.0;
+
 /// The discrete part of the state: what the phase, gear and clutch are doing.
 /// It only changes between integrations (the solver is re-initialised).
 #[derive(Clone, Debug, PartialEq)]
@@ -99,6 +104,10 @@ pub struct DriveEval {
     pub mesh_loss: f64,
     /// Power the reducer loses, W: `L w_o - (F_1 - F_2) v_rim >= 0`.
     pub reducer_loss: f64,
+    /// Power the synchroniser's friction loses while it brings the input
+    /// shaft to the new gear's speed, W: `T_s (w_i - i_g w_o) >= 0`
+    /// (`synchroniser_torque`; 0 outside `EngageGear`).
+    pub synchroniser_loss: f64,
     /// Rate of a VFD speed loop's integral state, N*m/s (0 without one).
     pub speed_loop_dot: D,
     /// Commanded output-shaft acceleration, rad/s^2 (for the trace).
@@ -687,6 +696,7 @@ impl Model {
 
         if self.mode.locked {
             let (motor_dot, input_dot, output_dot, clutch_torque, mesh_loss);
+            let mut synchroniser_loss = 0.0;
             if in_gear {
                 let (accel, loss) = self.geared(motor_torque, wo, load, ji + jm);
                 output_dot = accel;
@@ -695,9 +705,11 @@ impl Model {
                 input_dot = motor_dot;
                 clutch_torque = motor_torque - output_dot * (jm * g);
             } else {
-                motor_dot = (motor_torque - wi * ci) / (jm + ji);
+                let ts = self.synchroniser_torque(wi, wo, jm + ji);
+                synchroniser_loss = self.synchroniser_power(ts, wi, wo);
+                motor_dot = (motor_torque - wi * ci - ts) / (jm + ji);
                 input_dot = motor_dot;
-                output_dot = (-(wo * co) - load) / jout;
+                output_dot = (-(wo * co) - load + ts * self.synchroniser_ratio()) / jout;
                 clutch_torque = motor_torque - motor_dot * jm;
                 mesh_loss = 0.0;
             }
@@ -731,6 +743,7 @@ impl Model {
                 clutch_limit: limit,
                 mesh_loss,
                 reducer_loss,
+                synchroniser_loss,
                 speed_loop_dot,
                 commanded_output_accel,
                 motor_speed: wm.v,
@@ -789,14 +802,16 @@ impl Model {
                 speed_loop_dot,
             )
         };
-        let (input_dot, output_dot, mesh_loss) = if in_gear {
+        let (input_dot, output_dot, mesh_loss, synchroniser_loss) = if in_gear {
             let (output_dot, mesh_loss) = self.geared(clutch_torque, wo, load, ji);
-            (output_dot * g, output_dot, mesh_loss)
+            (output_dot * g, output_dot, mesh_loss, 0.0)
         } else {
+            let ts = self.synchroniser_torque(wi, wo, ji);
             (
-                (clutch_torque - wi * ci) / ji,
-                (-(wo * co) - load) / jout,
+                (clutch_torque - wi * ci - ts) / ji,
+                (-(wo * co) - load + ts * self.synchroniser_ratio()) / jout,
                 0.0,
+                self.synchroniser_power(ts, wi, wo),
             )
         };
         DriveEval {
@@ -809,10 +824,57 @@ impl Model {
             clutch_limit: limit,
             mesh_loss,
             reducer_loss,
+            synchroniser_loss,
             speed_loop_dot,
             commanded_output_accel,
             motor_speed,
         }
+    }
+
+    /// The ratio of the gear the synchroniser engages: the gear of the step
+    /// the shift leads into (shift phases belong to that step).
+    fn synchroniser_ratio(&self) -> f64 {
+        self.programme
+            .steps
+            .get(self.mode.step)
+            .map_or(self.mode.ratio, |step| step.ratio)
+    }
+
+    /// The synchroniser's friction torque on the input shaft during
+    /// `EngageGear`, N*m (its reaction, `i_g T_s`, acts on the output side).
+    /// It is viscous in the slip `w_i - i_g w_o`, so it always opposes the
+    /// slip and its power `T_s (w_i - i_g w_o)` is a loss. Its coefficient
+    /// `c_s = J_in / tau`, `tau = duration / 6`, makes the slip decay at
+    /// least as fast as `exp(-t / tau)`:
+    ///
+    ///     slip_dot = -T_s (1/J_in + i_g^2/J_out,eff) <= -slip / tau
+    ///
+    /// whatever share of the reaction the output side passes on to the belt
+    /// (J_out,eff is the output side's inertia with as much of the belt as
+    /// follows it; a stiff belt makes it large, so the coefficient is sized
+    /// for the input shaft alone), and at most 0.25 % of the slip is left
+    /// when the gear is engaged; the plastic impact at `CloseGap`
+    /// (`synchroniser::impact`) removes that remainder. Momentum flows
+    /// between the shafts over the phase, while the elastic belt takes part;
+    /// an instantaneous impact of the whole difference would exclude the belt
+    /// and jolt the pulley (docs/model.md, "Synchroniser"). `input_inertia`
+    /// is the input shaft's (with the motor's when the clutch is locked).
+    fn synchroniser_torque(&self, wi: D, wo: D, input_inertia: f64) -> D {
+        if self.mode.phase != PhaseKind::EngageGear {
+            return D::c(0.0);
+        }
+        let tau = (self.mode.phase_end - self.mode.phase_start) / SYNCHRONISER_TIME_CONSTANTS;
+        if tau <= 0.0 || input_inertia <= 0.0 {
+            return D::c(0.0);
+        }
+        let g = self.synchroniser_ratio();
+        (wi - wo * g) * (input_inertia / tau)
+    }
+
+    /// The synchroniser's loss, `T_s (w_i - i_g w_o)`, W: a square times a
+    /// positive coefficient, so >= 0 exactly.
+    fn synchroniser_power(&self, ts: D, wi: D, wo: D) -> f64 {
+        ts.v * (wi.v - self.synchroniser_ratio() * wo.v)
     }
 
     /// Fills every element's tension and returns the power its damping
@@ -881,7 +943,8 @@ impl Model {
         ydot[q + layout::Q_DRIVE] = p.gearbox.input_damping * wi * wi
             + p.gearbox.output_damping * wo * wo
             + d.mesh_loss
-            + d.reducer_loss;
+            + d.reducer_loss
+            + d.synchroniser_loss;
         ydot[q + layout::Q_BELT] = belt_damping;
         ydot[q + layout::Q_RESISTANCE] = resistance_power;
         d

@@ -64,16 +64,14 @@ fn a_long_neutral_with_the_input_shaft_run_down_gives_no_energy_from_the_synchro
         e.residual,
         gross
     );
-    // Across each close_gap entry, the output side gives up the momentum the
-    // input shaft takes: from the last output before the gap, the impact
-    // predicts the output speed at the first output in it. In between (one
-    // output interval) the belt's load changes the output speed by at most
-    // |F_1 - F_2| r_d / i_r / J_out times the interval; the prediction must
-    // hold to within that drift, and the jump itself must be larger than it
-    // (else the test could not tell the impact from a held output side).
+    // The synchroniser works over `engage_gear` (docs/model.md,
+    // "Synchroniser"): when the gear is engaged at the close_gap entry, the
+    // input shaft turns with the new gear and the output side hardly jumps -
+    // the plastic impact only removes the remainder of at most e^-6 of the
+    // slip. Before the coupling, the whole slip was removed by the impact
+    // and the output speed jumped by up to twice its value.
     let params = DriveParams::from_scenario(&s.drives[0]).expect("drive");
     let (ji, jout) = (params.gearbox.input_inertia, params.output_side_inertia());
-    let rho = params.rim_per_output_radian();
     let t = &r.trace;
     let d = &t.drives[0];
     let mut checked = 0;
@@ -83,31 +81,23 @@ fn a_long_neutral_with_the_input_shaft_run_down_gives_no_energy_from_the_synchro
         }
         let ratio = params.gearbox.ratios[t.gear[i] as usize - 1];
         let input_before = d.motor_speed[i - 1] - d.clutch_slip[i - 1];
-        let predicted = impact(ji, jout, ratio, input_before, d.output_speed[i - 1]);
-        let force = (d.tight_tension[i - 1] - d.loose_tension[i - 1])
-            .abs()
-            .max((d.tight_tension[i] - d.loose_tension[i]).abs());
-        let drift = 1.5 * force * rho / jout * (t.time[i] - t.time[i - 1]);
-        let jump = d.output_speed[i - 1] - predicted.output_speed;
-        assert!(
-            jump > drift,
-            "at {} s the impact's jump {jump} rad/s is within the drift {drift} rad/s",
-            t.time[i]
-        );
-        assert!(
-            (d.output_speed[i] - predicted.output_speed).abs() <= drift,
-            "at {} s the output turns at {} rad/s, the impact predicts {} (drift {drift})",
-            t.time[i],
-            d.output_speed[i],
-            predicted.output_speed
-        );
+        let slip_before = input_before - ratio * d.output_speed[i - 1];
         let input_after = d.motor_speed[i] - d.clutch_slip[i];
         assert!(
             (input_after - ratio * d.output_speed[i]).abs() <= 1e-6 * input_after.abs() + 1e-9,
             "at {} s the input shaft is not synchronous",
             t.time[i]
         );
+        // What an impact of the slip left at the last output of engage_gear
+        // would move the output side by: small, because that slip is.
+        let remainder = impact(ji, jout, ratio, input_before, d.output_speed[i - 1]);
+        let jump = (remainder.output_speed - d.output_speed[i - 1]).abs();
+        assert!(
+            jump <= 0.05 * d.output_speed[i - 1].abs() + 1e-6,
+            "at {} s the synchroniser left a slip of {slip_before} rad/s for the impact (output jump {jump} rad/s)",
+            t.time[i]
+        );
         checked += 1;
     }
-    assert_eq!(checked, 3, "three shifts, three synchroniser impacts");
+    assert_eq!(checked, 3, "three shifts, three synchronised gears");
 }

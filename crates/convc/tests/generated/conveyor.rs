@@ -866,7 +866,18 @@ pub fn generate(seed: u64) -> Conveyor {
     let euler = (pulley_friction * pulley_wrap_deg.to_radians()).exp();
     // At rest the resistance is zero (it is smoothed through v = 0), so a
     // downhill belt hangs on the pulley with its whole net lift.
-    let drive_force = (c.resistance + lift_force.max(0.0)).max(-lift_force) + m_b * a_peak;
+    let start_force = (c.resistance + lift_force.max(0.0)).max(-lift_force) + m_b * a_peak;
+    // A gearbox whose synchroniser would jolt the belt harder than the start
+    // itself pulls is not one an engineer would pair with this belt: its
+    // input shaft is made light enough that the jolt's bound stays within
+    // half the start's drive force (the force scales with J_i).
+    let jolt = synchroniser_force(&c);
+    if jolt > 0.5 * start_force {
+        if let Some(g) = c.gearbox.as_mut() {
+            g.input_inertia *= 0.5 * start_force / jolt;
+        }
+    }
+    let drive_force = start_force.max(synchroniser_force(&c));
     let margin = r.uniform(2.5, 4.0);
     let hang = c
         .segments
@@ -961,4 +972,33 @@ fn torque_need(c: &Conveyor, g: &GearboxSpec, m_b: f64, lift: f64, rated: f64) -
         previous = v;
     }
     worst
+}
+
+/// The largest belt force the synchroniser pushes through the drive pulley in
+/// an upshift, N (docs/model.md, "Synchroniser"). In `EngageGear` it brings
+/// the input shaft from the old gear's speed `i_k w_o` to the new one's
+/// `i_(k+1) w_o` with a viscous torque `T_s = c_s slip`, `c_s = J_i / tau`,
+/// `tau = t_engage / 6`; its reaction `i_(k+1) T_s` on the output side is
+/// largest at the phase's start.
+/// Taken whole as belt force at the rim (none of it kept by the output side's
+/// inertia), this bounds the jolt, and the take-up is sized to hold it with
+/// the same slip margin as the start's drive force.
+fn synchroniser_force(c: &Conveyor) -> f64 {
+    let Some(g) = &c.gearbox else {
+        return 0.0;
+    };
+    let engage = g.shift.map_or(0.2, |s| s[4]);
+    let tau = engage / 6.0;
+    let top = *g.gears.last().expect("a gearbox has gears");
+    g.gears
+        .windows(2)
+        .map(|pair| {
+            let (old, new) = (pair[0], pair[1]);
+            // Output speed at the old gear's designed belt speed.
+            let output_speed = c.target_speed * top / old * c.reducer_ratio / c.pulley_radius;
+            let slip = (old - new) * output_speed;
+            let coefficient = g.input_inertia / tau;
+            new * coefficient * slip * c.reducer_ratio / c.pulley_radius
+        })
+        .fold(0.0, f64::max)
 }

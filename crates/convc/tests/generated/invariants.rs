@@ -208,8 +208,15 @@ fn second_law(r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
     }
     let t = &r.trace;
     let d = &t.drives[0];
-    let heat_tol = 1e-9 * scale;
+    // The heat is a quadrature, integrated to the run's relative tolerance
+    // (1e-6, the default every generated case uses): between two outputs it
+    // may step back by that much of its value without any negative rate
+    // (the rate itself is checked at every output by the simulator,
+    // `conv::sim::second_law`). Ten times rtol of the value, plus roundoff
+    // of the whole flow, separates integration error from a loss of the
+    // wrong sign (seed 7095 steps back 3e-7 of its 6.6 kJ in a hold).
     for i in 1..t.len() {
+        let heat_tol = 1e-9 * scale + 1e-5 * d.clutch_heat[i - 1].abs();
         if d.clutch_heat[i] < d.clutch_heat[i - 1] - heat_tol {
             push(
                 out,
