@@ -19,6 +19,11 @@ pub const ROOT_BREAKAWAY: usize = 1;
 pub const ROOT_PULLEY_SLIP: usize = 2;
 const ROOTS: usize = 3;
 
+/// How many time constants of the synchroniser's slip decay fit into the
+/// `EngageGear` phase (e^-6: 0.25 % of the slip is left for the impact at
+/// `CloseGap`).
+const SYNCHRONISER_TIME_CONSTANTS: f64 = 6.0;
+
 /// The discrete part of the state: what the phase, gear and clutch are doing.
 /// It only changes between integrations (the solver is re-initialised).
 #[derive(Clone, Debug, PartialEq)]
@@ -42,8 +47,28 @@ pub struct Mode {
     /// the measured speed at the ramp start; 1 in gear 1).
     pub accel_scale: f64,
     /// Output-shaft acceleration the TCU asks for while it closes the
-    /// remaining clutch slip in a hold or run, rad/s^2.
+    /// remaining clutch slip in a hold or run, rad/s^2 (a motor without
+    /// rotor inertia; see `closing_feedback`).
     pub closing_accel: f64,
+    /// The TCU closes the measured slip (a motor with rotor inertia, whose
+    /// speed moves during the hold): set at the hold's entry when a slip
+    /// remains to be closed.
+    pub closing_feedback: Option<SlipClosing>,
+}
+
+/// The TCU's slip-closing law for a motor with rotor inertia
+/// (docs/model.md, "Closing the slip"): the commanded output acceleration is
+/// `(max(w_m - w_i, 0) + bias) / (i_g max(end - t, shortest))`, which closes
+/// the slip the TCU measures, wherever the motor's speed goes, by `end`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlipClosing {
+    /// When the slip is to be closed, s.
+    pub end: f64,
+    /// The shortest remaining time the law divides by, s.
+    pub shortest: f64,
+    /// The slip the law aims beyond zero, rad/s (so that the slip crosses
+    /// zero and the lock root fires, rather than approaching it).
+    pub bias: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,6 +104,10 @@ pub struct DriveEval {
     pub mesh_loss: f64,
     /// Power the reducer loses, W: `L w_o - (F_1 - F_2) v_rim >= 0`.
     pub reducer_loss: f64,
+    /// Power the synchroniser's friction loses while it brings the input
+    /// shaft to the new gear's speed, W: `T_s (w_i - i_g w_o) >= 0`
+    /// (`synchroniser_torque`; 0 outside `EngageGear`).
+    pub synchroniser_loss: f64,
     /// Rate of a VFD speed loop's integral state, N*m/s (0 without one).
     pub speed_loop_dot: D,
     /// Commanded output-shaft acceleration, rad/s^2 (for the trace).
@@ -269,6 +298,7 @@ impl Model {
             release_torque: 0.0,
             accel_scale: 1.0,
             closing_accel: 0.0,
+            closing_feedback: None,
         };
         let mut model = Model {
             total_resistance: ring.total_resistance(),
@@ -480,7 +510,7 @@ impl Model {
 
     /// Commanded output-shaft acceleration in the current phase (eq. 20/21:
     /// `w_o_dot = a_b i_r / r_d`), as a dual in time.
-    fn commanded_output_accel(&self, t: D) -> D {
+    fn commanded_output_accel(&self, t: D, slip: D) -> D {
         match self.mode.phase {
             PhaseKind::Ramp => {
                 let scale = self.mode.accel_scale / self.rho;
@@ -489,7 +519,17 @@ impl Model {
                     scale * self.programme.jerk(t.v),
                 )
             }
-            PhaseKind::Hold | PhaseKind::Run => D::c(self.mode.closing_accel),
+            PhaseKind::Hold | PhaseKind::Run => match self.mode.closing_feedback {
+                Some(c) => {
+                    let remaining = if c.end - t.v > c.shortest {
+                        D::c(c.end) - t
+                    } else {
+                        D::c(c.shortest)
+                    };
+                    (slip.clamp(0.0, f64::INFINITY) + c.bias) / (remaining * self.mode.ratio)
+                }
+                None => D::c(self.mode.closing_accel),
+            },
             _ => D::c(0.0),
         }
     }
@@ -499,7 +539,7 @@ impl Model {
     /// for a given clutch torque (for the feedback on measured acceleration);
     /// `None` means the clutch torque does not follow the request at once
     /// (dry clutch), and `measured` is used instead.
-    fn clutch_request(&self, t: D, wo: D, load: D, measured: Option<D>) -> D {
+    fn clutch_request(&self, t: D, wo: D, slip: D, load: D, measured: Option<D>) -> D {
         let phase = self.mode.phase;
         let tau = |t: D| {
             (t - self.mode.phase_start) / (self.mode.phase_end - self.mode.phase_start).max(1e-12)
@@ -509,7 +549,7 @@ impl Model {
         // phase so that the torque reaches the law's value at the ramp start
         // without a step.
         let law = |share: D| -> D {
-            let alpha = self.commanded_output_accel(t);
+            let alpha = self.commanded_output_accel(t, slip);
             let ff = self.feed_forward_torque(alpha, wo);
             let g = self.mode.ratio;
             let k = self.feedback_gain * self.feed_forward.inertia_term(g);
@@ -629,7 +669,10 @@ impl Model {
         );
         let jout = p.output_side_inertia();
         let in_gear = self.mode.gear.is_some();
-        let commanded_output_accel = self.commanded_output_accel(t).v;
+        // The slip the TCU measures (a state difference; only used by the
+        // slip-closing law of a motor with rotor inertia).
+        let slip = wm - wi;
+        let commanded_output_accel = self.commanded_output_accel(t, slip).v;
         let zero = D::c(0.0);
 
         // Actuator travel of a dry clutch follows its command with a first-order lag.
@@ -653,6 +696,7 @@ impl Model {
 
         if self.mode.locked {
             let (motor_dot, input_dot, output_dot, clutch_torque, mesh_loss);
+            let mut synchroniser_loss = 0.0;
             if in_gear {
                 let (accel, loss) = self.geared(motor_torque, wo, load, ji + jm);
                 output_dot = accel;
@@ -661,9 +705,11 @@ impl Model {
                 input_dot = motor_dot;
                 clutch_torque = motor_torque - output_dot * (jm * g);
             } else {
-                motor_dot = (motor_torque - wi * ci) / (jm + ji);
+                let ts = self.synchroniser_torque(wi, wo, jm + ji);
+                synchroniser_loss = self.synchroniser_power(ts, wi, wo);
+                motor_dot = (motor_torque - wi * ci - ts) / (jm + ji);
                 input_dot = motor_dot;
-                output_dot = (-(wo * co) - load) / jout;
+                output_dot = (-(wo * co) - load + ts * self.synchroniser_ratio()) / jout;
                 clutch_torque = motor_torque - motor_dot * jm;
                 mesh_loss = 0.0;
             }
@@ -678,7 +724,7 @@ impl Model {
                     // torque (or, at the latest, when the opening phases
                     // begin: `run::enter_phase`).
                     let command = if self.mode.phase == PhaseKind::Release {
-                        dry_travel_for(self.clutch_request(t, wo, load, Some(zero)))
+                        dry_travel_for(self.clutch_request(t, wo, slip, load, Some(zero)))
                     } else if crate::run::clutch_commanded_open(self.mode.phase) {
                         zero
                     } else {
@@ -697,6 +743,7 @@ impl Model {
                 clutch_limit: limit,
                 mesh_loss,
                 reducer_loss,
+                synchroniser_loss,
                 speed_loop_dot,
                 commanded_output_accel,
                 motor_speed: wm.v,
@@ -708,7 +755,7 @@ impl Model {
         let (clutch_torque, limit, actuator_dot) = match &p.clutch {
             ClutchModel::TorqueControlled { capacity } => {
                 let request = if in_gear {
-                    self.clutch_request(t, wo, load, None)
+                    self.clutch_request(t, wo, slip, load, None)
                 } else {
                     zero
                 };
@@ -719,7 +766,7 @@ impl Model {
                 let capacity = xa.map(d.torque_at(xa.v), d.torque_slope(xa.v));
                 let tc = capacity * self.mode.slip_dir;
                 let request = if in_gear {
-                    self.clutch_request(t, wo, load, Some(plant_accel(tc)))
+                    self.clutch_request(t, wo, slip, load, Some(plant_accel(tc)))
                 } else {
                     zero
                 };
@@ -755,14 +802,16 @@ impl Model {
                 speed_loop_dot,
             )
         };
-        let (input_dot, output_dot, mesh_loss) = if in_gear {
+        let (input_dot, output_dot, mesh_loss, synchroniser_loss) = if in_gear {
             let (output_dot, mesh_loss) = self.geared(clutch_torque, wo, load, ji);
-            (output_dot * g, output_dot, mesh_loss)
+            (output_dot * g, output_dot, mesh_loss, 0.0)
         } else {
+            let ts = self.synchroniser_torque(wi, wo, ji);
             (
-                (clutch_torque - wi * ci) / ji,
-                (-(wo * co) - load) / jout,
+                (clutch_torque - wi * ci - ts) / ji,
+                (-(wo * co) - load + ts * self.synchroniser_ratio()) / jout,
                 0.0,
+                self.synchroniser_power(ts, wi, wo),
             )
         };
         DriveEval {
@@ -775,10 +824,57 @@ impl Model {
             clutch_limit: limit,
             mesh_loss,
             reducer_loss,
+            synchroniser_loss,
             speed_loop_dot,
             commanded_output_accel,
             motor_speed,
         }
+    }
+
+    /// The ratio of the gear the synchroniser engages: the gear of the step
+    /// the shift leads into (shift phases belong to that step).
+    fn synchroniser_ratio(&self) -> f64 {
+        self.programme
+            .steps
+            .get(self.mode.step)
+            .map_or(self.mode.ratio, |step| step.ratio)
+    }
+
+    /// The synchroniser's friction torque on the input shaft during
+    /// `EngageGear`, N*m (its reaction, `i_g T_s`, acts on the output side).
+    /// It is viscous in the slip `w_i - i_g w_o`, so it always opposes the
+    /// slip and its power `T_s (w_i - i_g w_o)` is a loss. Its coefficient
+    /// `c_s = J_in / tau`, `tau = duration / 6`, makes the slip decay at
+    /// least as fast as `exp(-t / tau)`:
+    ///
+    ///     slip_dot = -T_s (1/J_in + i_g^2/J_out,eff) <= -slip / tau
+    ///
+    /// whatever share of the reaction the output side passes on to the belt
+    /// (J_out,eff is the output side's inertia with as much of the belt as
+    /// follows it; a stiff belt makes it large, so the coefficient is sized
+    /// for the input shaft alone), and at most 0.25 % of the slip is left
+    /// when the gear is engaged; the plastic impact at `CloseGap`
+    /// (`synchroniser::impact`) removes that remainder. Momentum flows
+    /// between the shafts over the phase, while the elastic belt takes part;
+    /// an instantaneous impact of the whole difference would exclude the belt
+    /// and jolt the pulley (docs/model.md, "Synchroniser"). `input_inertia`
+    /// is the input shaft's (with the motor's when the clutch is locked).
+    fn synchroniser_torque(&self, wi: D, wo: D, input_inertia: f64) -> D {
+        if self.mode.phase != PhaseKind::EngageGear {
+            return D::c(0.0);
+        }
+        let tau = (self.mode.phase_end - self.mode.phase_start) / SYNCHRONISER_TIME_CONSTANTS;
+        if tau <= 0.0 || input_inertia <= 0.0 {
+            return D::c(0.0);
+        }
+        let g = self.synchroniser_ratio();
+        (wi - wo * g) * (input_inertia / tau)
+    }
+
+    /// The synchroniser's loss, `T_s (w_i - i_g w_o)`, W: a square times a
+    /// positive coefficient, so >= 0 exactly.
+    fn synchroniser_power(&self, ts: D, wi: D, wo: D) -> f64 {
+        ts.v * (wi.v - self.synchroniser_ratio() * wo.v)
     }
 
     /// Fills every element's tension and returns the power its damping
@@ -847,7 +943,8 @@ impl Model {
         ydot[q + layout::Q_DRIVE] = p.gearbox.input_damping * wi * wi
             + p.gearbox.output_damping * wo * wo
             + d.mesh_loss
-            + d.reducer_loss;
+            + d.reducer_loss
+            + d.synchroniser_loss;
         ydot[q + layout::Q_BELT] = belt_damping;
         ydot[q + layout::Q_RESISTANCE] = resistance_power;
         d
@@ -1190,6 +1287,19 @@ impl Gradient {
 /// The designed accel scale for a ramp that starts at measured belt speed
 /// `speed`: the TCU re-plans the plateau so that the ramp ends at the
 /// designed speed in spite of the speed lost during the shift.
+/// How long the TCU takes to close the clutch slip that remains at the end
+/// of a gear's ramp (docs/model.md, "Closing the slip"): half the hold, or a
+/// quarter of the ramp when the gear has no hold (the slip is then closed in
+/// the next phase, for the last gear in the run after `end_of_start`).
+pub fn slip_closing_time(plan: &conv_model::programme::StepPlan) -> f64 {
+    let hold = plan.hold_end - (plan.ramp_start + plan.ramp);
+    if hold > 0.0 {
+        hold / 2.0
+    } else {
+        plan.ramp / 4.0
+    }
+}
+
 pub fn ramp_scale(programme: &Programme, step: usize, speed: f64) -> f64 {
     let Some(plan) = programme.steps.get(step) else {
         return 1.0;

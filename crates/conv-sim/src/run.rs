@@ -286,7 +286,8 @@ fn absolute_tolerances(model: &Model, s: &Scenario) -> Vec<f64> {
 
 /// Switches the model into `phase` at its start and applies the phase's
 /// discontinuities to the state `y`. Returns the kinetic energy the
-/// synchroniser removes (positive) or adds (negative), J.
+/// phase's events dissipate (the synchroniser's impact, a lock-up's speed
+/// alignment), J: never negative beyond roundoff.
 fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
     let l = model.layout.clone();
     let t = phase.start;
@@ -294,7 +295,8 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
     let before = model.drive_now(t, y);
     let mut energy = 0.0;
     let old_gear = model.mode.gear;
-    // The synchroniser acts on the input shaft alone: a clutch still locked
+    // The synchroniser acts on the input shaft and the output side, not on
+    // the motor: a clutch still locked
     // when a new gear is engaged is opened first, so that the motor keeps
     // its speed (the jump then creates the slip whose sign sets the
     // direction below). An ideal clutch is open whenever the programme
@@ -320,14 +322,21 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
         let ratio = model.drive.gearbox.ratios[g];
         model.mode.ratio = ratio;
         if old_gear != Some(g) {
-            // The synchroniser has matched the input shaft to the new gear:
-            // its speed jumps to i_g w_o, and its kinetic energy changes by
-            // what the synchroniser cone dissipated.
-            let ji = model.drive.gearbox.input_inertia;
-            let new_speed = ratio * y[l.output_speed];
-            let old_speed = y[l.input_speed];
-            energy += 0.5 * ji * (old_speed * old_speed - new_speed * new_speed);
-            y[l.input_speed] = new_speed;
+            // The synchroniser brings the input shaft and the output side to
+            // one speed in the new gear: a plastic impact that conserves the
+            // angular momentum about the output shaft (the clutch is open,
+            // so the motor takes no part), and the cone dissipates the
+            // energy of the relative motion (`synchroniser::impact`).
+            let jump = crate::synchroniser::impact(
+                model.drive.gearbox.input_inertia,
+                model.drive.output_side_inertia(),
+                ratio,
+                y[l.input_speed],
+                y[l.output_speed],
+            );
+            energy += jump.energy;
+            y[l.output_speed] = jump.output_speed;
+            y[l.input_speed] = jump.input_speed;
         }
     }
     match phase.kind {
@@ -335,22 +344,34 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
             let speed = model.rho * y[l.output_speed];
             model.mode.accel_scale = ramp_scale(&model.programme, phase.step, speed);
             model.mode.closing_accel = 0.0;
+            model.mode.closing_feedback = None;
         }
         PhaseKind::Hold | PhaseKind::Run => {
             model.mode.closing_accel = 0.0;
+            model.mode.closing_feedback = None;
             if !model.mode.locked && model.mode.gear.is_some() {
                 // Close the remaining slip at a constant output acceleration
                 // over half the hold (a quarter of the ramp when there is no
                 // hold), so that the clutch locks gently.
                 let plan = model.programme.steps[phase.step.min(model.programme.steps.len() - 1)];
-                let hold = plan.hold_end - (plan.ramp_start + plan.ramp);
-                let closing_time = if hold > 0.0 {
-                    hold / 2.0
-                } else {
-                    plan.ramp / 4.0
-                };
+                let closing_time = crate::model::slip_closing_time(&plan);
                 let slip = (before.motor_speed - y[l.input_speed]) / model.mode.ratio;
                 model.mode.closing_accel = slip.max(0.0) / closing_time;
+                if model.drive.motor_inertia > 0.0 && slip > 0.0 {
+                    // A motor with rotor inertia does not stay at the speed
+                    // it had at the hold's start: relieved of the ramp's
+                    // torque it speeds up (a VFD's speed loop even
+                    // overshoots), so a constant acceleration planned from
+                    // the slip at the start falls short. The TCU closes the
+                    // slip it measures instead, by the same time; aiming a
+                    // tenth of the initial slip beyond zero makes the slip
+                    // cross zero (the lock root) rather than creep towards it.
+                    model.mode.closing_feedback = Some(crate::model::SlipClosing {
+                        end: t + closing_time,
+                        shortest: closing_time / 10.0,
+                        bias: 0.25 * slip * model.mode.ratio,
+                    });
+                }
             }
         }
         PhaseKind::Release => {
