@@ -434,7 +434,7 @@ pub static SHIFT: BlockSpec = block(
             q(&["s"]),
             Value(0.2, "200 ms"),
             Range::NON_NEGATIVE,
-            "Into the higher gear; the synchroniser matches the input shaft.",
+            "Into the higher gear; over this phase the synchroniser brings the input shaft to the new gear's speed (docs/model.md, section 4).",
         ),
         field(
             "close_gap",

@@ -847,7 +847,9 @@ impl Model {
     /// `c_s = J_in / tau`, `tau = duration / 6`, makes the slip decay at
     /// least as fast as `exp(-t / tau)`:
     ///
-    ///     slip_dot = -T_s (1/J_in + i_g^2/J_out,eff) <= -slip / tau
+    /// ```text
+    /// slip_dot = -T_s (1/J_in + i_g^2/J_out,eff) <= -slip / tau
+    /// ```
     ///
     /// whatever share of the reaction the output side passes on to the belt
     /// (J_out,eff is the output side's inertia with as much of the belt as
