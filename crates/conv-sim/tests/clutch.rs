@@ -9,15 +9,6 @@ mod common;
 
 use conv_model::programme::PhaseKind;
 use conv_sema::scenario::{Scenario, Start};
-use std::path::Path;
-
-fn load(relative: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
-    let checked = conv_sema::check_file(&path).expect("scenario readable");
-    checked
-        .scenario
-        .unwrap_or_else(|| panic!("scenario does not lower: {:#?}", checked.diagnostics))
-}
 
 fn run(s: &Scenario) -> conv_sim::SimResult {
     conv_sim::simulate(s, &mut |_| {}).expect("simulation runs")
@@ -59,7 +50,7 @@ fn paper_programme_with_a_shorter_second_hold_keeps_the_clutch_heat_positive() {
     // Gear 2's hold shortened from 3 s to 2 s: before the fix the ideal
     // clutch slipped "negatively" from the second shift on, clutch heat ended
     // at about -0.78 MJ and the belt sat near 0 m/s from about 20 s.
-    let mut s = load("../../examples/li2022/amt-8-gear.conv");
+    let mut s = common::load_scenario("../../examples/li2022/amt-8-gear.conv");
     let Start::Segmented(seg) = &mut s.start else {
         panic!("the paper's start is segmented")
     };
@@ -73,7 +64,7 @@ fn paper_programme_with_a_shorter_second_hold_keeps_the_clutch_heat_positive() {
 #[test]
 fn level_450m_amt_start_with_an_ideal_clutch_reaches_its_speed() {
     // Before the fix the clutch heat ended at -0.50 MJ.
-    let s = load("tests/scenarios/level-450m-amt4.conv");
+    let s = common::load_scenario("tests/scenarios/level-450m-amt4.conv");
     let r = run(&s);
     assert_heat_never_falls(&r);
     assert_reaches_command(&r, 0.01);
@@ -81,7 +72,7 @@ fn level_450m_amt_start_with_an_ideal_clutch_reaches_its_speed() {
 
 #[test]
 fn dry_clutch_opens_when_the_programme_opens_it() {
-    let s = load("tests/scenarios/level-450m-amt4-dry.conv");
+    let s = common::load_scenario("tests/scenarios/level-450m-amt4-dry.conv");
     let r = run(&s);
     let t = &r.trace;
     let d = &t.drives[0];
@@ -137,7 +128,7 @@ fn dry_clutch_without_rotor_inertia_locks_at_the_end_of_its_holds() {
     // the limit rising (not falling) opened it again; the clutch slipped on
     // with its torque against the slip. The second-law check failed the
     // fixture's run at 11.03 s in gear 1's hold.
-    let s = load("../../tests/fixtures/ok/dry_clutch.conv");
+    let s = common::load_scenario("../../tests/fixtures/ok/dry_clutch.conv");
     let r = run(&s);
     assert_heat_never_falls(&r);
     for (k, gear) in r.summary.gears.iter().enumerate() {

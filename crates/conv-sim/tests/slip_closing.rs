@@ -7,16 +7,7 @@
 mod common;
 
 use conv_model::programme::PhaseKind;
-use conv_sema::scenario::{Scenario, Start};
-use std::path::Path;
-
-fn load(relative: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
-    let checked = conv_sema::check_file(&path).expect("scenario readable");
-    checked
-        .scenario
-        .unwrap_or_else(|| panic!("scenario does not lower: {:#?}", checked.diagnostics))
-}
+use conv_sema::scenario::Start;
 
 /// The clutch slip at the last output of gear `gear`'s (1-based) hold.
 fn slip_at_end_of_hold(r: &conv_sim::SimResult, gear: u32) -> (f64, f64, f64) {
@@ -35,7 +26,7 @@ fn a_vfd_with_rotor_inertia_behind_a_dry_clutch_locks_in_gear_1s_hold() {
     // slipped 1.96 rad/s at the end of the hold: the motor sped up by 3 rad/s
     // during the hold, and the constant closing acceleration planned from
     // the slip at the hold's start did not follow it.
-    let s = load("tests/scenarios/seed-7005-vfd-rotor-inertia-dry.conv");
+    let s = common::load_scenario("tests/scenarios/seed-7005-vfd-rotor-inertia-dry.conv");
     let Start::Segmented(seg) = &s.start else {
         panic!("a segmented start")
     };
@@ -57,7 +48,9 @@ fn an_induction_motor_with_rotor_inertia_locks_in_every_long_hold() {
     // Generated seed 7633 (tests/generated): 7.2 kg*m^2 of rotor inertia,
     // holds of 0.98 s (gear 2) and 1.40 s (gear 3) after ramps longer than
     // the belt's period; the clutch is to be locked at the end of both.
-    let s = load("../../tests/generated/seed_7633_hold_does_not_lock_with_rotor_inertia.conv");
+    let s = common::load_scenario(
+        "../../tests/generated/seed_7633_hold_does_not_lock_with_rotor_inertia.conv",
+    );
     let r = conv_sim::simulate(&s, &mut |_| {}).expect("the run completes");
     for gear in [2, 3] {
         let (slip, motor, time) = slip_at_end_of_hold(&r, gear);

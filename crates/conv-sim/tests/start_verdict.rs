@@ -7,16 +7,6 @@
 mod common;
 
 use conv_model::programme::Programme;
-use conv_sema::scenario::Scenario;
-use std::path::Path;
-
-fn load(relative: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
-    let checked = conv_sema::check_file(&path).expect("scenario readable");
-    checked
-        .scenario
-        .unwrap_or_else(|| panic!("scenario does not lower: {:#?}", checked.diagnostics))
-}
 
 #[test]
 fn a_last_gear_without_a_hold_is_judged_after_the_tcu_has_closed_its_slip() {
@@ -24,7 +14,7 @@ fn a_last_gear_without_a_hold_is_judged_after_the_tcu_has_closed_its_slip() {
     // remaining slip in the run by end_of_start + 20 s / 4 = end_of_start +
     // 5 s. Before, the verdict judged the belt at end_of_start, while the
     // clutch still slipped, and failed the run at 97.6 % of the target.
-    let s = load("tests/scenarios/seed-7064-last-gear-without-hold.conv");
+    let s = common::load_scenario("tests/scenarios/seed-7064-last-gear-without-hold.conv");
     let programme = Programme::from_scenario(&s).expect("programme");
     let last = *programme.steps.last().expect("gears");
     assert_eq!(last.hold_end, last.ramp_start + last.ramp, "no last hold");

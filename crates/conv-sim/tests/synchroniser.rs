@@ -1,6 +1,7 @@
-//! The synchroniser as a plastic impact between the input shaft and the
-//! output side (docs/model.md, section 4): it conserves the angular momentum
-//! about the output shaft and never creates energy. Before, it set the input
+//! The synchroniser (docs/model.md, section 4): a coupling of the input shaft
+//! and the output side over `engage_gear`, then a plastic impact of what slip
+//! is left, which conserves the angular momentum about the output shaft; it
+//! never creates energy. Before, it set the input
 //! shaft to the new synchronous speed with the output side held, and an input
 //! shaft that had slowed in neutral below that speed was given energy from
 //! nowhere (issue 7, generated seeds 7024 and 7071: "event energy negative").
@@ -9,17 +10,7 @@ mod common;
 
 use conv_model::drive::DriveParams;
 use conv_model::programme::PhaseKind;
-use conv_sema::scenario::Scenario;
 use conv_sim::synchroniser::impact;
-use std::path::Path;
-
-fn load(relative: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
-    let checked = conv_sema::check_file(&path).expect("scenario readable");
-    checked
-        .scenario
-        .unwrap_or_else(|| panic!("scenario does not lower: {:#?}", checked.diagnostics))
-}
 
 #[test]
 fn impact_conserves_momentum_and_dissipates_the_relative_motion() {
@@ -53,7 +44,7 @@ fn a_long_neutral_with_the_input_shaft_run_down_gives_no_energy_from_the_synchro
     // 2 s neutral; the synchroniser then has to bring it up to the new gear's
     // speed. Before the fix the run stopped with conv::sim::second_law (the
     // event energy negative at the first close_gap).
-    let s = load("tests/scenarios/level-450m-amt4-long-neutral.conv");
+    let s = common::load_scenario("tests/scenarios/level-450m-amt4-long-neutral.conv");
     let r = conv_sim::simulate(&s, &mut |_| {}).expect("the run completes");
     let e = &r.summary.energy;
     assert!(e.events >= 0.0, "event energy {} J", e.events);

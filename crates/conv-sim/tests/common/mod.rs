@@ -293,3 +293,13 @@ pub fn small_scenario(until: f64) -> Scenario {
         expectations: Vec::new(),
     }
 }
+
+/// A scenario file of this crate (`tests/scenarios/...`), through the real
+/// front end; panics with the diagnostics if it does not lower.
+pub fn load_scenario(relative: &str) -> Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
+    let checked = conv_sema::check_file(&path).expect("scenario readable");
+    checked
+        .scenario
+        .unwrap_or_else(|| panic!("scenario does not lower: {:#?}", checked.diagnostics))
+}
