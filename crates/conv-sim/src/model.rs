@@ -19,11 +19,6 @@ pub const ROOT_BREAKAWAY: usize = 1;
 pub const ROOT_PULLEY_SLIP: usize = 2;
 const ROOTS: usize = 3;
 
-/// How many time constants of the synchroniser's slip decay fit into the
-/// `EngageGear` phase (e^-6: 0.25 % of the slip is left for the impact at
-/// `CloseGap`).
-const SYNCHRONISER_TIME_CONSTANTS: f64 = 6.0;
-
 /// The discrete part of the state: what the phase, gear and clutch are doing.
 /// It only changes between integrations (the solver is re-initialised).
 #[derive(Clone, Debug, PartialEq)]
@@ -865,12 +860,12 @@ impl Model {
         if self.mode.phase != PhaseKind::EngageGear {
             return D::c(0.0);
         }
-        let tau = (self.mode.phase_end - self.mode.phase_start) / SYNCHRONISER_TIME_CONSTANTS;
-        if tau <= 0.0 || input_inertia <= 0.0 {
-            return D::c(0.0);
-        }
+        let coefficient = crate::synchroniser::coefficient(
+            input_inertia,
+            self.mode.phase_end - self.mode.phase_start,
+        );
         let g = self.synchroniser_ratio();
-        (wi - wo * g) * (input_inertia / tau)
+        (wi - wo * g) * coefficient
     }
 
     /// The synchroniser's loss, `T_s (w_i - i_g w_o)`, W: a square times a

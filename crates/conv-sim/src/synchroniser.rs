@@ -65,3 +65,21 @@ pub fn impact(
         energy: 0.5 * reduced * relative * relative,
     }
 }
+
+/// How many time constants of the synchroniser's slip decay fit into the
+/// `EngageGear` phase (e^-6: 0.25 % of the slip is left for the impact at
+/// `CloseGap`).
+pub const TIME_CONSTANTS: f64 = 6.0;
+
+/// The synchroniser's viscous coefficient during `EngageGear`, N*m*s/rad:
+/// `c_s = J_in / tau`, `tau = engage_duration / TIME_CONSTANTS`, sized for
+/// the input shaft alone so that the slip decays at least that fast whatever
+/// part of the belt follows the output side (docs/model.md, "Synchroniser").
+/// Zero when the phase has no duration or the shaft no inertia.
+pub fn coefficient(input_inertia: f64, engage_duration: f64) -> f64 {
+    let tau = engage_duration / TIME_CONSTANTS;
+    if tau <= 0.0 || input_inertia <= 0.0 {
+        return 0.0;
+    }
+    input_inertia / tau
+}

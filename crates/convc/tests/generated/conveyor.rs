@@ -995,7 +995,6 @@ fn synchroniser_force(c: &Conveyor) -> f64 {
         return 0.0;
     };
     let engage = g.shift.map_or(0.2, |s| s[4]);
-    let tau = engage / 6.0;
     let top = *g.gears.last().expect("a gearbox has gears");
     g.gears
         .windows(2)
@@ -1004,7 +1003,7 @@ fn synchroniser_force(c: &Conveyor) -> f64 {
             // Output speed at the old gear's designed belt speed.
             let output_speed = c.target_speed * top / old * c.reducer_ratio / c.pulley_radius;
             let slip = (old - new) * output_speed;
-            let coefficient = g.input_inertia / tau;
+            let coefficient = conv_sim::synchroniser::coefficient(g.input_inertia, engage);
             new * coefficient * slip * c.reducer_ratio / c.pulley_radius
         })
         .fold(0.0, f64::max)
