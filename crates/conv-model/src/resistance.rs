@@ -131,7 +131,7 @@ impl SpeedLaw {
     /// The factor on a node's running resistance at speed `v`, and its
     /// derivative with respect to `v` (for the Jacobian).
     pub fn factor(&self, v: f64) -> (f64, f64) {
-        let th = (v / self.smoothing).tanh();
+        let th = saturating_tanh(v / self.smoothing);
         let dth = (1.0 - th * th) / self.smoothing;
         match self.breakaway {
             None => (th, dth),
@@ -142,5 +142,45 @@ impl SpeedLaw {
                 (th * g, dth * g + th * dg)
             }
         }
+    }
+}
+
+/// `tanh(x)`, without calling the library for an argument where the result
+/// is `+-1` exactly. The smoothing laws divide a speed by a smoothing speed
+/// of millimetres per second, so once the belt runs their argument is in the
+/// hundreds or thousands and the answer is `+-1`; the library's `tanh`
+/// (an `expm1` and a division) was 3 % of a 2,000-unit run
+/// (docs/performance.md). From `|x| = 22` on, `1 - 2/(e^(2|x|) + 1)` rounds
+/// to 1 in double precision (the library itself returns `+-(1 - tiny)`
+/// there), so the result is bit for bit the library's.
+pub fn saturating_tanh(x: f64) -> f64 {
+    if x >= 22.0 {
+        1.0
+    } else if x <= -22.0 {
+        -1.0
+    } else {
+        x.tanh()
+    }
+}
+
+#[cfg(test)]
+mod saturating_tanh_tests {
+    use super::saturating_tanh;
+
+    /// The shortcut gives the library's value on both sides of the
+    /// threshold, so no run changes by a bit.
+    #[test]
+    fn agrees_with_the_library_bit_for_bit() {
+        let mut x = 15.0_f64;
+        while x < 40.0 {
+            for v in [x, -x] {
+                assert_eq!(saturating_tanh(v).to_bits(), v.tanh().to_bits(), "x = {v}");
+            }
+            x += 1.0 / 64.0;
+        }
+        for v in [0.0, 1e-300, 0.5, -3.0, 21.999_999, 1e6, -1e300, f64::INFINITY] {
+            assert_eq!(saturating_tanh(v).to_bits(), v.tanh().to_bits(), "x = {v}");
+        }
+        assert!(saturating_tanh(f64::NAN).is_nan());
     }
 }

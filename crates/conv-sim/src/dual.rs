@@ -62,7 +62,7 @@ impl D {
     }
 
     pub fn tanh(self) -> D {
-        let th = self.v.tanh();
+        let th = conv_model::resistance::saturating_tanh(self.v);
         self.map(th, 1.0 - th * th)
     }
 

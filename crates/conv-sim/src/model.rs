@@ -122,13 +122,14 @@ pub struct DriveEval {
     pub motor_speed: f64,
 }
 
-/// Observed quantities at one output time.
+/// Observed quantities at one output time (`Model::observe`). The element
+/// tensions are `Model::tensions`.
 #[derive(Clone, Debug, Default)]
 pub struct Observation {
-    pub tensions: Vec<f64>,
-    /// Node accelerations (node 0: the pulley rim), m/s^2.
+    /// Node accelerations (node 0: the pulley rim), m/s^2, at the recorded
+    /// nodes (`Model::record_only`) and the drive pulleys; 0 elsewhere.
     pub node_accel: Vec<f64>,
-    /// Node jerks, m/s^3.
+    /// Node jerks, m/s^3, at the same nodes.
     pub node_jerk: Vec<f64>,
     pub motor_speed: f64,
     pub motor_torque: f64,
@@ -280,8 +281,17 @@ pub struct Model {
     /// Each drive's evaluation and its powers `(motor, clutch heat, drive
     /// losses, slip heat)` at the state `eval_rhs` last saw.
     eval_buf: Vec<(DriveEval, [f64; 4])>,
-    /// `J f` at an output (the jerks), one entry per state.
+    /// `J f` at an output (the jerks), one entry per state; 0 outside an
+    /// output, so that an output clears only the rows it wrote
+    /// (`jf_rows`), not the whole vector.
     jf_buf: Vec<f64>,
+    /// The rows of `jf_buf` the current output wrote (with repeats).
+    jf_rows: Vec<usize>,
+    /// The last output's observation, its vectors kept from output to
+    /// output (an output allocates nothing).
+    observation: Observation,
+    /// `recorded_nodes` as a list of the belt nodes it marks.
+    recorded_list: Vec<usize>,
     /// Belt nodes whose acceleration and jerk are recorded (the probes and
     /// the head); `observe` evaluates `J f` for these rows only, so the cost
     /// of an output does not grow with the number of units beyond the
@@ -547,7 +557,10 @@ impl Model {
             ydot_buf: Vec::new(),
             eval_buf: Vec::new(),
             jf_buf: Vec::new(),
+            jf_rows: Vec::new(),
+            observation: Observation::default(),
             recorded_nodes: Vec::new(),
+            recorded_list: Vec::new(),
             upper: 0,
             lower: 0,
         };
@@ -1816,7 +1829,7 @@ impl Model {
     /// right-hand side: accelerations are `f(t, y)`, jerks are
     /// `d f / dt = J f + df/dt` with the analytic Jacobian (belt rows have no
     /// explicit time dependence; the drive's comes from the dual numbers).
-    pub fn observe(&mut self, t: f64, y: &[f64]) -> Observation {
+    pub fn observe(&mut self, t: f64, y: &[f64]) {
         let mut ydot = std::mem::take(&mut self.ydot_buf);
         ydot.iter_mut().for_each(|v| *v = 0.0);
         let d = self.eval_rhs(t, y, &mut ydot);
@@ -1839,39 +1852,50 @@ impl Model {
         // `J f` accumulated entry by entry, without assembling the band
         // matrix: building and zeroing the matrix and reading it back was most
         // of the cost of a run (docs/performance.md). The quadrature columns
-        // are left out, as the Jacobian leaves them out.
+        // are left out, as the Jacobian leaves them out. Only the rows
+        // written are cleared afterwards: zeroing all of `J f` (and
+        // allocating the node vectors) at every output was a fifth of the
+        // recording of a 2,000-unit belt.
         let mut product = std::mem::take(&mut self.jf_buf);
-        product.iter_mut().for_each(|v| *v = 0.0);
+        let mut rows_written = std::mem::take(&mut self.jf_rows);
         let quadrature = self.layout.quadrature;
         let recorded = std::mem::take(&mut self.recorded_nodes);
         let rows = (!recorded.is_empty()).then_some(recorded.as_slice());
         self.jacobian_entries(t, y, rows, |row, col, v| {
             if col < quadrature {
                 product[row] += v * ydot[col];
+                rows_written.push(row);
             }
         });
         self.recorded_nodes = recorded;
-        let jf = |row: usize| product[row];
         let n = self.layout.nodes;
+        let mut obs = std::mem::take(&mut self.observation);
+        if obs.node_accel.len() != n {
+            obs.node_accel = vec![0.0; n];
+            obs.node_jerk = vec![0.0; n];
+        }
         let l = &self.layout;
-        let mut node_accel = vec![0.0; n];
-        let mut node_jerk = vec![0.0; n];
-        for i in 1..n {
+        let mut belt_node = |i: usize| {
             if l.is_belt_node(i) {
-                node_accel[i] = ydot[l.node_v[i]];
-                node_jerk[i] = jf(l.node_v[i]);
+                obs.node_accel[i] = ydot[l.node_v[i]];
+                obs.node_jerk[i] = product[l.node_v[i]];
             }
+        };
+        if self.recorded_nodes.is_empty() {
+            (1..n).for_each(&mut belt_node);
+        } else {
+            self.recorded_list.iter().copied().for_each(&mut belt_node);
         }
         // A drive pulley's node records its rim.
-        let mut drives = Vec::with_capacity(self.drive_count());
+        obs.drives.clear();
         for (k, (e, powers)) in self.eval_buf.iter().enumerate() {
             let b = &l.drives[k];
             let rho = self.drive_rho(k);
-            let output_jerk = jf(b.output_speed) + e.output_dot.d[I_T];
-            node_accel[b.node] = rho * ydot[b.output_speed];
-            node_jerk[b.node] = rho * output_jerk;
+            let output_jerk = product[b.output_speed] + e.output_dot.d[I_T];
+            obs.node_accel[b.node] = rho * ydot[b.output_speed];
+            obs.node_jerk[b.node] = rho * output_jerk;
             let (tight, loose) = self.side_elements(b.node);
-            drives.push(DriveObservation {
+            obs.drives.push(DriveObservation {
                 losses: crate::second_law::LossRates {
                     clutch_heat: powers[1],
                     drive_losses: powers[2],
@@ -1889,35 +1913,45 @@ impl Model {
                 output_jerk,
             });
         }
-        let output_jerk = drives[0].output_jerk;
-        let obs = Observation {
-            drives,
-            tensions: self.tension_buf.clone(),
-            node_accel,
-            node_jerk,
-            motor_speed: d.motor_speed,
-            motor_torque: d.motor_torque.v,
-            clutch_torque: d.clutch_torque.v,
-            output_accel: ydot[l.output_speed],
-            output_jerk,
-            commanded_belt_accel: d.commanded_output_accel * self.rho,
-            commanded_belt_speed: self.programme.speed(t),
-            losses: crate::second_law::LossRates {
-                clutch_heat: ydot[quadrature + layout::Q_CLUTCH],
-                drive_losses: ydot[quadrature + layout::Q_DRIVE],
-                belt_damping: ydot[quadrature + layout::Q_BELT],
-                resistance: ydot[quadrature + layout::Q_RESISTANCE],
-                pulley_slip_heat: ydot[quadrature + layout::Q_PULLEY_SLIP],
-            },
+        obs.output_jerk = obs.drives[0].output_jerk;
+        obs.motor_speed = d.motor_speed;
+        obs.motor_torque = d.motor_torque.v;
+        obs.clutch_torque = d.clutch_torque.v;
+        obs.output_accel = ydot[l.output_speed];
+        obs.commanded_belt_accel = d.commanded_output_accel * self.rho;
+        obs.commanded_belt_speed = self.programme.speed(t);
+        obs.losses = crate::second_law::LossRates {
+            clutch_heat: ydot[quadrature + layout::Q_CLUTCH],
+            drive_losses: ydot[quadrature + layout::Q_DRIVE],
+            belt_damping: ydot[quadrature + layout::Q_BELT],
+            resistance: ydot[quadrature + layout::Q_RESISTANCE],
+            pulley_slip_heat: ydot[quadrature + layout::Q_PULLEY_SLIP],
         };
+        for &row in &rows_written {
+            product[row] = 0.0;
+        }
+        rows_written.clear();
+        self.observation = obs;
+        self.jf_rows = rows_written;
         self.jf_buf = product;
         self.ydot_buf = ydot;
-        obs
+    }
+
+    /// What the last `observe` saw.
+    pub fn observation(&self) -> &Observation {
+        &self.observation
+    }
+
+    /// Every element's tension at the state the right-hand side last saw
+    /// (after `observe`: the output's), N; element `j` runs from node `j`
+    /// to node `j + 1`.
+    pub fn tensions(&self) -> &[f64] {
+        &self.tension_buf
     }
 
     /// Limits the recorded accelerations and jerks to these belt nodes (node
     /// 0, the head, is always recorded through the drive). Nodes not listed
-    /// read 0 in `Observation::node_jerk`.
+    /// read 0 in `Observation::node_accel` and `node_jerk`.
     pub fn record_only(&mut self, nodes: &[usize]) {
         let mut mask = vec![false; self.layout.nodes];
         for &i in nodes {
@@ -1925,6 +1959,7 @@ impl Model {
                 *m = true;
             }
         }
+        self.recorded_list = (0..self.layout.nodes).filter(|&i| mask[i]).collect();
         self.recorded_nodes = mask;
     }
 

@@ -111,7 +111,7 @@ impl PulleyGrip {
         } else {
             0.0
         };
-        let th = (slip / v_c).tanh();
+        let th = conv_model::resistance::saturating_tanh(slip / v_c);
         let force = capacity * th;
         let (d_tight, d_loose) = if tight < loose {
             (d_capacity * th, 0.0)

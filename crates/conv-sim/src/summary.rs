@@ -593,7 +593,10 @@ impl Recorder {
         y: &[f64],
         model: &mut Model,
     ) -> Result<(), second_law::Violation> {
-        let obs = model.observe(t, y);
+        model.observe(t, y);
+        let model: &Model = model;
+        let obs = model.observation();
+        let tensions = model.tensions();
         second_law::check_rates(
             &obs.losses,
             obs.clutch_torque.abs() * model.slip_resolution,
@@ -612,7 +615,6 @@ impl Recorder {
         }
         // The rest only reads the model: borrowing its layout instead of
         // cloning it saves two allocations per output.
-        let model: &Model = model;
         let l = &model.layout;
         let n = l.nodes;
         let tr = &mut self.trace;
@@ -627,7 +629,7 @@ impl Recorder {
             p.speed.push(node_speed(p.node));
             p.acceleration.push(obs.node_accel[p.node]);
             p.jerk.push(obs.node_jerk[p.node]);
-            p.tension.push(obs.tensions[(p.node + n - 1) % n]);
+            p.tension.push(tensions[(p.node + n - 1) % n]);
             p.position.push(node_pos(p.node));
         }
         for strand in &mut tr.strands {
@@ -636,12 +638,12 @@ impl Recorder {
                 ProbeQuantity::Speed => node_speed(i),
                 ProbeQuantity::Acceleration => obs.node_accel[i],
                 ProbeQuantity::Jerk => obs.node_jerk[i],
-                ProbeQuantity::Tension => obs.tensions[i],
+                ProbeQuantity::Tension => tensions[i],
                 ProbeQuantity::Position => node_pos(i),
             });
         }
-        let tight = obs.tensions[0];
-        let loose = obs.tensions[n - 1];
+        let tight = tensions[0];
+        let loose = tensions[n - 1];
         let margin = model.drive.pulley.slip_margin(tight, loose);
         let heat = y[l.quadrature + layout::Q_CLUTCH];
         let slip_speed = model.pulley_slip_speed(y);
@@ -716,18 +718,18 @@ impl Recorder {
                 bigger(hi, y[cy], t);
             }
         }
-        self.last_tensions.clone_from(&obs.tensions);
+        self.last_tensions.copy_from_slice(tensions);
         // `observe` has just evaluated every element at this state.
         let stretches = model.last_stretches();
-        self.slack.record(t, |j| stretches[j], &obs.tensions);
+        self.slack.record(t, |j| stretches[j], tensions);
         for (j, (hi, lo)) in self.envelope.iter_mut().enumerate() {
-            bigger(hi, obs.tensions[j], t);
-            smaller(lo, obs.tensions[j], t);
+            bigger(hi, tensions[j], t);
+            smaller(lo, tensions[j], t);
         }
         let during_start = in_start(t, model.programme.end_of_start);
         for (j, (start, after)) in self.windows.iter_mut().enumerate() {
             let window = if during_start { start } else { after };
-            Extremes::add(window, obs.tensions[j], t);
+            Extremes::add(window, tensions[j], t);
         }
         smaller(&mut self.slip.least_margin, margin, t);
         if margin < 1.0 {
@@ -759,7 +761,7 @@ impl Recorder {
                 }
                 bigger(&mut s.peak_output_jerk, obs.output_jerk.abs(), t);
                 let tensions = std::iter::once(tight)
-                    .chain(tr.probes.iter().map(|p| obs.tensions[(p.node + n - 1) % n]));
+                    .chain(tr.probes.iter().map(|p| tensions[(p.node + n - 1) % n]));
                 for (peak, value) in s.peak_tensions.iter_mut().zip(tensions) {
                     if value > peak.value {
                         peak.value = value;
