@@ -46,18 +46,20 @@ pub fn forced_steps(scenario: &Scenario) -> f64 {
 
 /// The series recorded at every output sample. This mirrors the recorder
 /// (conv-sim's `Trace`: time, phase, gear, commanded acceleration and speed;
-/// five per probe; twelve per drive; the gravity take-up's travel, counted
-/// whenever the take-up is a gravity one, so the count may be one above what
-/// is recorded, never below); a test in crates/convc/tests/limits.rs
-/// compares it with a real trace.
+/// five per probe; fifteen per drive; the take-up carriage's position and
+/// stop force, counted whenever the take-up is a gravity or winch one, so
+/// the count may be two above what is recorded, never below); a test in
+/// crates/convc/tests/limits.rs compares it with a real trace.
 pub fn recorded_series(scenario: &Scenario) -> usize {
     const ALWAYS: usize = 5;
     const PER_PROBE: usize = 5;
-    const PER_DRIVE: usize = 16;
-    let take_up = usize::from(matches!(
-        scenario.take_up,
-        TakeUp::Gravity { .. } | TakeUp::Winch { .. }
-    ));
+    const PER_DRIVE: usize = 15;
+    const PER_TAKE_UP: usize = 2;
+    let take_up = PER_TAKE_UP
+        * usize::from(matches!(
+            scenario.take_up,
+            TakeUp::Gravity { .. } | TakeUp::Winch { .. }
+        ));
     ALWAYS + PER_PROBE * scenario.probes.len() + PER_DRIVE * scenario.drives.len() + take_up
 }
 

@@ -374,12 +374,14 @@ fn the_output_size_estimate_counts_the_series_the_simulator_records() {
     // Columns: commanded acceleration and speed, the probes', the drives'
     // and the take-up's; time, phase and gear are stored besides them.
     let columns = run.trace.columns().len();
-    // The estimate counts the take-up's travel for every gravity take-up;
-    // the recorder keeps it only when the carriage is a state of the model,
-    // so the estimate may be one above, never below.
+    // The estimate counts the take-up's position and stop force for every
+    // gravity or winch take-up; the recorder keeps them only when the
+    // carriage is a state of the model, so the estimate may be two above,
+    // never below. vfd-sine has a carriage: the estimate is exact.
     let estimate = conv_sema::resources::recorded_series(scenario);
+    assert_eq!(estimate, 3 + columns, "estimate {estimate}, recorded {}", 3 + columns);
     assert!(
-        (3 + columns..=3 + columns + 1).contains(&estimate),
+        (3 + columns..=3 + columns + 2).contains(&estimate),
         "estimate {estimate}, recorded {}",
         3 + columns
     );
