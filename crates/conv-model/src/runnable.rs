@@ -48,11 +48,16 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
 /// The drives the model assembles (docs/model.md, "Several drives"): the
 /// programme drive at the head pulley (node 0), which runs the start
 /// programme with whatever chain it has, and further drives at other
-/// pulleys of the loop, each direct (motor, reducer, pulley: no clutch or
-/// AMT), switched on at its `start_delay`, and either following the
+/// pulleys of the loop. A further drive is either direct (motor, reducer,
+/// pulley), switched on at its `start_delay`, and either following the
 /// programme drive's torque (`follows`) or running its own VFD speed loop on
-/// the start curve (with `droop`), or an induction motor on its Kloss curve.
-/// Anything else would be silently simulated as something it is not.
+/// the start curve (with `droop`), or an induction motor on its Kloss curve;
+/// or it has a clutch and an AMT, and the one TCU shifts it through the
+/// programme's phases beside the programme drive (docs/model.md, "Several
+/// AMT drives"), which needs the programme drive to have a clutch too, the
+/// gears the programme uses with the programme drive's designed speeds, no
+/// start delay and no `follows`. Anything else would be silently simulated
+/// as something it is not.
 fn several_drives(s: &Scenario, out: &mut Vec<Diagnostic>) {
     let head = head_drive_index(s);
     let unsupported = |d: &conv_sema::scenario::Drive, message: String, label: &str, help: &str| {
@@ -168,18 +173,12 @@ fn several_drives(s: &Scenario, out: &mut Vec<Diagnostic>) {
             continue;
         }
         if d.clutch.is_some() || d.gearbox.is_some() {
-            out.push(unsupported(
-                d,
-                format!(
-                    "a further drive with a clutch and AMT is not yet supported: drive `{}` would need a start programme of its own",
-                    d.name
-                ),
-                "clutch and gearbox on a further drive",
-                "only the programme drive runs the segmented (AMT) start; drive the further pulleys directly (motor, reducer, pulley)",
-            ));
+            further_amt(s, head, d, out);
         }
         let is_vfd = matches!(d.motor, conv_sema::scenario::Motor::Vfd(_));
-        if is_vfd && !curve_start {
+        // A VFD behind a clutch runs at its rated speed, as the programme
+        // drive's does; the TCU's clutch performs the start.
+        if is_vfd && !curve_start && d.clutch.is_none() {
             out.push(unsupported(
                 d,
                 format!(
@@ -235,6 +234,143 @@ fn several_drives(s: &Scenario, out: &mut Vec<Diagnostic>) {
                     );
                 }
             }
+        }
+    }
+}
+
+/// How far a further AMT drive's designed belt speed in a gear the
+/// programme uses may lie from the programme drive's, as a fraction of it.
+pub const DESIGNED_SPEED_TOLERANCE: f64 = 0.01;
+
+/// What a further drive `d` with a clutch and an AMT needs: the one TCU
+/// shifts every AMT drive at the programme's phase boundaries, so the
+/// programme drive has a clutch and an AMT (a TCU) too; `d` has every gear
+/// the programme engages, each giving the programme drive's designed belt
+/// speed (the belt has one speed: with other overall ratios one clutch would
+/// still slip, or brake the belt, when the other locks); and it starts with
+/// the programme, its clutch commanded by the law, not following a master.
+fn further_amt(
+    s: &Scenario,
+    head: usize,
+    d: &conv_sema::scenario::Drive,
+    out: &mut Vec<Diagnostic>,
+) {
+    let note = format!("inputs: {} drive(s)", s.drives.len());
+    let Some(programme_drive) = s.drives.get(head) else {
+        return;
+    };
+    if programme_drive.clutch.is_none() {
+        out.push(
+            Diagnostic::error(
+                CODE_UNSUPPORTED,
+                format!(
+                    "drive `{}` has a clutch and an AMT, but the programme drive `{}` has none: no TCU shifts it",
+                    d.name, programme_drive.name
+                ),
+            )
+            .with_primary(d.span, "clutch and gearbox on a further drive")
+            .with_secondary(programme_drive.span, "the programme drive, direct")
+            .with_help("a further drive's clutch and AMT are shifted by the programme drive's TCU: give the programme drive a clutch and gearbox too, or drive this pulley directly (motor, reducer, pulley)")
+            .with_note(note.clone()),
+        );
+        return;
+    }
+    if let Some(f) = &d.follows {
+        out.push(
+            Diagnostic::error(
+                CODE_UNSUPPORTED,
+                format!(
+                    "drive `{}` has a clutch and an AMT and cannot follow a master's torque: the TCU commands its clutch",
+                    d.name
+                ),
+            )
+            .with_primary(f.span, "follows behind a clutch")
+            .with_help("remove `follows` (the TCU shares the start between the AMT drives by their motors' capacity), or remove the clutch and gearbox")
+            .with_note(note.clone()),
+        );
+    }
+    if d.start_delay.si > 0.0 {
+        out.push(
+            Diagnostic::error(
+                CODE_UNSUPPORTED,
+                format!(
+                    "drive `{}` has a clutch and an AMT and cannot have a start delay: the TCU shifts it with the programme from t = 0",
+                    d.name
+                ),
+            )
+            .with_primary(d.start_delay.span, "delay of an AMT drive")
+            .with_help("remove `start_delay`: its clutch stays open until the programme's first touch, which is its delayed start")
+            .with_note(note.clone()),
+        );
+    }
+    // Invalid parameters are reported by the schema's ranges, an
+    // unplannable programme by `conv::design::programme`.
+    let (Ok(own), Ok(master), Ok(programme)) = (
+        DriveParams::from_scenario(d),
+        DriveParams::from_scenario(programme_drive),
+        Programme::from_scenario(s),
+    ) else {
+        return;
+    };
+    let gears_span = d.gearbox.as_ref().map_or(d.span, |g| g.gears_span);
+    let mut reported = Vec::new();
+    for step in &programme.steps {
+        let gear = step.gear;
+        if reported.contains(&gear) {
+            continue;
+        }
+        reported.push(gear);
+        if gear >= own.gearbox.ratios.len() {
+            out.push(
+                Diagnostic::error(
+                    CODE_UNSUPPORTED,
+                    format!(
+                        "drive `{}` has {} gear(s), but the programme engages gear {}",
+                        d.name,
+                        own.gearbox.ratios.len(),
+                        gear + 1
+                    ),
+                )
+                .with_primary(gears_span, "its gear table")
+                .with_help("give every AMT drive the gears the programme uses: the one TCU shifts them all together")
+                .with_note(note.clone()),
+            );
+            break;
+        }
+        let wanted = master.designed_belt_speed(gear);
+        let got = own.designed_belt_speed(gear);
+        if (got - wanted).abs() > DESIGNED_SPEED_TOLERANCE * wanted.abs() {
+            out.push(
+                Diagnostic::error(
+                    CODE_UNSUPPORTED,
+                    format!(
+                        "drive `{}` in gear {} drives the belt at {} m/s, the programme drive `{}` at {} m/s: the two clutches cannot both lock",
+                        d.name,
+                        gear + 1,
+                        conv_units::sig(got, 4),
+                        programme_drive.name,
+                        conv_units::sig(wanted, 4)
+                    ),
+                )
+                .with_primary(gears_span, "its gear table")
+                .with_secondary(programme_drive.span, "the programme drive")
+                .with_help(format!(
+                    "the belt has one speed: give drive `{}` gear, reducer and pulley ratios whose designed speed n_rated r_d / (i_g i_r) is within {} % of the programme drive's in every gear the programme uses",
+                    d.name,
+                    DESIGNED_SPEED_TOLERANCE * 100.0
+                ))
+                .with_note(format!(
+                    "inputs: gear {} ratio {} (programme drive {}), reducer {} ({}), pulley radius {} m ({} m)",
+                    gear + 1,
+                    conv_units::sig(own.gearbox.ratios[gear], 4),
+                    conv_units::sig(master.gearbox.ratios[gear], 4),
+                    conv_units::sig(own.reducer.ratio, 4),
+                    conv_units::sig(master.reducer.ratio, 4),
+                    conv_units::sig(own.pulley.radius, 4),
+                    conv_units::sig(master.pulley.radius, 4)
+                )),
+            );
+            break;
         }
     }
 }

@@ -8,13 +8,15 @@
 //!                                             ahead of it (`pulley_slip`)
 //! [ x, v ] of belt nodes 1, n-1, 2, n-2, ...  the two strands interleaved from the head
 //!                                             (a further drive's block [w_m, w_i, theta_o, w_o,
-//!                                             (z), s, u] takes its pulley node's place)
+//!                                             (x_a), (z), s, u] takes its pulley node's place)
 //! [ y, y' ]                                   gravity or winch take-up carriage, placed
 //!                                             right after the later of its element's two nodes
 //! [ W_m, Q_c, D_drive, D_belt, W_res, Q_p ]   energy quadratures (outside the Jacobian)
 //! [ Q_p,k per drive ]                         each drive's own pulley slip heat
 //! [ W_tu ]                                    a winch take-up's work on the belt, a
 //!                                             quadrature appended by `Model::new`
+//! [ Q_c,k per drive ]                         each drive's own clutch heat, appended by
+//!                                             `Model::new` when a further drive has a clutch
 //! ```
 //!
 //! Node 0 is the belt on the head drive pulley, at `x_0 = theta_o r_d / i_r - s`
@@ -113,6 +115,11 @@ pub struct Layout {
     /// error norm, and so its steps, for nothing). Read it through
     /// [`Layout::slip_heat`].
     pub drive_slip_heat: Vec<usize>,
+    /// With further drives that have clutches, per drive the quadrature of
+    /// its own clutch's slip heat, J (`Q_CLUTCH` is the sum), appended by
+    /// `Model::new` after everything else; empty otherwise, for the reason
+    /// `drive_slip_heat` is. Read it through [`Layout::clutch_heat`].
+    pub drive_clutch_heat: Vec<usize>,
     pub len: usize,
 }
 
@@ -239,6 +246,7 @@ impl Layout {
             take_up_work: None,
             quadrature,
             drive_slip_heat,
+            drive_clutch_heat: Vec::new(),
             len: next,
         }
     }
@@ -249,6 +257,14 @@ impl Layout {
             .get(k)
             .copied()
             .unwrap_or(self.quadrature + Q_PULLEY_SLIP)
+    }
+
+    /// The state holding drive `k`'s own clutch heat, J.
+    pub fn clutch_heat(&self, k: usize) -> usize {
+        self.drive_clutch_heat
+            .get(k)
+            .copied()
+            .unwrap_or(self.quadrature + Q_CLUTCH)
     }
 
     /// Whether node `i` is a belt node with states of its own (not a drive

@@ -14,14 +14,36 @@ use crate::layout::{self, DriveBlock, DriveSlots, Layout};
 use crate::pulley_slip::{Grip, PulleyGrip};
 use crate::SimError;
 
-/// Root function indices.
+/// Root function indices of the programme drive (model drive 0): its
+/// clutch's lock-up and break-away, the slip reserve of its pulley (eq. 14).
+/// Every further drive has the same three roots of its own, after the
+/// take-up's, and every drive a fourth, the belt's slip on its pulley
+/// beyond creep, after those (`Model::drive_roots`).
 pub const ROOT_LOCK: usize = 0;
 pub const ROOT_BREAKAWAY: usize = 1;
 pub const ROOT_PULLEY_SLIP: usize = 2;
 /// A gravity take-up's carriage reaching an end stop (free), or the force on
 /// the stop it is held at reversing (held): `take_up::root`.
 pub const ROOT_TAKE_UP: usize = 3;
+/// The roots of the programme drive and the take-up.
 const ROOTS: usize = 4;
+/// How many roots each further drive adds besides its belt-slip root.
+const ROOTS_PER_DRIVE: usize = 3;
+
+/// The root indices of one drive (`Model::drive_roots`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriveRoots {
+    /// The clutch slip reaching zero in its direction.
+    pub lock: usize,
+    /// The clutch's holding limit falling below the torque it must hold.
+    pub breakaway: usize,
+    /// The pulley's slip reserve (eq. 14's margin less 1) reaching zero.
+    pub pulley_slip: usize,
+    /// The belt's slip speed on the pulley reaching the grip limit
+    /// (`pulley_slip::GRIP_LIMIT_IN_CREEP_SPEEDS` creep speeds): the belt
+    /// slips rather than creeps.
+    pub belt_slip: usize,
+}
 
 /// The discrete part of the state: what the phase, gear and clutch are doing.
 /// It only changes between integrations (the solver is re-initialised).
@@ -167,16 +189,25 @@ pub struct DriveObservation {
 /// One drive beside the programme drive (docs/model.md, "Several drives"):
 /// its chain, the grip of its pulley, how it shares the load. The
 /// programme drive's own data stay in `Model`'s fields (`drive`, `grip`,
-/// `rho`, `feed_forward`, `mode`), where the paper's programme and the run's
-/// clutch events read them; `Model::chain` views either kind alike, so each
-/// formula of the chain is written once.
+/// `rho`, `feed_forward`, `mode`), where the paper's programme reads them;
+/// `Model::chain` views either kind alike, so each formula of the chain is
+/// written once, and `Model::mode_of` / `mode_mut` give the run's clutch
+/// events either drive's discrete state.
 #[derive(Clone, Debug)]
 pub struct FurtherDrive {
     pub drive: DriveParams,
     pub grip: PulleyGrip,
+    /// Eq. 23 with this drive's own inertias and its `share` of the belt's
+    /// mass (`Model::new`).
     pub feed_forward: FeedForward,
-    /// Always locked in its only gear: a further drive has no clutch.
+    /// A direct drive (no clutch) is always locked in its only gear; a drive
+    /// with a clutch and an AMT goes through the programme's phases as the
+    /// programme drive does, with its own clutch state (`run::enter_phase`).
     pub mode: Mode,
+    /// The fraction of the belt's mass and resistance its TCU law asks its
+    /// clutch to drive (docs/model.md, "Several AMT drives"); 1 for a direct
+    /// drive, whose law is unused.
+    pub share: f64,
     /// `r_d / i_r`, m per rad of the output shaft.
     pub rho: f64,
     /// When the drive is switched on, s.
@@ -208,6 +239,9 @@ pub struct Chain<'a> {
     /// A follower's torque ratio and its master's torque command (a dual in
     /// time and `I_MASTER_TORQUE`).
     pub follows: Option<(f64, D)>,
+    /// The fraction of the belt's mass and resistance this drive's TCU law
+    /// drives (`FurtherDrive::share`, `Model::share`).
+    pub share: f64,
 }
 
 impl std::ops::Deref for Chain<'_> {
@@ -223,6 +257,10 @@ pub struct Model {
     /// The friction coupling of the head drive pulley with the belt on it.
     pub grip: PulleyGrip,
     pub feed_forward: FeedForward,
+    /// The programme drive's share of the belt's mass and resistance in its
+    /// TCU law: 1 unless further drives have clutches and AMTs
+    /// (`FurtherDrive::share`).
+    pub share: f64,
     /// The drives beside the programme drive, in loop order
     /// (`drives_in_loop`); model drive `k` is `further[k - 1]`.
     pub further: Vec<FurtherDrive>,
@@ -416,6 +454,13 @@ impl Model {
             layout.take_up_work = Some(layout.len);
             layout.len += 1;
         }
+        if further_specs
+            .iter()
+            .any(|(_, _, params, _, _)| !matches!(params.clutch, ClutchModel::None))
+        {
+            layout.drive_clutch_heat = (0..slots.len()).map(|k| layout.len + k).collect();
+            layout.len += slots.len();
+        }
 
         let stiffness: Vec<f64> = ring.elements.iter().map(|e| e.stiffness).collect();
         let damping: Vec<f64> = ring.elements.iter().map(|e| e.damping).collect();
@@ -450,7 +495,34 @@ impl Model {
         let belt_mass = ring.total_mass()
             + grip.wrap_mass
             + further_grips.iter().map(|g| g.wrap_mass).sum::<f64>();
-        let feed_forward = drive.feed_forward(belt_mass);
+        // Drives with a clutch and an AMT all run the programme's TCU law
+        // (docs/model.md, "Several AMT drives"): each asks its clutch for
+        // its share of the belt's eq. 23, the shares in proportion to the
+        // rim force each motor can give in the programme's first gear, so
+        // that like drives share equally and the shares add up to the whole
+        // belt. Without further clutch drives the programme drive's law
+        // drives the whole belt, as it always has.
+        let first_gear = programme.steps.first().map_or(0, |step| step.gear);
+        let rim_capacity = |p: &DriveParams| -> f64 {
+            if matches!(p.clutch, ClutchModel::None) {
+                return 0.0;
+            }
+            let g = p.gearbox.ratios.get(first_gear).copied().unwrap_or(1.0);
+            p.motor.max_torque() * g * p.gearbox.efficiency * p.reducer.ratio * p.reducer.efficiency
+                / p.pulley.radius
+        };
+        let further_capacities: Vec<f64> = further_specs
+            .iter()
+            .map(|(_, _, params, _, _)| rim_capacity(params))
+            .collect();
+        let total_capacity = rim_capacity(&drive) + further_capacities.iter().sum::<f64>();
+        let shared = further_capacities.iter().any(|&c| c > 0.0) && total_capacity > 0.0;
+        let share = if shared {
+            rim_capacity(&drive) / total_capacity
+        } else {
+            1.0
+        };
+        let feed_forward = drive.feed_forward(share * belt_mass);
         let feedback_gain = match &s.start {
             Start::Segmented(seg) => seg.feedback_gain.si,
             Start::Curve(_) => 1.0,
@@ -488,34 +560,62 @@ impl Model {
         let further: Vec<FurtherDrive> = further_specs
             .into_iter()
             .zip(further_grips)
-            .map(|((index, _, params, torque_ratio, start_delay), grip)| {
-                scenario_drives.push(index);
-                FurtherDrive {
-                    feed_forward: params.feed_forward(belt_mass),
-                    mode: Mode {
-                        phase: PhaseKind::Run,
-                        phase_start: 0.0,
-                        phase_end: f64::INFINITY,
-                        step: 0,
-                        gear: Some(0),
-                        ratio: params.gearbox.ratios[0],
-                        locked: true,
-                        slip_dir: 1.0,
-                        release_torque: 0.0,
-                        accel_scale: 1.0,
-                        closing_accel: 0.0,
-                        closing_feedback: None,
-                    },
-                    rho: params.rim_per_output_radian(),
-                    drive: params,
-                    grip,
-                    start_delay,
-                    torque_ratio,
-                }
-            })
+            .zip(further_capacities)
+            .map(
+                |(((index, _, params, torque_ratio, start_delay), grip), capacity)| {
+                    scenario_drives.push(index);
+                    let has_clutch = !matches!(params.clutch, ClutchModel::None);
+                    let share = if has_clutch && shared {
+                        capacity / total_capacity
+                    } else {
+                        1.0
+                    };
+                    // A drive with a clutch starts as the programme drive does:
+                    // in the programme's first phase and gear (its own ratio),
+                    // the clutch open unless a VFD performs the curve.
+                    let mode = if has_clutch {
+                        Mode {
+                            ratio: params
+                                .gearbox
+                                .ratios
+                                .get(first.gear.unwrap_or(0))
+                                .copied()
+                                .unwrap_or(params.gearbox.ratios[0]),
+                            locked: vfd_follows_curve && matches!(params.motor, MotorModel::Vfd(_)),
+                            ..mode.clone()
+                        }
+                    } else {
+                        Mode {
+                            phase: PhaseKind::Run,
+                            phase_start: 0.0,
+                            phase_end: f64::INFINITY,
+                            step: 0,
+                            gear: Some(0),
+                            ratio: params.gearbox.ratios[0],
+                            locked: true,
+                            slip_dir: 1.0,
+                            release_torque: 0.0,
+                            accel_scale: 1.0,
+                            closing_accel: 0.0,
+                            closing_feedback: None,
+                        }
+                    };
+                    FurtherDrive {
+                        feed_forward: params.feed_forward(share * belt_mass),
+                        mode,
+                        share,
+                        rho: params.rim_per_output_radian(),
+                        drive: params,
+                        grip,
+                        start_delay,
+                        torque_ratio,
+                    }
+                },
+            )
             .collect();
         let mut model = Model {
             further,
+            share,
             scenario_drives,
             grip,
             total_resistance: ring.total_resistance(),
@@ -588,11 +688,11 @@ impl Model {
     /// rest.
     pub fn initial_state(&self) -> Vec<f64> {
         let mut y = vec![0.0; self.layout.len];
-        if !self.mode.locked {
-            y[self.layout.motor_speed] = self.drive.motor.no_load_speed();
-        }
         for k in 0..self.drive_count() {
             let chain = self.chain(k, None);
+            if !chain.mode.locked {
+                y[chain.block.motor_speed] = chain.drive.motor.no_load_speed();
+            }
             let u = chain.block.pulley_slip_speed;
             let (tight_element, loose_element) = self.side_elements(chain.block.node);
             let balance = |y: &mut Vec<f64>, slip: f64| {
@@ -643,6 +743,7 @@ impl Model {
                 block,
                 start_delay: 0.0,
                 follows: None,
+                share: self.share,
             },
             Some(f) => Chain {
                 model: self,
@@ -656,8 +757,65 @@ impl Model {
                 follows: f
                     .torque_ratio
                     .map(|ratio| (ratio, master.unwrap_or(D::c(0.0)))),
+                share: f.share,
             },
         }
+    }
+
+    /// Where model drive `k`'s root functions are: the programme drive's
+    /// first three are the constants `ROOT_LOCK`, `ROOT_BREAKAWAY`,
+    /// `ROOT_PULLEY_SLIP`; a further drive's three follow the take-up's;
+    /// the belt-slip roots of every drive come last, so that the indices of
+    /// the roots a one-drive model always had do not move.
+    pub fn drive_roots(&self, k: usize) -> DriveRoots {
+        let belt_slip = ROOTS + ROOTS_PER_DRIVE * self.further.len() + k;
+        match k.checked_sub(1) {
+            None => DriveRoots {
+                lock: ROOT_LOCK,
+                breakaway: ROOT_BREAKAWAY,
+                pulley_slip: ROOT_PULLEY_SLIP,
+                belt_slip,
+            },
+            Some(i) => {
+                let first = ROOTS + ROOTS_PER_DRIVE * i;
+                DriveRoots {
+                    lock: first,
+                    breakaway: first + 1,
+                    pulley_slip: first + 2,
+                    belt_slip,
+                }
+            }
+        }
+    }
+
+    /// Model drive `k`'s discrete state (the programme drive's is `mode`).
+    pub fn mode_of(&self, k: usize) -> &Mode {
+        match k.checked_sub(1).and_then(|i| self.further.get(i)) {
+            None => &self.mode,
+            Some(f) => &f.mode,
+        }
+    }
+
+    /// Model drive `k`'s discrete state, for the run's events.
+    pub fn mode_mut(&mut self, k: usize) -> &mut Mode {
+        match k.checked_sub(1) {
+            Some(i) if i < self.further.len() => &mut self.further[i].mode,
+            _ => &mut self.mode,
+        }
+    }
+
+    /// Model drive `k`'s parameters.
+    pub fn drive_params(&self, k: usize) -> &DriveParams {
+        match k.checked_sub(1).and_then(|i| self.further.get(i)) {
+            None => &self.drive,
+            Some(f) => &f.drive,
+        }
+    }
+
+    /// Whether model drive `k` has a clutch (and so goes through the
+    /// programme's phases with clutch events of its own).
+    pub fn has_clutch(&self, k: usize) -> bool {
+        !matches!(self.drive_params(k).clutch, ClutchModel::None)
     }
 
     /// The master's torque command as a follower sees it: its value, its
@@ -955,8 +1113,10 @@ impl Chain<'_> {
     /// The TCU's estimate of the belt resistance from the output-shaft speed,
     /// with the same tanh smoothing the plant uses, so that the request is
     /// zero at rest and the start has no torque jump.
+    /// With several AMT drives each estimates its `share` of it.
     fn estimated_resistance(&self, wo: D) -> D {
-        (wo * (self.rho / self.smoothing)).tanh() * self.total_resistance + self.total_gravity
+        ((wo * (self.rho / self.smoothing)).tanh() * self.total_resistance + self.total_gravity)
+            * self.share
     }
 
     /// Eq. 23 at output-shaft acceleration `alpha` and speed `wo`.
@@ -1301,11 +1461,15 @@ impl Chain<'_> {
 
     /// The ratio of the gear the synchroniser engages: the gear of the step
     /// the shift leads into (shift phases belong to that step).
+    /// The drive's own gear table gives the ratio (a further AMT drive's
+    /// may differ from the programme drive's).
     fn synchroniser_ratio(&self) -> f64 {
         self.programme
             .steps
             .get(self.mode.step)
-            .map_or(self.mode.ratio, |step| step.ratio)
+            .and_then(|step| self.drive.gearbox.ratios.get(step.gear))
+            .copied()
+            .unwrap_or(self.mode.ratio)
     }
 
     /// The synchroniser's friction torque on the input shaft during
@@ -1473,6 +1637,9 @@ impl Model {
             }
             if let Some(&own) = l.drive_slip_heat.get(k) {
                 ydot[own] = powers[3];
+            }
+            if let Some(&own) = l.drive_clutch_heat.get(k) {
+                ydot[own] = powers[1];
             }
             evals.push((d, powers));
         }
@@ -1983,14 +2150,22 @@ impl Model {
     /// The programme drive's chain evaluated at a state, the belt load
     /// included.
     pub fn drive_now(&self, t: f64, y: &[f64]) -> DriveEval {
-        let (tight, loose) = self.drive_tensions(y);
-        self.chain(0, None)
-            .drive_eval(t, y, self.pulley_grip(y, tight, loose).force)
+        self.drive_now_of(0, t, y)
     }
 
-    /// Slip margin root function: positive while the pulley holds.
-    fn pulley_slip_root(&self, tight: f64, loose: f64) -> f64 {
-        self.drive.pulley.slip_reserve(tight, loose)
+    /// Model drive `k`'s chain evaluated at a state, the belt load on its
+    /// pulley included (a follower's master command read as zero: a
+    /// follower has no clutch, whose events are what this serves).
+    pub fn drive_now_of(&self, k: usize, t: f64, y: &[f64]) -> DriveEval {
+        let chain = self.chain(k, None);
+        let b = chain.block;
+        let (tight, loose) = self.side_elements(b.node);
+        let grip = chain.grip.grip(
+            self.tension(y, tight),
+            self.tension(y, loose),
+            y[b.pulley_slip_speed],
+        );
+        chain.drive_eval(t, y, grip.force)
     }
 }
 
@@ -2024,29 +2199,53 @@ impl OdeSystem for Model {
     }
 
     fn num_roots(&self) -> usize {
-        ROOTS
+        ROOTS + ROOTS_PER_DRIVE * self.further.len() + self.drive_count()
     }
 
+    /// Per drive: the clutch's lock-up (the slip reaching zero in its
+    /// direction) and break-away (the holding limit falling below the
+    /// torque the locked system needs), constant for a drive without a
+    /// clutch; and the slip reserve of its pulley, positive while the pulley
+    /// holds, and the grip limit less the belt's slip speed on it, positive
+    /// while the belt creeps. Then the take-up's.
     fn roots(&mut self, t: f64, y: &[f64], g: &mut [f64]) -> Result<(), RhsError> {
-        let n = self.layout.nodes;
-        let l = &self.layout;
-        let tight = self.tension(y, 0);
-        let loose = self.tension(y, n - 1);
-        let d = self
-            .chain(0, None)
-            .drive_eval(t, y, self.pulley_grip(y, tight, loose).force);
-        if self.mode.locked {
-            g[ROOT_LOCK] = 1.0;
-            g[ROOT_BREAKAWAY] = if d.clutch_limit.is_finite() {
-                d.clutch_limit - d.clutch_torque.v.abs()
+        for k in 0..self.drive_count() {
+            let DriveRoots {
+                lock,
+                breakaway,
+                pulley_slip,
+                belt_slip,
+            } = self.drive_roots(k);
+            let chain = self.chain(k, None);
+            let b = chain.block;
+            let (tight_element, loose_element) = self.side_elements(b.node);
+            let (tight, loose) = (
+                self.tension(y, tight_element),
+                self.tension(y, loose_element),
+            );
+            g[pulley_slip] = chain.drive.pulley.slip_reserve(tight, loose);
+            g[belt_slip] = crate::pulley_slip::GRIP_LIMIT_IN_CREEP_SPEEDS
+                * chain.grip.pulley.creep_speed
+                - y[b.pulley_slip_speed].abs();
+            if k > 0 && matches!(chain.drive.clutch, ClutchModel::None) {
+                g[lock] = 1.0;
+                g[breakaway] = 1.0;
+                continue;
+            }
+            let grip = chain.grip.grip(tight, loose, y[b.pulley_slip_speed]);
+            let d = chain.drive_eval(t, y, grip.force);
+            if chain.mode.locked {
+                g[lock] = 1.0;
+                g[breakaway] = if d.clutch_limit.is_finite() {
+                    d.clutch_limit - d.clutch_torque.v.abs()
+                } else {
+                    1.0
+                };
             } else {
-                1.0
-            };
-        } else {
-            g[ROOT_LOCK] = self.mode.slip_dir * (d.motor_speed - y[l.input_speed]);
-            g[ROOT_BREAKAWAY] = 1.0;
+                g[lock] = chain.mode.slip_dir * (d.motor_speed - y[b.input_speed]);
+                g[breakaway] = 1.0;
+            }
         }
-        g[ROOT_PULLEY_SLIP] = self.pulley_slip_root(tight, loose);
         g[ROOT_TAKE_UP] = crate::take_up::root(self, y);
         Ok(())
     }

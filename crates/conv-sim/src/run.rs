@@ -10,9 +10,7 @@ use conv_model::drive::{ClutchModel, MotorModel};
 use conv_model::programme::{Phase, PhaseKind};
 use conv_sema::scenario::Scenario;
 
-use crate::model::{
-    ramp_scale, Model, TakeUpModel, ROOT_BREAKAWAY, ROOT_LOCK, ROOT_PULLEY_SLIP, ROOT_TAKE_UP,
-};
+use crate::model::{ramp_scale, DriveRoots, Model, TakeUpModel, ROOT_TAKE_UP};
 use crate::summary::Recorder;
 use crate::{second_law, verdict, SimError, SimResult, SolverStats};
 
@@ -38,7 +36,14 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     let atol = absolute_tolerances(&model, scenario);
     // The slip is known to within the speed tolerances of the two shafts it
     // is the difference of: below that, its sign is noise.
-    model.slip_resolution = atol[model.layout.motor_speed] + atol[model.layout.input_speed];
+    // With several clutch drives, the coarsest of their resolutions.
+    model.slip_resolution = (0..model.drive_count())
+        .filter(|&k| k == 0 || model.has_clutch(k))
+        .map(|k| {
+            let b = &model.layout.drives[k];
+            atol[b.motor_speed] + atol[b.input_speed]
+        })
+        .fold(0.0, f64::max);
     let mut event_energy = 0.0;
     let energy = enter_phase(&mut model, &phases[0], &mut y);
     add_event_energy(&mut event_energy, energy, &model, &y, 0.0)?;
@@ -160,8 +165,14 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                 Step::Root { t, roots } => {
                     let mut y = solver.y().to_vec();
                     let model = solver.system_mut();
-                    if roots[ROOT_PULLEY_SLIP] != 0 {
-                        recorder.note_pulley_slip_crossing(t, roots[ROOT_PULLEY_SLIP] < 0);
+                    for k in 0..model.drive_count() {
+                        let r = model.drive_roots(k);
+                        if roots[r.pulley_slip] != 0 {
+                            recorder.note_pulley_slip_crossing(k, t, roots[r.pulley_slip] < 0);
+                        }
+                        if roots[r.belt_slip] < 0 {
+                            recorder.note_belt_slip(k, t);
+                        }
                     }
                     // The take-up's carriage reaching an end stop, or let go
                     // by it (`take_up.rs`).
@@ -174,31 +185,43 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         }
                     }
                     let mut changed = false;
-                    // Only a root function falling through zero is an event:
-                    // the slip reaching zero in its direction, the holding
-                    // limit falling below the torque. One rising from zero
-                    // (as right after a lock-up, when the torque the locked
-                    // system needs is just the limit) is not.
-                    if roots[ROOT_LOCK] < 0 && !model.mode.locked {
-                        let (energy, locked) = lock_clutch(model, t, &mut y);
-                        add_event_energy(&mut event_energy, energy, model, &y, t)?;
-                        if locked {
-                            recorder.note_lock(t, model.mode.step);
+                    let mut rising = false;
+                    // Every drive's clutch: only a root function falling
+                    // through zero is an event: the slip reaching zero in its
+                    // direction, the holding limit falling below the torque.
+                    // One rising from zero (as right after a lock-up, when
+                    // the torque the locked system needs is just the limit)
+                    // is not.
+                    for k in 0..model.drive_count() {
+                        let DriveRoots {
+                            lock, breakaway, ..
+                        } = model.drive_roots(k);
+                        rising |= roots[lock] > 0 || roots[breakaway] > 0;
+                        let mut this = false;
+                        if roots[lock] < 0 && !model.mode_of(k).locked {
+                            let (energy, locked) = lock_clutch(model, k, t, &mut y);
+                            add_event_energy(&mut event_energy, energy, model, &y, t)?;
+                            if locked && k == 0 {
+                                recorder.note_lock(t, model.mode.step);
+                            }
+                            this = true;
+                        } else if roots[breakaway] < 0 && model.mode_of(k).locked {
+                            open_clutch(model, k, t, &y);
+                            this = true;
                         }
-                        changed = true;
-                    } else if roots[ROOT_BREAKAWAY] < 0 && model.mode.locked {
-                        open_clutch(model, t, &y);
-                        changed = true;
+                        if this {
+                            // A pass-through or a break-away leaves the slip
+                            // at zero; the direction chosen for it must still
+                            // agree with the slip that follows.
+                            let (energy, locked) = align_slip_direction(model, k, t, &mut y);
+                            add_event_energy(&mut event_energy, energy, model, &y, t)?;
+                            if locked && k == 0 {
+                                recorder.note_lock(t, model.mode.step);
+                            }
+                            changed = true;
+                        }
                     }
                     if changed {
-                        // A pass-through or a break-away leaves the slip at
-                        // zero; the direction chosen for it must still agree
-                        // with the slip that follows.
-                        let (energy, locked) = align_slip_direction(model, t, &mut y);
-                        add_event_energy(&mut event_energy, energy, model, &y, t)?;
-                        if locked {
-                            recorder.note_lock(t, model.mode.step);
-                        }
                         clutch_event_times.push(t);
                         stats.clutch_events += 1;
                         if clutch_event_times.len() > CHATTER_EVENTS {
@@ -222,7 +245,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         stats.reinits += 1;
                         solver.reinit(t, &y).map_err(fail)?;
                         solver.set_stop_time(phase.end).map_err(fail)?;
-                    } else if roots[ROOT_LOCK] > 0 || roots[ROOT_BREAKAWAY] > 0 {
+                    } else if rising {
                         // A clutch root rising from zero is no event, but the
                         // slip (or the holding margin) may graze zero so
                         // slowly that it still reads zero a roundoff step
@@ -290,10 +313,15 @@ fn add_event_energy(
     y: &[f64],
     t: f64,
 ) -> Result<(), SimError> {
-    let l = &model.layout;
-    let inertia = model.drive.motor_inertia + model.drive.gearbox.input_inertia;
-    let speed = y[l.motor_speed].abs().max(y[l.input_speed].abs());
-    let bound = inertia * speed * model.slip_resolution;
+    // Summed over the drives: each drive's events add their own roundoff.
+    let bound: f64 = (0..model.drive_count())
+        .map(|k| {
+            let (p, b) = (model.drive_params(k), &model.layout.drives[k]);
+            let inertia = p.motor_inertia + p.gearbox.input_inertia;
+            let speed = y[b.motor_speed].abs().max(y[b.input_speed].abs());
+            inertia * speed * model.slip_resolution
+        })
+        .sum();
     second_law::check_event(
         "event energy (synchroniser or clutch lock-up)",
         energy,
@@ -372,16 +400,34 @@ fn absolute_tolerances(model: &Model, s: &Scenario) -> Vec<f64> {
 }
 
 /// Switches the model into `phase` at its start and applies the phase's
-/// discontinuities to the state `y`. Returns the kinetic energy the
-/// phase's events dissipate (the synchroniser's impact, a lock-up's speed
-/// alignment), J: never negative beyond roundoff.
+/// discontinuities to the state `y`, for every drive that goes through the
+/// programme's phases: the programme drive, and each further drive with a
+/// clutch and an AMT, which the one TCU shifts at the same phase boundaries
+/// with its own gear table, clutch and synchroniser (docs/model.md, "Several
+/// AMT drives"). Returns the kinetic energy the phase's events dissipate
+/// (the synchronisers' impacts, lock-ups' speed alignments), J: never
+/// negative beyond roundoff.
 fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
-    let l = model.layout.clone();
+    let mut energy = enter_phase_of(model, 0, phase, y);
+    for k in 1..model.drive_count() {
+        if model.has_clutch(k) {
+            energy += enter_phase_of(model, k, phase, y);
+        }
+    }
+    energy
+}
+
+/// [`enter_phase`] for model drive `k`. The programme drive comes first:
+/// the TCU re-plans a ramp once, from the programme drive's measured belt
+/// speed, and every drive follows that one re-planned curve.
+fn enter_phase_of(model: &mut Model, k: usize, phase: &Phase, y: &mut [f64]) -> f64 {
+    let b = model.layout.drives[k];
     let t = phase.start;
     // The clutch torque at the end of the previous phase, for a release.
-    let before = model.drive_now(t, y);
+    let before = model.drive_now_of(k, t, y);
     let mut energy = 0.0;
-    let old_gear = model.mode.gear;
+    let old_gear = model.mode_of(k).gear;
+    let clutch = model.drive_params(k).clutch.clone();
     // The synchroniser acts on the input shaft and the output side, not on
     // the motor: a clutch still locked
     // when a new gear is engaged is opened first, so that the motor keeps
@@ -392,22 +438,28 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
     // the torque (the break-away root), and until then it may carry motor
     // and input shaft through neutral as one body.
     let synchroniser_acts = phase.gear.is_some() && phase.gear != old_gear;
-    let ideal_opens = matches!(model.drive.clutch, ClutchModel::TorqueControlled { .. })
-        && clutch_commanded_open(phase.kind);
-    if model.mode.locked
-        && !matches!(model.drive.clutch, ClutchModel::None)
+    let ideal_opens =
+        matches!(clutch, ClutchModel::TorqueControlled { .. }) && clutch_commanded_open(phase.kind);
+    if model.mode_of(k).locked
+        && !matches!(clutch, ClutchModel::None)
         && (synchroniser_acts || ideal_opens)
     {
-        open_clutch(model, t, y);
+        open_clutch(model, k, t, y);
     }
-    model.mode.phase = phase.kind;
-    model.mode.phase_start = phase.start;
-    model.mode.phase_end = phase.end;
-    model.mode.step = phase.step;
-    model.mode.gear = phase.gear;
+    {
+        let mode = model.mode_mut(k);
+        mode.phase = phase.kind;
+        mode.phase_start = phase.start;
+        mode.phase_end = phase.end;
+        mode.step = phase.step;
+        mode.gear = phase.gear;
+    }
+    let rho = model.drive_rho(k);
     if let Some(g) = phase.gear {
-        let ratio = model.drive.gearbox.ratios[g];
-        model.mode.ratio = ratio;
+        let p = model.drive_params(k);
+        let ratio = p.gearbox.ratios[g];
+        let (input_inertia, output_inertia) = (p.gearbox.input_inertia, p.output_side_inertia());
+        model.mode_mut(k).ratio = ratio;
         if old_gear != Some(g) {
             // The synchroniser brings the input shaft and the output side to
             // one speed in the new gear: a plastic impact that conserves the
@@ -415,39 +467,47 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
             // so the motor takes no part), and the cone dissipates the
             // energy of the relative motion (`synchroniser::impact`).
             let jump = crate::synchroniser::impact(
-                model.drive.gearbox.input_inertia,
-                model.drive.output_side_inertia(),
+                input_inertia,
+                output_inertia,
                 ratio,
-                y[l.input_speed],
-                y[l.output_speed],
+                y[b.input_speed],
+                y[b.output_speed],
             );
             energy += jump.energy;
             // The impact jolts the shafts, not the belt on the pulley: the
             // slip takes up the rim's jump.
-            y[l.pulley_slip_speed] += model.rho * (jump.output_speed - y[l.output_speed]);
-            y[l.output_speed] = jump.output_speed;
-            y[l.input_speed] = jump.input_speed;
+            y[b.pulley_slip_speed] += rho * (jump.output_speed - y[b.output_speed]);
+            y[b.output_speed] = jump.output_speed;
+            y[b.input_speed] = jump.input_speed;
         }
     }
     match phase.kind {
         PhaseKind::Ramp => {
-            let speed = model.rho * y[l.output_speed];
-            model.mode.accel_scale = ramp_scale(&model.programme, phase.step, speed);
-            model.mode.closing_accel = 0.0;
-            model.mode.closing_feedback = None;
+            let scale = if k == 0 {
+                let speed = rho * y[b.output_speed];
+                ramp_scale(&model.programme, phase.step, speed)
+            } else {
+                model.mode.accel_scale
+            };
+            let mode = model.mode_mut(k);
+            mode.accel_scale = scale;
+            mode.closing_accel = 0.0;
+            mode.closing_feedback = None;
         }
         PhaseKind::Hold | PhaseKind::Run => {
-            model.mode.closing_accel = 0.0;
-            model.mode.closing_feedback = None;
-            if !model.mode.locked && model.mode.gear.is_some() {
+            let motor_inertia = model.drive_params(k).motor_inertia;
+            let plan = model.programme.steps[phase.step.min(model.programme.steps.len() - 1)];
+            let mode = model.mode_mut(k);
+            mode.closing_accel = 0.0;
+            mode.closing_feedback = None;
+            if !mode.locked && mode.gear.is_some() {
                 // Close the remaining slip at a constant output acceleration
                 // over half the hold (a quarter of the ramp when there is no
                 // hold), so that the clutch locks gently.
-                let plan = model.programme.steps[phase.step.min(model.programme.steps.len() - 1)];
                 let closing_time = crate::model::slip_closing_time(&plan);
-                let slip = (before.motor_speed - y[l.input_speed]) / model.mode.ratio;
-                model.mode.closing_accel = slip.max(0.0) / closing_time;
-                if model.drive.motor_inertia > 0.0 && slip > 0.0 {
+                let slip = (before.motor_speed - y[b.input_speed]) / mode.ratio;
+                mode.closing_accel = slip.max(0.0) / closing_time;
+                if motor_inertia > 0.0 && slip > 0.0 {
                     // A motor with rotor inertia does not stay at the speed
                     // it had at the hold's start: relieved of the ramp's
                     // torque it speeds up (a VFD's speed loop even
@@ -456,16 +516,16 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
                     // slip it measures instead, by the same time; aiming a
                     // tenth of the initial slip beyond zero makes the slip
                     // cross zero (the lock root) rather than creep towards it.
-                    model.mode.closing_feedback = Some(crate::model::SlipClosing {
+                    mode.closing_feedback = Some(crate::model::SlipClosing {
                         end: t + closing_time,
                         shortest: closing_time / 10.0,
-                        bias: 0.25 * slip * model.mode.ratio,
+                        bias: 0.25 * slip * mode.ratio,
                     });
                 }
             }
         }
         PhaseKind::Release => {
-            model.mode.release_torque = before.clutch_torque.v.abs();
+            model.mode_mut(k).release_torque = before.clutch_torque.v.abs();
             // The ideal clutch's torque falls from the torque it held to
             // zero over the release (`Model::clutch_request`). Stuck, it
             // holds what the locked system needs within that ramp and breaks
@@ -475,18 +535,18 @@ fn enter_phase(model: &mut Model, phase: &Phase, y: &mut [f64]) -> f64 {
             // torque needed was already falling through zero, the input
             // shaft ran ahead of the motor against that direction, and the
             // clutch heat rate was negative (tests/clutch.rs).
-            if model.mode.locked
-                && matches!(model.drive.clutch, ClutchModel::TorqueControlled { .. })
-                && breaks_away_at_once(model, t, y)
+            if model.mode_of(k).locked
+                && matches!(clutch, ClutchModel::TorqueControlled { .. })
+                && breaks_away_at_once(model, k, t, y)
             {
-                open_clutch(model, t, y);
+                open_clutch(model, k, t, y);
             }
         }
         _ => {}
     }
     // The jumps above (the synchroniser's above all) can leave the slip with
     // the other sign than the direction the clutch last slipped in.
-    let (lock_energy, _) = align_slip_direction(model, t, y);
+    let (lock_energy, _) = align_slip_direction(model, k, t, y);
     energy + lock_energy
 }
 
@@ -503,32 +563,34 @@ pub(crate) fn clutch_commanded_open(kind: PhaseKind) -> bool {
     )
 }
 
-/// Whether a locked clutch whose break-away root is zero at `t` breaks away
-/// at once: an ideal clutch entering the release holds exactly the ramp's
-/// first value. A root function that starts at zero and falls is no zero
-/// crossing CVODE can find, so the direction it takes is read from one
-/// explicit Euler step of the locked system, `h` a millionth of the phase
-/// (the root's change is first order in `h`, its error second order).
-fn breaks_away_at_once(model: &mut Model, t: f64, y: &[f64]) -> bool {
-    let h = 1e-6 * (model.mode.phase_end - model.mode.phase_start).max(1e-3);
+/// Whether drive `k`'s locked clutch, whose break-away root is zero at `t`,
+/// breaks away at once: an ideal clutch entering the release holds exactly
+/// the ramp's first value. A root function that starts at zero and falls is
+/// no zero crossing CVODE can find, so the direction it takes is read from
+/// one explicit Euler step of the locked system, `h` a millionth of the
+/// phase (the root's change is first order in `h`, its error second order).
+fn breaks_away_at_once(model: &mut Model, k: usize, t: f64, y: &[f64]) -> bool {
+    let mode = model.mode_of(k);
+    let h = 1e-6 * (mode.phase_end - mode.phase_start).max(1e-3);
     let mut ydot = vec![0.0; y.len()];
     model.eval_rhs(t, y, &mut ydot);
     let ahead: Vec<f64> = y.iter().zip(&ydot).map(|(v, rate)| v + h * rate).collect();
-    let d = model.drive_now(t + h, &ahead);
+    let d = model.drive_now_of(k, t + h, &ahead);
     d.clutch_limit < d.clutch_torque.v.abs()
 }
 
-/// Ends the locked state. The slip that starts from zero takes the direction
-/// of the torque the clutch held: a positive torque (the motor driving the
-/// input shaft) lets the input shaft fall behind the motor.
-fn open_clutch(model: &mut Model, t: f64, y: &[f64]) {
-    let held = model.drive_now(t, y).clutch_torque.v;
-    model.mode.locked = false;
-    model.mode.slip_dir = if held < 0.0 { -1.0 } else { 1.0 };
+/// Ends drive `k`'s locked state. The slip that starts from zero takes the
+/// direction of the torque the clutch held: a positive torque (the motor
+/// driving the input shaft) lets the input shaft fall behind the motor.
+fn open_clutch(model: &mut Model, k: usize, t: f64, y: &[f64]) {
+    let held = model.drive_now_of(k, t, y).clutch_torque.v;
+    let mode = model.mode_mut(k);
+    mode.locked = false;
+    mode.slip_dir = if held < 0.0 { -1.0 } else { 1.0 };
 }
 
-/// Makes the slip direction agree with the actual slip after a jump of the
-/// state or the mode (phase entry, synchroniser, lock-up, break-away,
+/// Makes drive `k`'s slip direction agree with the actual slip after a jump
+/// of the state or the mode (phase entry, synchroniser, lock-up, break-away,
 /// re-initialisation). A slipping clutch transmits its torque in the
 /// direction `slip_dir`, so `slip_dir (w_m - w_i) >= 0` is what keeps the
 /// clutch heat rate `T_c (w_m - w_i)` non-negative and the lock root able to
@@ -544,16 +606,16 @@ fn open_clutch(model: &mut Model, t: f64, y: &[f64]) {
 /// A slip within `slip_resolution` of zero (a clutch that has just opened or
 /// passed through) keeps its direction: the lock root watches its sign.
 /// Returns the energy of a lock-up's speed alignment and whether it locked.
-fn align_slip_direction(model: &mut Model, t: f64, y: &mut [f64]) -> (f64, bool) {
-    if model.mode.locked || matches!(model.drive.clutch, ClutchModel::None) {
+fn align_slip_direction(model: &mut Model, k: usize, t: f64, y: &mut [f64]) -> (f64, bool) {
+    if model.mode_of(k).locked || !model.has_clutch(k) {
         return (0.0, false);
     }
     let resolution = model.slip_resolution;
-    let input = model.layout.input_speed;
-    let current = model.mode.slip_dir;
+    let input = model.layout.drives[k].input_speed;
+    let current = model.mode_of(k).slip_dir;
     let slip_with = |model: &mut Model, direction: f64| {
-        model.mode.slip_dir = direction;
-        direction * (model.drive_now(t, y).motor_speed - y[input])
+        model.mode_mut(k).slip_dir = direction;
+        direction * (model.drive_now_of(k, t, y).motor_speed - y[input])
     };
     let kept = slip_with(model, current);
     if kept > resolution {
@@ -562,39 +624,40 @@ fn align_slip_direction(model: &mut Model, t: f64, y: &mut [f64]) -> (f64, bool)
     if slip_with(model, -current) > resolution {
         return (0.0, false);
     }
-    model.mode.slip_dir = current;
+    model.mode_mut(k).slip_dir = current;
     if kept >= -resolution {
         return (0.0, false);
     }
-    lock_clutch(model, t, y)
+    lock_clutch(model, k, t, y)
 }
 
-/// Handles a zero crossing of the clutch slip. The bodies lock if the clutch
-/// can hold the torque the locked system needs; otherwise they pass through
-/// and the slip changes sign. Returns the energy of the speed alignment and
-/// whether the clutch locked.
-fn lock_clutch(model: &mut Model, t: f64, y: &mut [f64]) -> (f64, bool) {
-    let l = model.layout.clone();
-    let slipping = model.drive_now(t, y);
-    if slipping.clutch_limit <= 0.0 || clutch_commanded_open(model.mode.phase) {
+/// Handles a zero crossing of drive `k`'s clutch slip. The bodies lock if
+/// the clutch can hold the torque the locked system needs; otherwise they
+/// pass through and the slip changes sign. Returns the energy of the speed
+/// alignment and whether the clutch locked.
+fn lock_clutch(model: &mut Model, k: usize, t: f64, y: &mut [f64]) -> (f64, bool) {
+    let b = model.layout.drives[k];
+    let slipping = model.drive_now_of(k, t, y);
+    if slipping.clutch_limit <= 0.0 || clutch_commanded_open(model.mode_of(k).phase) {
         // Nothing holds the bodies together (or the programme is opening
         // the clutch): they pass through and the slip changes sign.
-        model.mode.slip_dir = -model.mode.slip_dir;
+        let mode = model.mode_mut(k);
+        mode.slip_dir = -mode.slip_dir;
         return (0.0, false);
     }
     let mut trial = y.to_vec();
-    let jm = model.drive.motor_inertia;
-    let ji = model.drive.gearbox.input_inertia;
-    let (wm, wi) = (slipping.motor_speed, y[l.input_speed]);
-    let common = if model.mode.gear.is_some() {
+    let jm = model.drive_params(k).motor_inertia;
+    let ji = model.drive_params(k).gearbox.input_inertia;
+    let (wm, wi) = (slipping.motor_speed, y[b.input_speed]);
+    let common = if model.mode_of(k).gear.is_some() {
         wi
     } else {
         (jm * wm + ji * wi) / (jm + ji)
     };
-    trial[l.motor_speed] = common;
-    trial[l.input_speed] = common;
-    model.mode.locked = true;
-    let locked = model.drive_now(t, &trial);
+    trial[b.motor_speed] = common;
+    trial[b.input_speed] = common;
+    model.mode_mut(k).locked = true;
+    let locked = model.drive_now_of(k, t, &trial);
     // The root is located to within the slip resolution, so the torque the
     // locked system needs is known only to within the motor curve's slope
     // times that slip. This matters for a motor without inertia: at the
@@ -607,8 +670,9 @@ fn lock_clutch(model: &mut Model, t: f64, y: &mut [f64]) -> (f64, bool) {
         // The clutch cannot hold the torque the locked system needs: it
         // slips in the direction of that torque (at a pass-through, the
         // opposite of the slip that just ended).
-        model.mode.locked = false;
-        model.mode.slip_dir = if locked.clutch_torque.v < 0.0 {
+        let mode = model.mode_mut(k);
+        mode.locked = false;
+        mode.slip_dir = if locked.clutch_torque.v < 0.0 {
             -1.0
         } else {
             1.0

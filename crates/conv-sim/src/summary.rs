@@ -118,10 +118,30 @@ pub struct DriveResult {
     pub least_slip_margin: Peak,
     /// Largest |slip speed| of the belt on its pulley, m/s.
     pub max_slip_speed: Peak,
+    /// When the tight/loose ratio at its pulley first exceeded
+    /// e^(mu alpha) (eq. 14), s: the drive's own slip root, located by the
+    /// solver between outputs, or the first output with a margin below 1
+    /// when that came first; `None` if it never did.
+    pub first_slip_time: Option<f64>,
+    /// When the belt first slipped on its pulley rather than crept (slip
+    /// speed beyond `GRIP_LIMIT_IN_CREEP_SPEEDS` creep speeds), s: the
+    /// drive's own root, or the first such output when that came first.
+    pub first_belt_slip_time: Option<f64>,
 }
 
 impl DriveResult {
-    fn of_every(s: &Scenario, model: &Model, trace: &Trace) -> Vec<DriveResult> {
+    fn of_every(
+        s: &Scenario,
+        model: &Model,
+        trace: &Trace,
+        slip_roots: &[Option<f64>],
+        belt_slip_roots: &[Option<f64>],
+    ) -> Vec<DriveResult> {
+        // The earlier of a root and the first output that shows the event.
+        let first = |root: Option<f64>, sampled: Option<f64>| match (root, sampled) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
         let fold = |values: &[f64], better: fn(f64, f64) -> bool, map: fn(f64) -> f64| {
             let mut best: Option<Peak> = None;
             for (&v, &t) in values.iter().zip(&trace.time) {
@@ -148,6 +168,7 @@ impl DriveResult {
                         },
                     ),
                     (_, Some(_)) => ("follower", None),
+                    _ if model.has_clutch(k) => ("programme_share", None),
                     (conv_sema::scenario::Motor::Vfd(v), None) => ("speed_loop", Some(v.droop.si)),
                     (conv_sema::scenario::Motor::Induction(_), None) => ("kloss", None),
                 };
@@ -165,6 +186,24 @@ impl DriveResult {
                     max_motor_torque: fold(&series.motor_torque, larger, f64::abs),
                     least_slip_margin: fold(&series.slip_margin, smaller, |v| v),
                     max_slip_speed: fold(&series.pulley_slip_speed, larger, f64::abs),
+                    first_slip_time: first(
+                        slip_roots.get(k).copied().flatten(),
+                        series
+                            .slip_margin
+                            .iter()
+                            .zip(&trace.time)
+                            .find(|(m, _)| **m < 1.0)
+                            .map(|(_, &t)| t),
+                    ),
+                    first_belt_slip_time: first(
+                        belt_slip_roots.get(k).copied().flatten(),
+                        series
+                            .pulley_slip_speed
+                            .iter()
+                            .zip(&trace.time)
+                            .find(|(u, _)| model.chain(k, None).grip.slipping(**u))
+                            .map(|(_, &t)| t),
+                    ),
                 })
             })
             .collect()
@@ -373,6 +412,10 @@ pub struct Recorder {
     slip: SlipSummary,
     take_up: Option<(Peak, Peak)>,
     slip_start: Option<f64>,
+    /// Per drive, the first time its slip root fell through zero.
+    drive_slip_roots: Vec<Option<f64>>,
+    /// Per drive, the first time its belt-slip root fell through zero.
+    drive_belt_slip_roots: Vec<Option<f64>>,
     last_tensions: Vec<f64>,
     slack: crate::slack::SlackRecorder,
     stops: crate::take_up::StopRecorder,
@@ -547,6 +590,8 @@ impl Recorder {
                 )
             }),
             slip_start: None,
+            drive_slip_roots: vec![None; model.drive_count()],
+            drive_belt_slip_roots: vec![None; model.drive_count()],
             last_tensions: vec![0.0; n],
             slack: crate::slack::SlackRecorder::new(
                 n,
@@ -558,9 +603,22 @@ impl Recorder {
         }
     }
 
-    /// A zero crossing of the slip root: `starts` when the margin fell below 1.
-    pub fn note_pulley_slip_crossing(&mut self, t: f64, starts: bool) {
+    /// Drive `k`'s belt began to slip on its pulley (its belt-slip root).
+    pub fn note_belt_slip(&mut self, k: usize, t: f64) {
+        if let Some(first) = self.drive_belt_slip_roots.get_mut(k) {
+            first.get_or_insert(t);
+        }
+    }
+
+    /// A zero crossing of drive `k`'s slip root: `starts` when the margin
+    /// fell below 1.
+    pub fn note_pulley_slip_crossing(&mut self, k: usize, t: f64, starts: bool) {
         if starts {
+            if let Some(first) = self.drive_slip_roots.get_mut(k) {
+                first.get_or_insert(t);
+            }
+        }
+        if starts && k == 0 {
             self.slip_start.get_or_insert(t);
             if self.slip.first_slip_time.is_none() {
                 self.slip.first_slip_time = Some(t);
@@ -643,7 +701,7 @@ impl Recorder {
         let tight = obs.tensions[0];
         let loose = obs.tensions[n - 1];
         let margin = model.drive.pulley.slip_margin(tight, loose);
-        let heat = y[l.quadrature + layout::Q_CLUTCH];
+        let heat = y[l.clutch_heat(0)];
         let slip_speed = model.pulley_slip_speed(y);
         let slip_distance = y[l.pulley_slip_distance];
         let slip_heat = y[l.slip_heat(0)];
@@ -665,9 +723,10 @@ impl Recorder {
             d.pulley_slip_distance.push(slip_distance);
             d.pulley_slip_heat.push(slip_heat);
         }
-        // The further drives: no clutch (its torque is the motor's, its slip
-        // zero, its heat zero), the belt on each pulley from the rim less the
-        // slip, its slip heat its own quadrature (`Layout::drive_slip_heat`).
+        // The further drives: the belt on each pulley from the rim less the
+        // slip, its slip heat and (with a clutch) its clutch heat its own
+        // quadratures (`Layout::drive_slip_heat`, `drive_clutch_heat`); a
+        // direct drive's clutch torque is its motor's and its heat zero.
         for (k, (d, o)) in tr.drives.iter_mut().zip(&obs.drives).enumerate().skip(1) {
             let chain = model.chain(k, None);
             let b = chain.block;
@@ -684,7 +743,11 @@ impl Recorder {
             d.motor_torque.push(o.motor_torque);
             d.clutch_torque.push(o.clutch_torque);
             d.clutch_slip.push(o.motor_speed - y[b.input_speed]);
-            d.clutch_heat.push(0.0);
+            d.clutch_heat.push(if model.has_clutch(k) {
+                y[l.clutch_heat(k)]
+            } else {
+                0.0
+            });
             d.output_speed.push(y[b.output_speed]);
             d.output_acceleration.push(o.output_accel);
             d.output_jerk.push(o.output_jerk);
@@ -873,7 +936,13 @@ impl Recorder {
             schema_version: SUMMARY_SCHEMA_VERSION,
             scenario: s.name.clone(),
             drive: DriveSummary::of(s, model),
-            drives: DriveResult::of_every(s, model, &self.trace),
+            drives: DriveResult::of_every(
+                s,
+                model,
+                &self.trace,
+                &self.drive_slip_roots,
+                &self.drive_belt_slip_roots,
+            ),
             end_time: t_end,
             end_of_start: model.programme.end_of_start,
             signals,

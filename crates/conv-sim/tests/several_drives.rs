@@ -255,8 +255,15 @@ fn a_delayed_drive_gives_no_torque_before_its_start_delay() {
 /// (`Model::follower_pattern`, a tail follower); there the difference is
 /// expected and nothing else may differ.
 fn jacobian_matches_differences(relative: &str) {
+    jacobian_matches_differences_with(relative, &|_| {});
+}
+
+/// [`jacobian_matches_differences`] with the model's discrete state set by
+/// `modes` first (a clutch locked or slipping).
+fn jacobian_matches_differences_with(relative: &str, modes: &dyn Fn(&mut conv_sim::model::Model)) {
     let s = common::load_scenario(relative);
     let mut model = conv_sim::model::Model::new(&s).expect("model builds");
+    modes(&mut model);
     let l = model.layout.clone();
     let n = l.len;
     let mut y = model.initial_state();
@@ -276,6 +283,11 @@ fn jacobian_matches_differences(relative: &str) {
         y[b.pulley_slip_speed] = 1e-4 * next();
         if let Some(z) = b.speed_loop {
             y[z] = 300.0 * next();
+        }
+        // A slipping clutch: the motor ahead of the input shaft.
+        y[b.motor_speed] *= 1.0 + 0.05 * (1.0 + next());
+        if let Some(a) = b.actuator {
+            y[a] = 0.006 + 0.001 * next();
         }
     }
     for i in 1..l.nodes {
@@ -311,8 +323,11 @@ fn jacobian_matches_differences(relative: &str) {
                 continue;
             }
             let scale = fd.abs().max(an.abs()).max(1e-6);
+            // The difference quotient's own roundoff: the rates it divides
+            // are known to a few ulps each.
+            let roundoff = 4.0 * f64::EPSILON * fp[row].abs().max(fm[row].abs()) / h;
             assert!(
-                (fd - an).abs() <= 1e-5 * scale + 1e-7,
+                (fd - an).abs() <= 1e-5 * scale + 1e-7 + roundoff,
                 "{relative}: d({})/d({}) analytic {an} vs difference {fd}",
                 l.name(row, &[]),
                 l.name(col, &[]),
@@ -330,4 +345,303 @@ fn a_tandems_jacobian_matches_differences_follower_entries_included() {
 fn a_tail_drives_jacobian_matches_differences() {
     jacobian_matches_differences("tests/scenarios/head-tail-statics.conv");
     jacobian_matches_differences("tests/scenarios/head-tail-droop.conv");
+}
+
+#[test]
+fn the_papers_amt_drive_split_into_two_like_halves_gives_its_belt_response() {
+    // The one AMT drive and its two halves (tests/scenarios/li2022-tandem-*):
+    // each half has half the motor's breakdown torque at the same speeds, half
+    // the clutch capacity and half the AMT's and reducer's inertias and
+    // damping; each pulley has what the one drive's head pulley has, and the
+    // one-drive belt has its rim mass as the idler `head2`. The one TCU asks
+    // each clutch for its share of eq. 23 - half the belt, its own chain -
+    // so together they ask what the one drive asks, and the belt cannot tell
+    // them apart. Their torques need not be half each at every instant: while
+    // both clutches are locked each motor sits on its own Kloss curve (682
+    // N*m per rad/s), and a millimetre per second between the two pulleys'
+    // rims (creep, the link between them) moves the two halves apart by
+    // hundreds of N*m in opposite directions; over the start each does half
+    // the work.
+    let one = run("tests/scenarios/li2022-tandem-one-amt.conv");
+    let two = run("tests/scenarios/li2022-tandem-two-amt.conv");
+    assert_eq!(one.trace.time, two.trace.time, "the same output times");
+    let (v1, v2) = (series(&one, "front.speed"), series(&two, "front.speed"));
+    let target = 4.32;
+    let speed_gap = largest_gap(&v2, |i| v1[i]);
+    assert!(
+        speed_gap <= 0.005 * target,
+        "front speed differs by {speed_gap} m/s (0.5 % of {target} m/s allowed)"
+    );
+    let (f1, f2) = (series(&one, "front.tension"), series(&two, "front.tension"));
+    let peak_tension = f1.iter().copied().fold(0.0, f64::max);
+    let tension_gap = largest_gap(&f2, |i| f1[i]);
+    assert!(
+        tension_gap <= 0.03 * peak_tension,
+        "front tension differs by {tension_gap} N of {peak_tension} N"
+    );
+    // The torque the belt sees is the two clutches' sum.
+    let whole = series(&one, "head.clutch_torque");
+    let peak_torque = whole.iter().map(|t| t.abs()).fold(0.0, f64::max);
+    let (a, b) = (
+        series(&two, "head.clutch_torque"),
+        series(&two, "second.clutch_torque"),
+    );
+    let sum_gap = largest_gap(&whole, |i| a[i] + b[i]);
+    assert!(
+        sum_gap <= 0.03 * peak_torque,
+        "the halves' clutch torques add up to within {sum_gap} N*m of the one drive's (peak {peak_torque} N*m)"
+    );
+    // Each half does half the one drive's motor work.
+    let work = |r: &SimResult, name: &str| {
+        let torque = series(r, &format!("{name}.motor_torque"));
+        let speed = series(r, &format!("{name}.motor_speed"));
+        let dt = r.trace.time[1] - r.trace.time[0];
+        torque
+            .iter()
+            .zip(&speed)
+            .map(|(t, w)| t * w * dt)
+            .sum::<f64>()
+    };
+    let whole_work = work(&one, "head");
+    for half in ["head", "second"] {
+        let w = work(&two, half);
+        assert!(
+            (w - 0.5 * whole_work).abs() <= 0.03 * 0.5 * whole_work,
+            "{half} did {w} J, half the one drive's is {} J",
+            0.5 * whole_work
+        );
+    }
+    // Both shares are recorded as such.
+    let sharing: Vec<&str> = two.summary.drives.iter().map(|d| d.sharing).collect();
+    assert_eq!(sharing, ["programme", "programme_share"]);
+}
+
+#[test]
+fn two_amt_drives_energy_balance_closes_and_each_clutch_heat_is_its_own() {
+    let r = run("tests/scenarios/li2022-tandem-two-amt.conv");
+    let e = &r.summary.energy;
+    assert!(
+        e.relative_residual.abs() <= 1e-3,
+        "energy balance residual {} of the motor work",
+        e.relative_residual
+    );
+    for (name, loss) in [
+        ("clutch heat", e.clutch_heat),
+        ("drive losses", e.drive_losses),
+        ("belt damping", e.belt_damping),
+        ("resistance", e.resistance_work),
+        ("pulley slip heat", e.pulley_slip_heat),
+    ] {
+        assert!(loss >= 0.0, "{name} {loss} J");
+    }
+    // Each clutch's heat is a quadrature of its own, never falling, and the
+    // two add up to the balance's one.
+    let mut own = 0.0;
+    for d in ["head", "second"] {
+        let heat = series(&r, &format!("{d}.clutch_heat"));
+        for pair in heat.windows(2) {
+            assert!(
+                pair[1] >= pair[0] - 1e-6 * pair[0].abs().max(1.0),
+                "{d}: clutch heat falls"
+            );
+        }
+        let last = *heat.last().expect("outputs");
+        assert!(last > 0.0, "{d}'s clutch slipped, so it heated");
+        own += last;
+    }
+    assert!(
+        (own - e.clutch_heat).abs() <= 1e-9 * e.clutch_heat.abs().max(1.0),
+        "the drives' clutch heats add up to {own} J, the balance has {} J",
+        e.clutch_heat
+    );
+}
+
+#[test]
+fn a_further_amt_drives_belt_slip_root_fires_when_the_rigid_belts_statics_say() {
+    // tests/scenarios/head-tail-amt-slip.conv: two like AMT drives, the
+    // tail's pulley with mu = 0.1. The belt is stiff enough to move as one
+    // body, so while both pulleys grip it accelerates at the programme's
+    // a(t), and each drive's pulley passes its half of the rigid belt's
+    // eq. 23 (the TCU's law for its share): F_grip = (M a + F_f) / 2, M the
+    // belt with the belt lying on both pulleys. The tail pulls the return
+    // strand, which leaves the head at the take-up's F_t / 2, so its tight
+    // side is F_1 = F_t / 2 + R_return + m_return a; the belt on the tail
+    // pulley (m_w) takes F_grip - (F_1 - F_2) = m_w a. The grip law is
+    // F_grip = F_cap tanh(u / v_c), F_cap = F_2 (e^(mu alpha) - 1) (eq. 14),
+    // quasi-static but for one effect: as the creep grows, the tail's rim
+    // runs ahead of its belt, and its chain (m_c at the rim: J_i i_g^2 plus
+    // the output side, over (r_d / i_r)^2) takes part of the clutch's torque,
+    // so the grip lags the share. With `feedback_gain = 0` the ideal clutch
+    // passes eq. 23 exactly, its own chain's part m_c a_cmd included, so the
+    // rigid system is two equations:
+    //   m_c (a_rim - a_cmd) = (M a_cmd + F_f) / 2 - F_grip   (tail chain)
+    //   M a_b = F_grip,head + F_grip - F_f,  F_grip,head = (M a_cmd + F_f) / 2
+    //           + m_c (a_cmd - a_b)   (the head grips: its rim is the belt)
+    // with u' = a_rim - a_b; the belt slips when u reaches 3 v_c.
+    // Integrated here by explicit Euler in 1 us steps (the grip's time
+    // constant m_w v_c / F_cap is 50 us).
+    // Gear 1's ramp rises as a(t) = 4 a_max (t - t_0) / T_1 with
+    // a_max = v_1 / (0.75 T_1) (eq. 5), v_1 = n_rated r_d / (i_g i_r); the
+    // creep speed v_c is the default 1 mm/s.
+    let (take_up, resistance, friction, wrap) = (7000.0, 1000.0, 0.1, std::f64::consts::PI);
+    let (m_strand, length, radius) = (2000.0, 50.0, 0.5);
+    // Resistance shared by moving mass: half on each strand.
+    let r_return = resistance / 2.0;
+    // The belt on each of the two pulleys: 40 kg/m over r alpha.
+    let wrap_mass = m_strand / length * radius * wrap;
+    let mass = 2.0 * m_strand + 2.0 * wrap_mass;
+    let v1 = 1485.0 * std::f64::consts::PI / 30.0 * radius / (3.888 * 10.0);
+    let ramp = 4.0;
+    let a_max = v1 / (0.75 * ramp);
+    let rho = radius / 10.0;
+    let chain_mass = (0.05 * 3.888 * 3.888 + 0.5 + (1.0 + 10.0) / 100.0) / (rho * rho);
+    let (creep, euler) = (1e-3, (friction * wrap).exp());
+    let onset_after_ramp_start = {
+        let (mut t, mut u, mut a_b) = (0.0_f64, 0.0_f64, 0.0_f64);
+        let h = 1e-6;
+        loop {
+            let a_cmd = a_max * 4.0 * t / ramp;
+            let share = 0.5 * (mass * a_cmd + resistance);
+            let tight = take_up / 2.0 + r_return + m_strand * a_b;
+            let grip_law = |loose: f64| loose * (euler - 1.0) * (u / creep).tanh();
+            // F_2 = F_1 - F_grip + m_w a_b, and F_grip follows from F_2:
+            // solved by fixed-point iteration (a contraction: e^(mu alpha) - 1 < 1).
+            let mut grip = 0.0;
+            for _ in 0..50 {
+                grip = grip_law(tight - grip + wrap_mass * a_b);
+            }
+            let a_rim = a_cmd + (share - grip) / chain_mass;
+            a_b = (share + chain_mass * a_cmd + grip - resistance) / (mass + chain_mass);
+            u += h * (a_rim - a_b);
+            t += h;
+            if u >= 3.0 * creep || t > ramp / 4.0 {
+                break t;
+            }
+        }
+    };
+    // The grip limit by the quasi-static creep law alone, for comparison:
+    // F_grip = tanh(3) F_cap, F_grip = c (F_1 + m_w a), c = q / (1 + q),
+    // q = tanh(3) (e^(mu alpha) - 1).
+    let q = 3.0_f64.tanh() * (euler - 1.0);
+    let c = q / (1.0 + q);
+    let a_s = (c * (take_up / 2.0 + r_return) - resistance / 2.0)
+        / (mass / 2.0 - c * (m_strand + wrap_mass));
+    assert!(
+        a_s > 0.0 && a_s < a_max && onset_after_ramp_start < ramp / 4.0,
+        "the hand calculation puts the onset in the ramp's rise"
+    );
+    let quasi_static = a_s * ramp / (4.0 * a_max);
+    assert!(
+        onset_after_ramp_start > quasi_static,
+        "the chain's share delays the slip: {onset_after_ramp_start} s after {quasi_static} s"
+    );
+    let s = common::load_scenario("tests/scenarios/head-tail-amt-slip.conv");
+    let programme = conv_model::programme::Programme::from_scenario(&s).expect("plans");
+    let ramp_start = programme.steps[0].ramp_start;
+    let onset = ramp_start + onset_after_ramp_start;
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
+    let tail = r
+        .summary
+        .drives
+        .iter()
+        .find(|d| d.name == "tail")
+        .expect("a tail drive");
+    let root = tail
+        .first_belt_slip_time
+        .expect("the belt slips on the tail pulley");
+    // The rigid belt against the elastic belt (its stiffness and damping,
+    // the wrap's share of the units' mass): within 2 % of the ramp's rise to
+    // the onset (measured: 1.0 %, 6 ms late).
+    let rise = onset - ramp_start;
+    assert!(
+        (root - onset).abs() <= 0.02 * rise,
+        "tail belt-slip root at {root} s, the hand statics give {onset} s"
+    );
+    // The root lies between outputs, before the first output that shows
+    // the slip and within one output interval of it.
+    let slip_speed = series(&r, "tail.pulley_slip_speed");
+    let dt = r.trace.time[1] - r.trace.time[0];
+    let grip_limit = conv_sim::pulley_slip::GRIP_LIMIT_IN_CREEP_SPEEDS * 1e-3;
+    let sampled = r
+        .trace
+        .time
+        .iter()
+        .zip(&slip_speed)
+        .find(|(_, u)| u.abs() > grip_limit)
+        .map(|(t, _)| *t)
+        .expect("an output with the belt slipping");
+    assert!(
+        root < sampled && sampled - root <= dt + 1e-9,
+        "root {root} s, first sampled slip {sampled} s"
+    );
+    // The head pulley holds.
+    let head = &r.summary.drives[0];
+    assert!(
+        head.first_belt_slip_time.is_none(),
+        "the belt slipped on the head at {:?}",
+        head.first_belt_slip_time
+    );
+}
+
+/// Sets every drive with a clutch of `model` locked or slipping.
+fn set_clutches(model: &mut conv_sim::model::Model, locked: bool) {
+    for k in 0..model.drive_count() {
+        if model.has_clutch(k) {
+            model.mode_mut(k).locked = locked;
+        }
+    }
+}
+
+#[test]
+fn two_amt_drives_jacobian_matches_differences_slipping_and_locked() {
+    for relative in [
+        "tests/scenarios/li2022-tandem-two-amt.conv",
+        "tests/scenarios/head-tail-amt-slip.conv",
+        "tests/scenarios/head-tail-amt-dry.conv",
+    ] {
+        for locked in [false, true] {
+            jacobian_matches_differences_with(relative, &|m| set_clutches(m, locked));
+        }
+    }
+}
+
+#[test]
+fn a_further_dry_clutchs_actuator_is_in_the_band_next_to_its_pulley() {
+    let s = common::load_scenario("tests/scenarios/head-tail-amt-dry.conv");
+    let model = conv_sim::model::Model::new(&s).expect("model builds");
+    let tail = model.layout.drives[1];
+    let actuator = tail
+        .actuator
+        .expect("the tail's dry clutch has an actuator state");
+    // The block is contiguous: the actuator between the output shaft and
+    // the slip, as in the programme drive's block.
+    assert_eq!(actuator, tail.output_speed + 1);
+    assert_eq!(tail.pulley_slip_distance, actuator + 1);
+    let pattern = model.pattern();
+    for row in [
+        tail.motor_speed,
+        tail.input_speed,
+        tail.output_speed,
+        actuator,
+    ] {
+        assert!(
+            pattern.contains(&(row, actuator)),
+            "({row}, {actuator}) in the pattern"
+        );
+        assert!(
+            pattern.contains(&(actuator, row)),
+            "({actuator}, {row}) in the pattern"
+        );
+    }
+    let (upper, lower) = model.bandwidths();
+    let one = conv_sim::model::Model::new(&common::load_scenario(
+        "tests/scenarios/head-tail-amt-slip.conv",
+    ))
+    .expect("model builds");
+    let (u1, l1) = one.bandwidths();
+    // One more state in each block widens the band by one at most.
+    assert!(
+        upper <= u1 + 1 && lower <= l1 + 1,
+        "band {upper}/{lower}, without x_a {u1}/{l1}"
+    );
 }
