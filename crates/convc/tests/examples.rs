@@ -80,6 +80,7 @@ fn the_other_examples_are_clean() {
         "examples/incline-trapezoid/incline-trapezoid.conv",
         "examples/overland/overland-3km.conv",
         "examples/two-drives/head-tail.conv",
+        "examples/two-drives/head-tail-amt.conv",
     ] {
         let (errors, warnings) = codes(rel);
         assert!(

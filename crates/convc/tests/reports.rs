@@ -19,6 +19,7 @@ const SIMULATED: &[&str] = &[
     "examples/incline-trapezoid/incline-trapezoid.conv",
     "examples/variants/short-take-up.conv",
     "examples/two-drives/head-tail.conv",
+    "examples/two-drives/head-tail-amt.conv",
     "examples/variants/winch-take-up.conv",
 ];
 
