@@ -645,3 +645,73 @@ fn a_further_dry_clutchs_actuator_is_in_the_band_next_to_its_pulley() {
         "band {upper}/{lower}, without x_a {u1}/{l1}"
     );
 }
+
+#[test]
+fn two_amt_drives_under_a_curve_start_share_by_their_motors_capacity() {
+    // examples/two-drives/head-tail-amt.conv under a sine start instead of
+    // the segmented programme: the AMT drives stay in the gear whose
+    // designed speed is nearest the target (`curve_gear`), and the TCU's
+    // clutches follow the curve. The head's motor has twice the tail's
+    // breakdown torque at the same gears, so its share of the belt is 2/3
+    // and the tail's 1/3 (`Model::new`): while both clutches slip, the
+    // tail's clutch torque is half the head's but for their own chains'
+    // inertia terms (the tail pulley's 62.5 kg*m^2 is 0.3 % of its share of
+    // the belt at the output shaft) and each drive's own feedback. That
+    // feedback is strong (its gain over the chain's own inertia, k i_g / J,
+    // is hundreds): it holds each rim on the curve, so from rest the split is
+    // the one the belt's stretch between the pulleys gives, and it drifts to
+    // the shares over the first seconds (the ratio measured 0.39 at 1 s,
+    // 0.47 at 2 s, 0.49 at 4 s); the check starts at 5 s.
+    let example = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/two-drives/head-tail-amt.conv");
+    let text = std::fs::read_to_string(&example).expect("example readable");
+    let programme = "start segmented from li2022_programme { }";
+    assert!(text.contains(programme), "the example's start");
+    let curve = text.replace(programme, "start sine { target = 4.32 m/s   time = 60 s }");
+    let path =
+        std::env::temp_dir().join(format!("head-tail-amt-curve-{}.conv", std::process::id()));
+    std::fs::write(&path, curve).expect("temporary file");
+    let checked = conv_sema::check_file(&path).expect("readable");
+    let _ = std::fs::remove_file(&path);
+    let s = checked.scenario.expect("the curve variant lowers");
+    assert!(
+        conv_model::runnable::check(&s).is_empty(),
+        "check accepts two AMT drives under a curve start"
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
+    assert!(
+        r.summary.energy.relative_residual.abs() <= 1e-3,
+        "energy residual {}",
+        r.summary.energy.relative_residual
+    );
+    let head = series(&r, "head.clutch_torque");
+    let tail = series(&r, "tail.clutch_torque");
+    let head_slip = series(&r, "head.clutch_slip");
+    let tail_slip = series(&r, "tail.clutch_slip");
+    let peak = head.iter().map(|t| t.abs()).fold(0.0, f64::max);
+    let (mut compared, mut worst, mut head_impulse, mut tail_impulse) = (0, 0.0_f64, 0.0, 0.0);
+    for i in 0..head.len() {
+        if r.trace.time[i] >= 5.0 && head_slip[i] != 0.0 && tail_slip[i] != 0.0 {
+            compared += 1;
+            worst = worst.max((tail[i] - 0.5 * head[i]).abs());
+            head_impulse += head[i];
+            tail_impulse += tail[i];
+        }
+    }
+    // The belt's modes ring in the split (measured: 20 N*m, 2.8 % of the
+    // half peak, at worst; 0.505 over the curve).
+    assert!(
+        worst <= 0.04 * 0.5 * peak,
+        "tail and half the head's clutch torque differ by {worst} N*m (half peak {} N*m)",
+        0.5 * peak
+    );
+    let ratio = tail_impulse / head_impulse;
+    assert!(
+        (ratio - 0.5).abs() <= 0.02 * 0.5,
+        "over the curve the tail's clutch torque is {ratio} of the head's"
+    );
+    assert!(
+        compared > 100,
+        "{compared} outputs with both clutches slipping"
+    );
+}
