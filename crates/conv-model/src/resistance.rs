@@ -130,6 +130,10 @@ impl SpeedLaw {
 
     /// The factor on a node's running resistance at speed `v`, and its
     /// derivative with respect to `v` (for the Jacobian).
+    // Inlined into conv-sim's right-hand side, which calls it once per
+    // node (without `#[inline]` a non-generic function is not inlined
+    // across crates).
+    #[inline]
     pub fn factor(&self, v: f64) -> (f64, f64) {
         let th = saturating_tanh(v / self.smoothing);
         let dth = (1.0 - th * th) / self.smoothing;
@@ -153,6 +157,7 @@ impl SpeedLaw {
 /// (docs/performance.md). From `|x| = 22` on, `1 - 2/(e^(2|x|) + 1)` rounds
 /// to 1 in double precision (the library itself returns `+-(1 - tiny)`
 /// there), so the result is bit for bit the library's.
+#[inline]
 pub fn saturating_tanh(x: f64) -> f64 {
     if x >= 22.0 {
         1.0
@@ -178,7 +183,16 @@ mod saturating_tanh_tests {
             }
             x += 1.0 / 64.0;
         }
-        for v in [0.0, 1e-300, 0.5, -3.0, 21.999_999, 1e6, -1e300, f64::INFINITY] {
+        for v in [
+            0.0,
+            1e-300,
+            0.5,
+            -3.0,
+            21.999_999,
+            1e6,
+            -1e300,
+            f64::INFINITY,
+        ] {
             assert_eq!(saturating_tanh(v).to_bits(), v.tanh().to_bits(), "x = {v}");
         }
         assert!(saturating_tanh(f64::NAN).is_nan());

@@ -40,6 +40,7 @@ fn band(s: f64, delta: f64) -> f64 {
 }
 
 /// `(phi, psi, psi')`: the elastic stretch, its slope and the slope's slope.
+#[inline]
 pub fn elastic(s: f64, delta: f64) -> (f64, f64, f64) {
     if s >= 0.5 * delta {
         return (s, 1.0, 0.0);
@@ -108,6 +109,7 @@ pub struct ElementForce {
 
 /// The law at stretch `s` and stretch rate `r` for stiffness `k`, damping
 /// `c` and smoothing stretch `delta`.
+#[inline]
 pub fn force(s: f64, r: f64, k: f64, c: f64, delta: f64) -> ElementForce {
     let (phi, psi, dpsi) = elastic(s, delta);
     let e = k * phi;

@@ -877,6 +877,23 @@ impl Model {
 
     /// Node `i`'s displacement; node 0's is the belt's on the drive pulley,
     /// the rim's less the slip (`pulley_slip`).
+    /// Node `i`'s displacement and speed together (`node_x`, `node_v`),
+    /// with one look-up of whether a drive turns it.
+    #[inline]
+    fn node_xv(&self, y: &[f64], i: usize) -> (f64, f64) {
+        match self.layout.node_drive[i] {
+            Some(k) => {
+                let b = &self.layout.drives[k];
+                let rho = self.drive_rho(k);
+                (
+                    rho * y[b.output_angle] - y[b.pulley_slip_distance],
+                    rho * y[b.output_speed] - y[b.pulley_slip_speed],
+                )
+            }
+            None => (y[self.layout.node_x[i]], y[self.layout.node_v[i]]),
+        }
+    }
+
     fn node_x(&self, y: &[f64], i: usize) -> f64 {
         match self.layout.node_drive[i] {
             Some(k) => {
@@ -1542,42 +1559,43 @@ impl Model {
         let mut slopes = std::mem::take(&mut self.slope_buf);
         let mut stretches = std::mem::take(&mut self.stretch_buf);
         let mut damping_power = 0.0;
-        let carriage = match (self.layout.carriage, self.take_up) {
-            (Some((cy, cv)), TakeUpModel::Gravity { element, .. }) => Some((element, cy, cv)),
-            _ => None,
+        // The carriage's element, or none (an index no element has): one
+        // comparison per element instead of matching an option.
+        let (carriage_element, cy, cv) = match (self.layout.carriage, self.take_up) {
+            (Some((cy, cv)), TakeUpModel::Gravity { element, .. }) => (element, cy, cv),
+            _ => (usize::MAX, 0, 0),
         };
-        // Each node's displacement and speed (`node_x`, `node_v`: a driven
-        // node's from its drive's pulley) is looked up once and carried to
-        // the next element.
-        let (x0, v0) = (self.node_x(y, 0), self.node_v(y, 0));
+        // Each node's displacement and speed (`node_xv`: a driven node's from
+        // its drive's pulley) is looked up once and carried to the next
+        // element.
+        let (x0, v0) = self.node_xv(y, 0);
         let (mut x_here, mut v_here) = (x0, v0);
-        for (j, ((slot, slope), stretch)) in buf
+        let parameters = self
+            .pre_extension
+            .iter()
+            .zip(&self.stiffness)
+            .zip(&self.damping)
+            .zip(&self.slack_stretch);
+        for (j, (((slot, slope), stretch), (((&pre, &k), &c), &delta))) in buf
             .iter_mut()
             .zip(slopes.iter_mut())
             .zip(stretches.iter_mut())
+            .zip(parameters)
             .enumerate()
             .take(n)
         {
             let (x_next, v_next) = if j + 1 == n {
                 (x0, v0)
             } else {
-                (self.node_x(y, j + 1), self.node_v(y, j + 1))
+                self.node_xv(y, j + 1)
             };
-            let mut s = x_here - x_next + self.pre_extension[j];
+            let mut s = x_here - x_next + pre;
             let mut r = v_here - v_next;
-            if let Some((element, cy, cv)) = carriage {
-                if element == j {
-                    s += 2.0 * y[cy];
-                    r += 2.0 * y[cv];
-                }
+            if j == carriage_element {
+                s += 2.0 * y[cy];
+                r += 2.0 * y[cv];
             }
-            let f = crate::element_law::force(
-                s,
-                r,
-                self.stiffness[j],
-                self.damping[j],
-                self.slack_stretch[j],
-            );
+            let f = crate::element_law::force(s, r, k, c, delta);
             *slot = f.tension;
             *slope = (f.by_stretch, f.by_rate);
             *stretch = s;
