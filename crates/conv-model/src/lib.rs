@@ -3,6 +3,7 @@
 pub mod curves;
 pub mod design;
 pub mod drive;
+pub mod load_sharing;
 pub mod modal;
 pub mod pipeline;
 pub mod programme;

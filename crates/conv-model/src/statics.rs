@@ -41,9 +41,29 @@ pub fn rest_tensions(ring: &Ring, take_up: &TakeUp) -> Vec<f64> {
 /// take-up either holds its element at `F_t / 2` (gravity) or keeps the
 /// loop's total stretch at its value at rest (fixed).
 pub fn running_tensions(ring: &Ring, take_up: &TakeUp, accel: f64) -> Vec<f64> {
+    running_tensions_with_drives(ring, take_up, accel, &[])
+}
+
+/// [`running_tensions`] with further drives pulling: `drive_forces` lists
+/// `(node, F_k)`, each further drive's pulley node and the tension
+/// difference `F_k = T_k - T_(k-1)` its pulley puts into the belt (N; a
+/// `conv_model::load_sharing` split). At such a node the balance reads
+/// `T_(k-1) = T_k - F_k`; the programme drive (node 0) closes the loop and
+/// takes the rest. An entry for node 0 is ignored.
+pub fn running_tensions_with_drives(
+    ring: &Ring,
+    take_up: &TakeUp,
+    accel: f64,
+    drive_forces: &[(usize, f64)],
+) -> Vec<f64> {
     let profile = walk(ring, |i| {
         let node = &ring.nodes[i];
-        node.resistance + node.gravity_force + node.mass * accel
+        let pull: f64 = drive_forces
+            .iter()
+            .filter(|(n, _)| *n == i)
+            .map(|(_, f)| f)
+            .sum();
+        node.resistance + node.gravity_force + node.mass * accel - pull
     });
     let level = match take_up {
         // A winch holds its set tension once its loop has settled, as the

@@ -197,6 +197,7 @@ fn slip_margin_of_the_papers_own_parameters() {
         accel: 0.18,
         friction: 0.35,
         wrap: PI,
+        share: 1.0,
     };
     // By hand: m_b a = 44,922.78 N, so F_1 - F_2 = 95,741.78 N and
     // F_1 = 129,011.78 N. e^(0.35 pi) = e^1.099557 = 3.002837, so the capacity

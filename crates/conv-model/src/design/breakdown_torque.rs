@@ -15,7 +15,8 @@
 //! it; without a clutch the rotor accelerates with the belt and adds
 //! J_m i_g w_o_dot. A curve start is checked at every point of the curve.
 
-use super::{accel, gear_plan, nm, rot_damping, rpm, secs, speed, BeltLoad};
+use super::{accel, gear_plan, nm, num, rot_damping, rpm, secs, speed, BeltLoad};
+use crate::load_sharing::{self, OperatingPoint, ShareLaw};
 use crate::curves::{classical_accel, classical_speed};
 use crate::drive::{ClutchModel, DriveParams};
 use conv_sema::scenario::{Drive, Motor, Scenario, Start, Val};
@@ -85,6 +86,9 @@ pub fn available_torque(d: &Drive) -> (Val, &'static str) {
 /// One operating point that needs more than the motor has.
 struct Shortfall {
     what: String,
+    /// The drive's share of the belt's load at this point (1 alone).
+    share: f64,
+    law: ShareLaw,
     ramp: Val,
     i_g: Option<Val>,
     a: f64,
@@ -92,10 +96,33 @@ struct Shortfall {
     need: TorqueNeed,
 }
 
+/// Drive `drive`'s part of the belt's load at `point`: the whole load scaled
+/// by its share of the drive force (`load_sharing`, the split that loads it
+/// most where the law leaves the split open), and the law; `None` where the
+/// drive's torque is not a need (off, or an induction motor whose torque is
+/// its curve's and so never above its breakdown torque). The fraction
+/// and the law come with it.
+pub fn drive_load(
+    s: &Scenario,
+    load: &BeltLoad,
+    point: OperatingPoint,
+    drive: usize,
+) -> Option<(BeltLoad, f64, ShareLaw)> {
+    let splits = load_sharing::splits(s, load, point);
+    let split = load_sharing::judging_split(&splits, drive)?;
+    match split.share(drive)?.law {
+        ShareLaw::Off | ShareLaw::Kloss => None,
+        law => {
+            let fraction = split.fraction(drive);
+            Some((load.scaled(fraction), fraction, law))
+        }
+    }
+}
+
 pub fn check(s: &Scenario) -> Vec<Diagnostic> {
-    let load = BeltLoad::of(s);
+    let whole = BeltLoad::of(s);
     let mut out = Vec::new();
-    for d in &s.drives {
+    for (index, d) in s.drives.iter().enumerate() {
         // Drive parameters the schema refuses were reported there.
         let Ok(params) = DriveParams::from_scenario(d) else {
             continue;
@@ -118,9 +145,19 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
                         None => None,
                     };
                     let v = p.plateau_end_speed();
+                    let point = OperatingPoint {
+                        time: p.start + 0.75 * p.ramp.si,
+                        accel: p.a_max,
+                        speed: v,
+                    };
+                    let Some((load, share, law)) = drive_load(s, &whole, point, index) else {
+                        continue;
+                    };
                     let need = torque_need(&load, &params, i_g.map_or(1.0, |g| g.si), p.a_max, v);
                     if need.total() > available.si {
                         short.push(Shortfall {
+                            share,
+                            law,
                             what: format!("gear {}", p.gear),
                             ramp: p.ramp,
                             i_g,
@@ -138,21 +175,30 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
                 // A curve start runs in one gear (see `curve_gear`).
                 let i_g = super::curve_gear(d, c.target_speed.si);
                 let worst = (0..=CURVE_SAMPLES)
-                    .map(|i| {
+                    .filter_map(|i| {
                         let t = c.time.si * i as f64 / CURVE_SAMPLES as f64;
                         let a = classical_accel(c.kind, c.target_speed.si, c.time.si, t);
                         let v = classical_speed(c.kind, c.target_speed.si, c.time.si, t);
-                        (
+                        let point = OperatingPoint {
+                            time: t,
+                            accel: a,
+                            speed: v,
+                        };
+                        let (load, share, law) = drive_load(s, &whole, point, index)?;
+                        Some((
                             t,
                             a,
                             v,
                             torque_need(&load, &params, i_g.map_or(1.0, |g| g.si), a, v),
-                        )
+                            (share, law),
+                        ))
                     })
                     .max_by(|x, y| x.3.total().total_cmp(&y.3.total()));
-                if let Some((t, a, v, need)) = worst {
+                if let Some((t, a, v, need, (share, law))) = worst {
                     if need.total() > available.si {
                         short.push(Shortfall {
+                            share,
+                            law,
                             what: format!("the {} curve at t = {}", c.kind.name(), secs(t)),
                             ramp: c.time,
                             i_g,
@@ -298,6 +344,15 @@ fn report(
         nm(n.total()),
         nm(available.si)
     ));
+    if s.drives.len() > 1 {
+        note.push_str(&format!(
+            "; {} drives share the belt's load, and `{}` carries share {} of it there ({})",
+            s.drives.len(),
+            d.name,
+            num(worst.share, 3),
+            worst.law.describe()
+        ));
+    }
     if short.len() > 1 {
         let list: Vec<String> = short
             .iter()
@@ -316,7 +371,7 @@ fn motor_rotor_span(d: &Drive) -> Span {
 }
 
 /// The head drive's need in every gear of a segmented start, for reports:
-/// (gear, need, available).
+/// (gear, need, available), with its share of the belt's load.
 pub fn gear_needs(s: &Scenario) -> Vec<(usize, TorqueNeed, f64)> {
     let Some((_, d)) = s.programme_drive() else {
         return Vec::new();
@@ -325,17 +380,23 @@ pub fn gear_needs(s: &Scenario) -> Vec<(usize, TorqueNeed, f64)> {
         return Vec::new();
     };
     let available = available_torque(d).0.si;
-    let load = BeltLoad::of(s);
+    let whole = BeltLoad::of(s);
+    let Some((index, _)) = s.programme_drive() else {
+        return Vec::new();
+    };
     gear_plan(s)
         .iter()
         .filter(|p| p.ramp.si > 0.0)
         .map(|p| {
             let i_g = p.ratio.si;
-            (
-                p.gear,
-                torque_need(&load, &params, i_g, p.a_max, p.plateau_end_speed()),
-                available,
-            )
+            let v = p.plateau_end_speed();
+            let point = OperatingPoint {
+                time: p.start + 0.75 * p.ramp.si,
+                accel: p.a_max,
+                speed: v,
+            };
+            let load = drive_load(s, &whole, point, index).map_or(whole, |(l, _, _)| l);
+            (p.gear, torque_need(&load, &params, i_g, p.a_max, v), available)
         })
         .collect()
 }

@@ -40,17 +40,28 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     if capacity >= p.motor.max_torque() {
         return Vec::new();
     }
-    let load = BeltLoad::of(s);
-    let feed_forward = p.feed_forward(load.mass);
-    let belt_force = load.resistance + load.lift;
+    let whole = BeltLoad::of(s);
+    let Some((index, _)) = s.programme_drive() else {
+        return Vec::new();
+    };
     let rho = p.rim_per_output_radian();
-    // The first gear whose designed speed the clutch cannot hold.
+    // The first gear whose designed speed the clutch cannot hold, with the
+    // programme drive's settled share of the belt's load at that speed.
     let short = programme.steps.iter().find_map(|step| {
+        let point = crate::load_sharing::OperatingPoint {
+            time: step.hold_end,
+            accel: 0.0,
+            speed: step.designed_speed,
+        };
+        let load = super::breakdown_torque::drive_load(s, &whole, point, index)
+            .map_or(whole, |(l, _, _)| l);
+        let feed_forward = p.feed_forward(load.mass);
+        let belt_force = load.resistance + load.lift;
         let output_speed = step.designed_speed / rho;
         let hold = feed_forward.clutch_torque(step.ratio, 0.0, output_speed, belt_force);
-        (hold > capacity).then_some((step, hold))
+        (hold > capacity).then_some((step, hold, load))
     });
-    let Some((step, hold)) = short else {
+    let Some((step, hold, load)) = short else {
         return Vec::new();
     };
     let (span, what) = match clutch {

@@ -9,10 +9,13 @@
 //! - The start programme belongs to the head drive (the drive at the head
 //!   pulley, else the first drive): its motor's rated speed and its gearbox
 //!   and reducer set the designed belt speed of every gear.
-//! - With several drives, the belt's load (mass, resistance, lift) is shared
-//!   equally among them. The static checks cannot know the real split, which
-//!   depends on the drives' controllers; an equal split is the design intent
-//!   of identical drives.
+//! - With several drives, each check that concerns one drive's pulley, motor
+//!   or chain judges every drive with its own share of the belt's load, the
+//!   one `load_sharing::splits` gives for the run's load-sharing law
+//!   (master-follower, droop, an induction motor's curve, start delays), and
+//!   names that drive. Where the law leaves the split undetermined (two speed
+//!   loops without droop) each drive is judged on the split that loads it
+//!   most.
 //! - Gear 1's ramp starts at t = 0 (T_s1 = 0 in eq. 5); each later ramp starts
 //!   after the previous ramp, its hold and one full shift sequence.
 
@@ -168,40 +171,7 @@ pub fn gear_plan(s: &Scenario) -> Vec<GearPlan> {
     plan
 }
 
-/// Share of the belt's load each drive carries (see the module docs).
-pub fn load_share(s: &Scenario) -> f64 {
-    1.0 / s.drives.len().max(1) as f64
-}
-
-/// The share of the belt's load one drive carries.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BeltLoad {
-    /// Every mass of the loop, kg.
-    pub mass: f64,
-    /// Running resistance F_f, N.
-    pub resistance: f64,
-    /// Gravity against travel on inclined segments, N.
-    pub lift: f64,
-}
-
-impl BeltLoad {
-    /// One drive's share of the scenario's belt load (see the module docs).
-    pub fn of(s: &Scenario) -> BeltLoad {
-        let r = crate::ring::discretise(s);
-        let share = load_share(s);
-        BeltLoad {
-            mass: share * s.belt.total_mass(),
-            resistance: share * r.total_resistance(),
-            lift: share * lift_force(&r),
-        }
-    }
-}
-
-/// Total force along the belt that gravity adds against travel, N (the
-/// lift forces of inclined segments; zero on a level belt).
-pub fn lift_force(ring: &crate::ring::Ring) -> f64 {
-    ring.nodes.iter().map(|n| n.gravity_force).sum()
-}
+pub use crate::load_sharing::{lift_force, BeltLoad};
 
 /// True for a positive number; false for zero, negatives and NaN, so that a
 /// NaN input is reported rather than silently passed.

@@ -22,14 +22,25 @@
 //!   the slip, and its slip verdict fails the run).
 //! - The least friction coefficient that holds: mu_min = ln(F_1 / F_2) / alpha.
 //!
-//! With several drives the split of the load between them is not known
-//! statically; the loose side is then the take-up's strand tension.
+//! Several drives. Each drive's pulley is judged with its own share
+//! `F_k` of the drive force, the split `load_sharing::splits` gives for the
+//! run's load-sharing law, and with the side tensions the same loop statics
+//! give at its own pulley when every further drive pulls its share at its
+//! node (`statics::running_tensions_with_drives`): the tight side is the
+//! element arriving at the pulley, the loose side `F_2` the one leaving it,
+//! and the margin is `F_2 (e^(mu alpha) - 1) / F_k`. The split changes where
+//! a further drive switches on, so besides the peak the check looks at each
+//! `start_delay` inside the start, just before the drive starts (the others
+//! carry its share) and as it starts, and reports each drive at its least
+//! margin. One drive keeps the peak alone, with `F_k` the whole force.
 
-use super::{accel, gear_plan, kn, num};
-use crate::curves::peak_accel;
+use super::{accel, gear_plan, kn, num, BeltLoad};
+use crate::curves::peak_accel_at;
 use crate::drive::euler_eytelwein_capacity;
+use crate::load_sharing::{self, LoadSplit, OperatingPoint, ShareLaw};
+use crate::ring::Ring;
 use crate::{ring, statics};
-use conv_sema::scenario::{BeltElement, Scenario, Start, TakeUp};
+use conv_sema::scenario::{BeltElement, Drive, Scenario, Start, TakeUp};
 use conv_syntax::{Diagnostic, Span};
 use conv_units::sig;
 
@@ -60,12 +71,16 @@ pub struct SlipBudget {
     pub friction: f64,
     /// alpha, rad.
     pub wrap: f64,
+    /// The part of the belt's drive force this drive's pulley transmits,
+    /// `F_k / (F_f + F_lift + m_b a)` (`load_sharing`): 1 for the only drive.
+    pub share: f64,
 }
 
 impl SlipBudget {
-    /// F_1 - F_2 the start needs, N.
+    /// F_1 - F_2 the start needs of this pulley: its share of
+    /// `F_f + F_lift + m_b a`, N.
     pub fn drive_force(&self) -> f64 {
-        self.resistance + self.lift + self.mass * self.accel
+        self.share * (self.resistance + self.lift + self.mass * self.accel)
     }
 
     /// F_1, N.
@@ -127,33 +142,55 @@ impl SlipBudget {
     }
 }
 
-/// The loose side F_2 at belt acceleration `accel`, N, from the loop's
-/// statics (see the module documentation); the take-up's strand tension
-/// with several drives.
-pub fn loose_side(s: &Scenario, accel: f64) -> f64 {
-    if s.drives.len() != 1 {
-        return s.take_up.strand_tension();
+/// The tensions of drive `drive`'s two sides, `(tight, loose)`, N, when the
+/// drives pull as `split` says: the loop's statics at the split's
+/// acceleration with every further drive's force at its node.
+pub fn pulley_sides(s: &Scenario, ring: &Ring, split: &LoadSplit, drive: usize) -> Option<(f64, f64)> {
+    let node = ring.drive_node(drive)?;
+    let forces: Vec<(usize, f64)> = split
+        .shares
+        .iter()
+        .filter_map(|d| Some((ring.drive_node(d.drive)?, d.force)))
+        .filter(|(n, _)| *n != 0)
+        .collect();
+    let tensions =
+        statics::running_tensions_with_drives(ring, &s.take_up, split.point.accel, &forces);
+    let n = tensions.len();
+    if n == 0 {
+        return None;
     }
-    let r = ring::discretise(s);
-    let tensions = statics::running_tensions(&r, &s.take_up, accel);
-    tensions
-        .last()
-        .copied()
-        .unwrap_or_else(|| s.take_up.strand_tension())
+    Some((tensions[node], tensions[(node + n - 1) % n]))
 }
 
 /// Where the designed peak acceleration comes from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PeakSource {
-    /// "gear 1" or "sine curve".
+    /// "gear 1" or "sine curve"; for a moment at a start delay, "moment
+    /// before drive `tail` starts (t = 5 s)".
     pub what: String,
     pub span: Span,
+    /// The designed peak (false for a moment at a start delay).
+    pub is_peak: bool,
 }
 
-/// The head drive's slip budget and where its peak acceleration comes from.
-pub fn slip_budget(s: &Scenario) -> Option<(SlipBudget, PeakSource)> {
-    let (_, d) = s.programme_drive()?;
-    let (a, source) = match &s.start {
+impl PeakSource {
+    /// "gear 1 peak", "sine curve peak", or the start-delay moment.
+    pub fn moment(&self) -> String {
+        if self.is_peak {
+            format!("{} peak", self.what)
+        } else {
+            self.what.clone()
+        }
+    }
+}
+
+/// The moments of the start at which the drives' pulleys are judged: the
+/// designed peak acceleration (the largest plateau of a segmented start,
+/// the peak of a curve) and, with several drives, each further drive's
+/// `start_delay` inside the start, just before and as it switches on.
+pub fn judged_points(s: &Scenario) -> Vec<(OperatingPoint, PeakSource)> {
+    let mut points = Vec::new();
+    match &s.start {
         Start::Segmented(seg) => {
             let plan = gear_plan(s);
             let best = plan
@@ -161,51 +198,183 @@ pub fn slip_budget(s: &Scenario) -> Option<(SlipBudget, PeakSource)> {
                 .filter(|p| p.ramp.si > 0.0 && p.a_max.is_finite())
                 .max_by(|a, b| a.a_max.total_cmp(&b.a_max));
             match best {
-                Some(p) => (
-                    p.a_max,
+                // The plateau runs from a quarter to three quarters of the
+                // ramp (eq. 5, N = 4); the drives on at its start carry it.
+                Some(p) => points.push((
+                    OperatingPoint {
+                        time: p.start + 0.25 * p.ramp.si,
+                        accel: p.a_max,
+                        speed: p.v_start + 0.125 * p.a_max * p.ramp.si,
+                    },
                     PeakSource {
                         what: format!("gear {}", p.gear),
                         span: p.ramp.span,
+                        is_peak: true,
                     },
-                ),
-                None => (
-                    0.0,
+                )),
+                None => points.push((
+                    OperatingPoint {
+                        time: 0.0,
+                        accel: 0.0,
+                        speed: 0.0,
+                    },
                     PeakSource {
                         what: "no ramp".to_string(),
                         span: seg.span,
+                        is_peak: true,
                     },
-                ),
+                )),
             }
         }
         Start::Curve(c) => {
-            let a = if c.time.si > 0.0 {
-                peak_accel(c.kind, c.target_speed.si, c.time.si)
+            let (a, at) = if c.time.si > 0.0 {
+                let peak = peak_accel_at(c.kind, c.target_speed.si, c.time.si);
+                (peak.value, peak.at)
+            } else {
+                (0.0, 0.0)
+            };
+            let v = if c.time.si > 0.0 {
+                crate::curves::classical_speed(c.kind, c.target_speed.si, c.time.si, at)
             } else {
                 0.0
             };
-            (
-                a,
+            points.push((
+                OperatingPoint {
+                    time: at,
+                    accel: a,
+                    speed: v,
+                },
                 PeakSource {
                     what: format!("{} curve", c.kind.name()),
                     span: c.time.span,
+                    is_peak: true,
                 },
-            )
+            ));
         }
+    }
+    if s.drives.len() < 2 {
+        return points;
+    }
+    let Ok(programme) = crate::programme::Programme::from_scenario(s) else {
+        return points;
     };
-    let load = super::BeltLoad::of(s);
-    Some((
-        SlipBudget {
-            loose: loose_side(s, a),
-            strand: s.take_up.strand_tension(),
-            resistance: load.resistance,
-            lift: load.lift,
-            mass: load.mass,
-            accel: a,
-            friction: d.pulley.friction.si,
-            wrap: d.pulley.wrap.si,
-        },
-        source,
-    ))
+    for d in &s.drives {
+        let t = d.start_delay.si;
+        if !(t > 0.0 && t < programme.end_of_start) {
+            continue;
+        }
+        let accel = programme.accel(t);
+        let speed = programme.speed(t);
+        // Just before: the simulator switches a drive on at `t >= delay`.
+        let before = t - 1e-9 * t.max(1.0);
+        for (time, when) in [(before, "moment before"), (t, "moment")] {
+            points.push((
+                OperatingPoint { time, accel, speed },
+                PeakSource {
+                    what: format!("{when} drive `{}` starts (t = {})", d.name, super::secs(t)),
+                    span: d.start_delay.span,
+                    is_peak: false,
+                },
+            ));
+        }
+    }
+    points
+}
+
+/// Drive `drive`'s slip budget at one operating point of `split`.
+fn budget_at(
+    s: &Scenario,
+    ring: &Ring,
+    load: &BeltLoad,
+    split: &LoadSplit,
+    drive: usize,
+) -> Option<SlipBudget> {
+    let d = s.drives.get(drive)?;
+    let (_, loose) = pulley_sides(s, ring, split, drive)?;
+    Some(SlipBudget {
+        loose,
+        strand: s.take_up.strand_tension(),
+        resistance: load.resistance,
+        lift: load.lift,
+        mass: load.mass,
+        accel: split.point.accel,
+        friction: d.pulley.friction.si,
+        wrap: d.pulley.wrap.si,
+        share: split.fraction(drive),
+    })
+}
+
+/// One drive's slip budget at its least margin over the judged points
+/// (`judged_points`), with the law that gave its share.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DriveSlip {
+    /// Index into `Scenario::drives`.
+    pub drive: usize,
+    pub budget: SlipBudget,
+    pub source: PeakSource,
+    pub law: ShareLaw,
+    /// The split the budget was read from.
+    pub split: LoadSplit,
+}
+
+/// Every drive's slip budget at its least margin, in loop order.
+pub fn drive_slips(s: &Scenario) -> Vec<DriveSlip> {
+    let ring = ring::discretise(s);
+    let load = BeltLoad::of_ring(s, &ring);
+    let points: Vec<(Vec<LoadSplit>, PeakSource)> = judged_points(s)
+        .into_iter()
+        .map(|(point, source)| (load_sharing::splits(s, &load, point), source))
+        .collect();
+    let mut out = Vec::new();
+    for placed in s.drives_in_loop() {
+        let mut worst: Option<DriveSlip> = None;
+        for (splits, source) in &points {
+            let Some(split) = load_sharing::judging_split(splits, placed.index) else {
+                continue;
+            };
+            let Some(budget) = budget_at(s, &ring, &load, split, placed.index) else {
+                continue;
+            };
+            let law = split
+                .share(placed.index)
+                .map_or(ShareLaw::Alone, |d| d.law);
+            if worst
+                .as_ref()
+                .is_none_or(|w| budget.margin() < w.budget.margin())
+            {
+                worst = Some(DriveSlip {
+                    drive: placed.index,
+                    budget,
+                    source: source.clone(),
+                    law,
+                    split: split.clone(),
+                });
+            }
+        }
+        out.extend(worst);
+    }
+    out
+}
+
+/// The programme drive's slip budget and where its peak acceleration comes
+/// from.
+pub fn slip_budget(s: &Scenario) -> Option<(SlipBudget, PeakSource)> {
+    let (index, _) = s.programme_drive()?;
+    drive_slips(s)
+        .into_iter()
+        .find(|d| d.drive == index)
+        .map(|d| (d.budget, d.source))
+}
+
+/// Drive `drive`'s budget in settled running at the programme's final speed
+/// with every drive on (`load_sharing::settled_point`).
+pub fn settled_budget(s: &Scenario, drive: usize) -> Option<SlipBudget> {
+    let ring = ring::discretise(s);
+    let load = BeltLoad::of_ring(s, &ring);
+    let point = load_sharing::settled_point(s)?;
+    let splits = load_sharing::splits(s, &load, point);
+    let split = load_sharing::judging_split(&splits, drive)?;
+    budget_at(s, &ring, &load, split, drive)
 }
 
 /// The spans that set the belt's resistance: the total, or the segments'
@@ -220,22 +389,37 @@ pub(crate) fn resistance_spans(s: &Scenario) -> Vec<Span> {
 }
 
 pub fn check(s: &Scenario) -> Vec<Diagnostic> {
-    let Some((_, d)) = s.programme_drive() else {
-        return Vec::new();
-    };
-    let Some((b, source)) = slip_budget(s) else {
-        return Vec::new();
-    };
+    drive_slips(s)
+        .iter()
+        .filter_map(|slip| {
+            let d = s.drives.get(slip.drive)?;
+            report(s, d, slip)
+        })
+        .collect()
+}
+
+/// The diagnostic for one drive's pulley, if its least margin is below the
+/// required one.
+fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
+    let b = slip.budget;
+    let source = &slip.source;
     let limit = s.limits.min_slip_margin;
     let margin = b.margin();
     if margin >= limit.si {
-        return Vec::new();
+        return None;
     }
+    // With one drive its loose side is the take-up's strand; with several
+    // the loose side of each pulley follows from the loop's statics.
+    let on_pulley = if s.drives.len() > 1 {
+        format!(" on `{}`'s loose side", d.name)
+    } else {
+        " per strand".to_string()
+    };
     let (take_up_span, take_up_text, take_up_what) = match &s.take_up {
         TakeUp::Gravity { force, .. } => (
             force.span,
             format!(
-                "take-up force {} gives F_2 = {} per strand",
+                "take-up force {} gives F_2 = {}{on_pulley}",
                 kn(force.si),
                 kn(b.loose)
             ),
@@ -244,7 +428,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
         TakeUp::Winch { set_tension, .. } => (
             set_tension.span,
             format!(
-                "winch set tension {} gives F_2 = {} per strand",
+                "winch set tension {} gives F_2 = {}{on_pulley}",
                 kn(set_tension.si),
                 kn(b.loose)
             ),
@@ -266,19 +450,19 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     let slips = margin < 1.0;
     let message = if slips {
         format!(
-            "drive `{}` would slip at the {} peak: slip margin {} (the pulley holds {} of the {} needed)",
+            "drive `{}` would slip at the {}: slip margin {} (the pulley holds {} of the {} needed)",
             d.name,
-            source.what,
+            source.moment(),
             num(margin, 3),
             kn(b.capacity()),
             kn(b.drive_force())
         )
     } else {
         format!(
-            "drive `{}` has slip margin {} at the {} peak, below the required {}",
+            "drive `{}` has slip margin {} at the {}, below the required {}",
             d.name,
             num(margin, 3),
-            source.what,
+            source.moment(),
             num(limit.si, 3)
         )
     };
@@ -292,8 +476,8 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
         "no friction coefficient holds without loose-side tension".to_string()
     };
     let lengthen = match &s.start {
-        Start::Segmented(_) => format!("lengthen {}'s ramp", source.what),
-        Start::Curve(_) => "lengthen the start".to_string(),
+        Start::Segmented(_) if source.is_peak => format!("lengthen {}'s ramp", source.what),
+        _ => "lengthen the start".to_string(),
     };
     let raise = match &s.take_up {
         TakeUp::Gravity { .. } => {
@@ -344,7 +528,11 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
         .with_secondary(take_up_span, take_up_text)
         .with_secondary(
             source.span,
-            format!("{} sets the peak {}", source.what, accel(b.accel)),
+            if source.is_peak {
+                format!("{} sets the peak {}", source.what, accel(b.accel))
+            } else {
+                format!("the start's acceleration is {} then", accel(b.accel))
+            },
         );
     for span in resistance_spans(s) {
         diag = diag.with_secondary(span, format!("resistance F_f = {}", kn(b.resistance)));
@@ -373,10 +561,29 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
         num(mu_min, 3)
     ));
     if s.drives.len() > 1 {
+        // The split behind this drive's share, drive by drive.
+        let shares: Vec<String> = slip
+            .split
+            .shares
+            .iter()
+            .filter_map(|share| {
+                let other = s.drives.get(share.drive)?;
+                Some(format!(
+                    "`{}` {} ({})",
+                    other.name,
+                    kn(share.force),
+                    share.law.describe()
+                ))
+            })
+            .collect();
         note.push_str(&format!(
-            "; the belt's load is shared equally by {} drives",
-            s.drives.len()
+            "; {} drives share F_f + F_lift + m_b a = {}: {}; this pulley carries share {} of it, F_1 - F_2 = {}",
+            s.drives.len(),
+            kn(slip.split.belt_force),
+            shares.join(", "),
+            num(b.share, 3),
+            kn(b.drive_force())
         ));
     }
-    vec![diag.with_help(help).with_note(note)]
+    Some(diag.with_help(help).with_note(note))
 }

@@ -20,45 +20,51 @@
 //! tension that holds, `T_set + (F_f + F_lift) / (e^(mu alpha) - 1) - F_2`,
 //! is in the help.
 
-use super::pulley_slip::{loose_side, SlipBudget};
-use super::{kn, num, BeltLoad};
+use super::pulley_slip::{settled_budget, SlipBudget};
+use super::{kn, num};
 use conv_sema::scenario::{Scenario, TakeUp};
 use conv_syntax::Diagnostic;
 use conv_units::sig;
 
 pub const CODE: &str = "conv::design::winch_set_tension";
 
-/// The head drive's force balance in steady running with the winch's set
-/// tension; `None` without a winch take-up or a drive.
+/// Each drive's force balance in steady running with the winch's set
+/// tension, in loop order: its settled share of `F_f + F_lift`
+/// (`load_sharing`) against the loose side the loop's statics give at its
+/// pulley. Empty without a winch take-up.
+pub fn running_budgets(s: &Scenario) -> Vec<(usize, SlipBudget)> {
+    if !matches!(s.take_up, TakeUp::Winch { .. }) {
+        return Vec::new();
+    }
+    s.drives_in_loop()
+        .iter()
+        .filter_map(|p| Some((p.index, settled_budget(s, p.index)?)))
+        .collect()
+}
+
+/// The programme drive's budget in steady running (`running_budgets`).
 pub fn running_budget(s: &Scenario) -> Option<SlipBudget> {
-    let TakeUp::Winch { set_tension, .. } = &s.take_up else {
-        return None;
-    };
-    let (_, d) = s.programme_drive()?;
-    let load = BeltLoad::of(s);
-    Some(SlipBudget {
-        loose: loose_side(s, 0.0),
-        strand: set_tension.si,
-        resistance: load.resistance,
-        lift: load.lift,
-        mass: load.mass,
-        accel: 0.0,
-        friction: d.pulley.friction.si,
-        wrap: d.pulley.wrap.si,
-    })
+    let (index, _) = s.programme_drive()?;
+    running_budgets(s)
+        .into_iter()
+        .find(|(k, _)| *k == index)
+        .map(|(_, b)| b)
 }
 
 pub fn check(s: &Scenario) -> Vec<Diagnostic> {
-    let Some(b) = running_budget(s) else {
-        return Vec::new();
-    };
-    let (TakeUp::Winch { set_tension, .. }, Some((_, d))) = (&s.take_up, s.programme_drive())
-    else {
-        return Vec::new();
+    running_budgets(s)
+        .into_iter()
+        .filter_map(|(k, b)| report(s, k, &b))
+        .collect()
+}
+
+fn report(s: &Scenario, drive: usize, b: &SlipBudget) -> Option<Diagnostic> {
+    let (TakeUp::Winch { set_tension, .. }, Some(d)) = (&s.take_up, s.drives.get(drive)) else {
+        return None;
     };
     let margin = b.margin();
     if margin >= 1.0 {
-        return Vec::new();
+        return None;
     }
     let message = format!(
         "the winch's set tension {} is too low for drive `{}` to hold the belt running at speed: the pulley holds {} of the {} needed (margin {})",
@@ -74,7 +80,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
         kn(b.loose_for_margin(1.0)),
         num(b.mu_for_margin(1.0), 3)
     );
-    let note = format!(
+    let mut note = format!(
         "inputs: T_set = {} -> F_2 = {} in steady running, F_f = {}, F_lift = {}, mu = {}, alpha = {} rad; capacity F_2 (e^(mu alpha) - 1) = {}",
         kn(set_tension.si),
         kn(b.loose),
@@ -84,7 +90,15 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
         sig(b.wrap, 4),
         kn(b.capacity())
     );
-    vec![Diagnostic::error(CODE, message)
+    if s.drives.len() > 1 {
+        note.push_str(&format!(
+            "; {} drives share F_f + F_lift, and `{}` carries share {} of it settled (load_sharing)",
+            s.drives.len(),
+            d.name,
+            num(b.share, 3)
+        ));
+    }
+    Some(Diagnostic::error(CODE, message)
         .with_primary(
             set_tension.span,
             format!("holds F_2 = {} per strand", kn(b.loose)),
@@ -94,5 +108,5 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
             format!("mu = {} holds {}", num(b.friction, 3), kn(b.capacity())),
         )
         .with_help(help)
-        .with_note(note)]
+        .with_note(note))
 }
