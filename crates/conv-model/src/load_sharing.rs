@@ -145,7 +145,7 @@ impl ShareLaw {
     pub fn describe(&self) -> String {
         match self {
             ShareLaw::Alone => "the only drive".to_string(),
-            ShareLaw::Closing => "closes the balance (follows the programme)".to_string(),
+            ShareLaw::Closing => "speed control, takes the rest".to_string(),
             ShareLaw::Follower { ratio } => {
                 format!(
                     "master-follower, torque_ratio {}",
@@ -314,7 +314,8 @@ pub fn splits(s: &Scenario, load: &BeltLoad, point: OperatingPoint) -> Vec<LoadS
         let eta_r = params.reducer.efficiency;
         let inertia = params.output_side_inertia()
             + eta_g * i_g * i_g * (params.gearbox.input_inertia + params.motor_inertia);
-        let damping = params.gearbox.output_damping + eta_g * i_g * i_g * params.gearbox.input_damping;
+        let damping =
+            params.gearbox.output_damping + eta_g * i_g * i_g * params.gearbox.input_damping;
         let own = eta_r * (inertia * point.accel / rho + damping * point.speed / rho) / rho;
         let reference_per_belt = if target > 0.0 {
             params.motor.rated_speed() / target
@@ -407,9 +408,7 @@ fn solve(
             ShareLaw::Off => Affine::constant(0.0),
             ShareLaw::Undetermined => Affine::constant(line.torque_for(0.0)),
             ShareLaw::Kloss => match &line.params.motor {
-                MotorModel::Kloss(kloss) => {
-                    Affine::constant(kloss.torque(line.motor_per_belt * v))
-                }
+                MotorModel::Kloss(kloss) => Affine::constant(kloss.torque(line.motor_per_belt * v)),
                 MotorModel::Vfd(_) => Affine::constant(0.0),
             },
             ShareLaw::Droop { .. } => {

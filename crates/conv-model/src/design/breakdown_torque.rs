@@ -16,9 +16,9 @@
 //! J_m i_g w_o_dot. A curve start is checked at every point of the curve.
 
 use super::{accel, gear_plan, nm, num, rot_damping, rpm, secs, speed, BeltLoad};
-use crate::load_sharing::{self, OperatingPoint, ShareLaw};
 use crate::curves::{classical_accel, classical_speed};
 use crate::drive::{ClutchModel, DriveParams};
+use crate::load_sharing::{self, OperatingPoint, ShareLaw};
 use conv_sema::scenario::{Drive, Motor, Scenario, Start, Val};
 use conv_syntax::{Diagnostic, Span};
 use conv_units::sig;
@@ -396,7 +396,11 @@ pub fn gear_needs(s: &Scenario) -> Vec<(usize, TorqueNeed, f64)> {
                 speed: v,
             };
             let load = drive_load(s, &whole, point, index).map_or(whole, |(l, _, _)| l);
-            (p.gear, torque_need(&load, &params, i_g, p.a_max, v), available)
+            (
+                p.gear,
+                torque_need(&load, &params, i_g, p.a_max, v),
+                available,
+            )
         })
         .collect()
 }

@@ -145,7 +145,12 @@ impl SlipBudget {
 /// The tensions of drive `drive`'s two sides, `(tight, loose)`, N, when the
 /// drives pull as `split` says: the loop's statics at the split's
 /// acceleration with every further drive's force at its node.
-pub fn pulley_sides(s: &Scenario, ring: &Ring, split: &LoadSplit, drive: usize) -> Option<(f64, f64)> {
+pub fn pulley_sides(
+    s: &Scenario,
+    ring: &Ring,
+    split: &LoadSplit,
+    drive: usize,
+) -> Option<(f64, f64)> {
     let node = ring.drive_node(drive)?;
     let forces: Vec<(usize, f64)> = split
         .shares
@@ -335,9 +340,7 @@ pub fn drive_slips(s: &Scenario) -> Vec<DriveSlip> {
             let Some(budget) = budget_at(s, &ring, &load, split, placed.index) else {
                 continue;
             };
-            let law = split
-                .share(placed.index)
-                .map_or(ShareLaw::Alone, |d| d.law);
+            let law = split.share(placed.index).map_or(ShareLaw::Alone, |d| d.law);
             if worst
                 .as_ref()
                 .is_none_or(|w| budget.margin() < w.budget.margin())

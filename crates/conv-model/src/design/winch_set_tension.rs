@@ -98,15 +98,17 @@ fn report(s: &Scenario, drive: usize, b: &SlipBudget) -> Option<Diagnostic> {
             num(b.share, 3)
         ));
     }
-    Some(Diagnostic::error(CODE, message)
-        .with_primary(
-            set_tension.span,
-            format!("holds F_2 = {} per strand", kn(b.loose)),
-        )
-        .with_secondary(
-            d.pulley.friction.span,
-            format!("mu = {} holds {}", num(b.friction, 3), kn(b.capacity())),
-        )
-        .with_help(help)
-        .with_note(note))
+    Some(
+        Diagnostic::error(CODE, message)
+            .with_primary(
+                set_tension.span,
+                format!("holds F_2 = {} per strand", kn(b.loose)),
+            )
+            .with_secondary(
+                d.pulley.friction.span,
+                format!("mu = {} holds {}", num(b.friction, 3), kn(b.capacity())),
+            )
+            .with_help(help)
+            .with_note(note),
+    )
 }

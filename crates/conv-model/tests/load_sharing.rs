@@ -1,0 +1,344 @@
+//! Several drives in the design checks (issue 8): each drive is judged with
+//! its own share of the belt's drive force (`conv_model::load_sharing`) and
+//! the side tensions the loop's statics give at its own pulley. Every
+//! expected number is worked out by hand below from the scenario's inputs.
+
+use conv_model::design::{breakdown_torque, pulley_slip};
+use conv_model::load_sharing::{self, BeltLoad, OperatingPoint, ShareLaw};
+use conv_sema::scenario::Scenario;
+use conv_syntax::{Diagnostic, SourceFile};
+use std::f64::consts::PI;
+
+/// The head-tail pair whose tail pulley (mu = 0.12) cannot hold its half.
+const TAIL_SLIPS: &str =
+    include_str!("../../../tests/fixtures/design/pulley_slip_tail_drive_share.conv");
+/// The pair whose head (mu = 0.1) holds its third but not the whole force.
+const SHARES_HOLD: &str =
+    include_str!("../../../tests/fixtures/ok/two_drives_each_pulley_holds_its_share.conv");
+
+fn checked(text: &str) -> (Scenario, Vec<Diagnostic>) {
+    let report = conv_model::pipeline::complete(conv_sema::check_source(
+        SourceFile::new("case.conv", None, text),
+        &conv_sema::RealFs,
+    ));
+    let errors: Vec<String> = report
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| format!("{}: {}", d.code, d.message))
+        .collect();
+    assert!(errors.is_empty(), "{errors:?}");
+    (report.scenario.expect("a scenario"), report.diagnostics)
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs()
+}
+
+/// The byte offset of `needle` in `text` (it must occur once).
+fn offset(text: &str, needle: &str) -> u32 {
+    assert_eq!(text.matches(needle).count(), 1, "{needle}");
+    text.find(needle).expect("present") as u32
+}
+
+// The two fixtures' common inputs, by hand: a sine start to 3 m/s in 30 s
+// peaks at a = pi/2 * 3 / 30 at t = 15 s; the loop moves m_b = 10 t + 10 t +
+// 8 t (the driven tail pulley has no mass of its own) against F_f = 15 kN +
+// 5 kN, so the drives together pull F_b = F_f + m_b a. Each chain's own
+// inertia at the rim is J_p / r_d^2 = 100 / 0.25 = 400 kg (no rotor, no
+// reducer inertia, efficiencies 1), so it takes B = 400 a of its motor's
+// pull. The take-up holds the head's loose side at 60 kN / 2; the return
+// strand (8 t, 5 kN) lies between it and the tail pulley.
+const A_PEAK: f64 = PI / 2.0 * 3.0 / 30.0;
+const M_B: f64 = 28_000.0;
+const F_F: f64 = 20_000.0;
+const CHAIN_OWN: f64 = 400.0 * A_PEAK;
+const STRAND: f64 = 30_000.0;
+
+fn return_strand() -> f64 {
+    5_000.0 + 8_000.0 * A_PEAK
+}
+
+fn belt_force() -> f64 {
+    F_F + M_B * A_PEAK
+}
+
+#[test]
+fn a_tail_drive_that_cannot_hold_its_share_is_named() {
+    let (s, diags) = checked(TAIL_SLIPS);
+    // torque_ratio 1 with like chains: F_h = A T - B and F_t = A T - B, so
+    // each carries F_b / 2 whatever B is.
+    let share = belt_force() / 2.0;
+    // The tail's tight side is the return strand arriving at it, T_s plus the
+    // strand's resistance and inertia; its loose side that less its pull.
+    let tail_loose = STRAND + return_strand() - share;
+    let capacity = tail_loose * ((0.12 * PI).exp() - 1.0);
+    let margin = capacity / share;
+    // 24,057.5 N * 0.45794 = 11,017 N of 12,199 N: margin 0.903.
+    assert!(close(margin, 0.903, 1e-3), "{margin}");
+
+    let slips = pulley_slip::drive_slips(&s);
+    let tail = slips
+        .iter()
+        .find(|d| s.drives[d.drive].name == "tail")
+        .expect("the tail is judged");
+    assert!(close(tail.budget.loose, tail_loose, 1e-9));
+    assert!(close(tail.budget.drive_force(), share, 1e-9));
+    assert!(close(tail.budget.margin(), margin, 1e-9));
+    assert_eq!(tail.law, ShareLaw::Follower { ratio: 1.0 });
+    // The head: loose side the take-up's strand, the same share.
+    let head = slips
+        .iter()
+        .find(|d| s.drives[d.drive].name == "head")
+        .expect("the head is judged");
+    assert!(close(head.budget.loose, STRAND, 1e-9));
+    let head_margin = STRAND * ((0.35 * PI).exp() - 1.0) / share;
+    assert!(close(head.budget.margin(), head_margin, 1e-9));
+
+    // One warning, on the tail drive's own friction, naming it.
+    let slip: Vec<&Diagnostic> = diags
+        .iter()
+        .filter(|d| d.code == pulley_slip::CODE)
+        .collect();
+    assert_eq!(slip.len(), 1, "{slip:?}");
+    assert!(
+        slip[0].message.contains("drive `tail`"),
+        "{}",
+        slip[0].message
+    );
+    let primary = slip[0].primary_span().expect("a primary label");
+    assert_eq!(
+        primary.start,
+        offset(TAIL_SLIPS, "friction = 0.12") + "friction = ".len() as u32
+    );
+}
+
+#[test]
+fn a_head_that_holds_its_share_passes_though_it_could_not_hold_everything() {
+    let (s, diags) = checked(SHARES_HOLD);
+    assert!(
+        !diags.iter().any(|d| d.code == pulley_slip::CODE),
+        "{diags:?}"
+    );
+    // torque_ratio 2, like chains: F_h = A T - B, F_t = 2 A T - B and
+    // F_h + F_t = F_b give 3 A T = F_b + 2 B, so F_h = (F_b - B) / 3 and
+    // F_t = (2 F_b + B) / 3.
+    let f_head = (belt_force() - CHAIN_OWN) / 3.0;
+    let f_tail = (2.0 * belt_force() + CHAIN_OWN) / 3.0;
+    let head_capacity = STRAND * ((0.1 * PI).exp() - 1.0);
+    // 30 kN * 0.369107 = 11,073 N against 8,112 N: margin 1.365. The
+    // simulator's least slip margin of this run is 1.3649 (summary.json).
+    assert!(close(head_capacity / f_head, 1.365, 1e-3));
+    // Carrying the whole force the head would slip (0.454), and so it would
+    // with the equal split the checks used to assume (0.908).
+    assert!(head_capacity / belt_force() < 0.46);
+    assert!(head_capacity / (belt_force() / 2.0) < 0.91);
+
+    let slips = pulley_slip::drive_slips(&s);
+    let by_name = |name: &str| {
+        slips
+            .iter()
+            .find(|d| s.drives[d.drive].name == name)
+            .expect("judged")
+    };
+    let head = by_name("head");
+    assert!(close(head.budget.drive_force(), f_head, 1e-9));
+    assert!(close(head.budget.margin(), head_capacity / f_head, 1e-9));
+    // The tail: loose side T_s + return strand - F_t = 19.97 kN, margin 2.46
+    // (the simulator's: 2.4558).
+    let tail = by_name("tail");
+    let tail_loose = STRAND + return_strand() - f_tail;
+    assert!(close(tail.budget.loose, tail_loose, 1e-9));
+    let tail_margin = tail_loose * ((0.35 * PI).exp() - 1.0) / f_tail;
+    assert!(close(tail.budget.margin(), tail_margin, 1e-9));
+    assert!(close(tail_margin, 2.456, 1e-3));
+}
+
+/// The split of the fixture `text` at the sine's peak.
+fn peak_splits(text: &str) -> (Scenario, Vec<load_sharing::LoadSplit>) {
+    let (s, _) = checked(text);
+    let load = BeltLoad::of(&s);
+    let point = OperatingPoint {
+        time: 15.0,
+        accel: A_PEAK,
+        speed: 1.5,
+    };
+    let splits = load_sharing::splits(&s, &load, point);
+    (s, splits)
+}
+
+fn force_of(s: &Scenario, split: &load_sharing::LoadSplit, name: &str) -> f64 {
+    let index = s.drives.iter().position(|d| d.name == name).expect("drive");
+    split.share(index).expect("share").force
+}
+
+#[test]
+fn the_shares_add_up_to_the_belt_force() {
+    let (s, splits) = peak_splits(SHARES_HOLD);
+    assert_eq!(splits.len(), 1);
+    let total: f64 = splits[0].shares.iter().map(|d| d.force).sum();
+    assert!(close(total, belt_force(), 1e-12));
+    // The torques keep the ratio: T_tail = 2 T_head.
+    let torque = |name: &str| {
+        let index = s.drives.iter().position(|d| d.name == name).expect("drive");
+        splits[0].share(index).expect("share").motor_torque
+    };
+    assert!(close(torque("tail"), 2.0 * torque("head"), 1e-12));
+    // T_head = (F_b + 2 B) / (3 A), A = i_r / r_d = (1500 rpm * 0.5 m / 3 m/s) / 0.5 m.
+    let i_r = 1500.0 * PI / 30.0 * 0.5 / 3.0;
+    let a = i_r / 0.5;
+    assert!(close(
+        torque("head"),
+        (belt_force() + 2.0 * CHAIN_OWN) / (3.0 * a),
+        1e-12
+    ));
+}
+
+/// The fixture with both drives on their own VFD speed loops: `head_droop`
+/// and `tail_droop` in per cent (0 for none).
+fn own_loops(head_droop: f64, tail_droop: f64) -> String {
+    let head = if head_droop > 0.0 {
+        format!("droop = {head_droop} %   ")
+    } else {
+        String::new()
+    };
+    let tail = if tail_droop > 0.0 {
+        format!("droop = {tail_droop} %   ")
+    } else {
+        String::new()
+    };
+    SHARES_HOLD
+        .replace("    follows      = head\n    torque_ratio = 2\n", "")
+        .replacen(
+            "motor vfd { rated_speed",
+            &format!("motor vfd {{ {head}rated_speed"),
+            1,
+        )
+        .replace(
+            "    at           = tail\n    motor vfd { rated_speed",
+            &format!("    at           = tail\n    motor vfd {{ {tail}rated_speed"),
+        )
+}
+
+#[test]
+fn like_drives_with_like_droop_share_equally_and_a_stiffer_one_takes_more() {
+    // Both on the droop line w_m = w_ref - c T with c = d n_rated / T_lim;
+    // designed speed = target, so c T = mu delta for both: T proportional to
+    // 1 / d, and with like chains F_k + B = A T_k. d = 5 % and 5 %: equal.
+    let (s, splits) = peak_splits(&own_loops(5.0, 5.0));
+    assert_eq!(splits.len(), 1);
+    assert!(close(
+        force_of(&s, &splits[0], "head"),
+        belt_force() / 2.0,
+        1e-9
+    ));
+    // d = 2 % at the head, 6 % at the tail: torques 3 : 1, so
+    // A T_h = 3 A T_t and (A T_h - B) + (A T_t - B) = F_b give
+    // A T_t = (F_b + 2 B) / 4: F_h = 3 (F_b + 2 B) / 4 - B.
+    let (s, splits) = peak_splits(&own_loops(2.0, 6.0));
+    let expected_head = 3.0 * (belt_force() + 2.0 * CHAIN_OWN) / 4.0 - CHAIN_OWN;
+    assert!(close(force_of(&s, &splits[0], "head"), expected_head, 1e-9));
+    assert!(matches!(
+        splits[0].share(1).map(|d| d.law),
+        Some(ShareLaw::Droop { .. })
+    ));
+}
+
+#[test]
+fn a_drooping_drive_beside_a_stiff_loop_carries_only_what_its_line_gives() {
+    // The head's loop has no droop and pins its motor on the reference; the
+    // tail's designed speed is the target, so its droop line gives T = 0 and
+    // its pulley is dragged by its own chain's inertia: F_t = -B.
+    let (s, splits) = peak_splits(&own_loops(0.0, 5.0));
+    assert_eq!(splits.len(), 1);
+    assert!(close(force_of(&s, &splits[0], "tail"), -CHAIN_OWN, 1e-9));
+    assert!(close(
+        force_of(&s, &splits[0], "head"),
+        belt_force() + CHAIN_OWN,
+        1e-9
+    ));
+}
+
+#[test]
+fn two_speed_loops_without_droop_are_each_judged_carrying_everything() {
+    // The split of two integrals on one belt is what their histories left:
+    // one split per loop, in which it carries all of F_b and the other
+    // holds its pulley force at zero.
+    let (s, splits) = peak_splits(&own_loops(0.0, 0.0));
+    assert_eq!(splits.len(), 2);
+    for (k, name) in [(0, "head"), (1, "tail")] {
+        let judged = load_sharing::judging_split(&splits, k).expect("a split");
+        assert!(close(force_of(&s, judged, name), belt_force(), 1e-9));
+        assert_eq!(judged.share(k).map(|d| d.law), Some(ShareLaw::Closing));
+    }
+    // So the head (mu = 0.1) is warned of, at its whole-load margin 0.454.
+    let slips = pulley_slip::drive_slips(&s);
+    let head = slips.iter().find(|d| d.drive == 0).expect("judged");
+    let whole = STRAND * ((0.1 * PI).exp() - 1.0) / belt_force();
+    assert!(close(head.budget.margin(), whole, 1e-9));
+}
+
+#[test]
+fn a_delayed_follower_leaves_the_head_everything_until_it_starts() {
+    // Delay the tail to 20 s, after the peak (15 s): at the peak it is off,
+    // T_t = 0, and the head pulls F_b plus the tail chain's inertia B.
+    let text = SHARES_HOLD.replace(
+        "    torque_ratio = 2\n",
+        "    torque_ratio = 2\n    start_delay  = 20 s\n",
+    );
+    let (s, splits) = peak_splits(&text);
+    assert_eq!(splits[0].share(1).map(|d| d.law), Some(ShareLaw::Off));
+    assert!(close(
+        force_of(&s, &splits[0], "head"),
+        belt_force() + CHAIN_OWN,
+        1e-9
+    ));
+    // And the check now warns of the head at that peak: 11.07 kN of
+    // F_b + B = 24.46 kN, margin 0.453.
+    let slips = pulley_slip::drive_slips(&s);
+    let head = slips.iter().find(|d| d.drive == 0).expect("judged");
+    let expected = STRAND * ((0.1 * PI).exp() - 1.0) / (belt_force() + CHAIN_OWN);
+    assert!(close(head.budget.margin(), expected, 1e-9));
+    // The moments around the tail's switch-on are judged too: just before
+    // 20 s (tail off) and at 20 s (tail on), besides the peak.
+    let points = pulley_slip::judged_points(&s);
+    assert_eq!(points.len(), 3);
+    assert!(points[1].0.time < 20.0 && points[2].0.time == 20.0);
+}
+
+#[test]
+fn the_tail_follower_is_held_to_its_own_torque_limit() {
+    // torque_ratio 2 and a tail motor of 200 N*m: the follower is asked
+    // 2 T_head, above what it has (by hand below).
+    let text = SHARES_HOLD.replacen(
+        "motor vfd { rated_speed = motor_speed   max_torque = 2000 N*m }\n    reducer { ratio = motor_speed * 0.5 m / belt_speed }\n    pulley  { radius = 0.5 m   friction = 0.35",
+        "motor vfd { rated_speed = motor_speed   max_torque = 200 N*m }\n    reducer { ratio = motor_speed * 0.5 m / belt_speed }\n    pulley  { radius = 0.5 m   friction = 0.35",
+        1,
+    );
+    let (s, diags) = checked_allowing_errors(&text);
+    let i_r = 1500.0 * PI / 30.0 * 0.5 / 3.0;
+    let a = i_r / 0.5;
+    // At the peak the tail's torque is 2 (F_b + 2 B) / (3 A) = 2 * 24,524 /
+    // (3 * 52.36) = 312 N*m, above its 200 N*m.
+    let tail_torque = 2.0 * (belt_force() + 2.0 * CHAIN_OWN) / (3.0 * a);
+    assert!(tail_torque > 300.0 && tail_torque < 320.0, "{tail_torque}");
+    let short: Vec<&Diagnostic> = diags
+        .iter()
+        .filter(|d| d.code == breakdown_torque::CODE)
+        .collect();
+    assert_eq!(short.len(), 1, "{short:?}");
+    assert!(
+        short[0].message.contains("drive `tail`"),
+        "{}",
+        short[0].message
+    );
+    assert_eq!(s.drives.len(), 2);
+}
+
+fn checked_allowing_errors(text: &str) -> (Scenario, Vec<Diagnostic>) {
+    let report = conv_model::pipeline::complete(conv_sema::check_source(
+        SourceFile::new("case.conv", None, text),
+        &conv_sema::RealFs,
+    ));
+    (report.scenario.expect("a scenario"), report.diagnostics)
+}
