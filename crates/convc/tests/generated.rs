@@ -71,8 +71,19 @@ fn generated_scenarios_satisfy_every_invariant() {
         let residual = o.result.as_ref().map_or(f64::NAN, |r| {
             invariants::gross_relative_residual(&r.summary.energy).0
         });
+        // What the case draws of issue 8's features, to count them.
+        let features = [
+            ("follows = head", " [tail follower]"),
+            ("droop =", " [droop]"),
+            ("start_delay =", " [start delay]"),
+            ("take_up winch", " [winch]"),
+        ]
+        .iter()
+        .filter(|(needle, _)| o.text.contains(needle))
+        .map(|(_, tag)| *tag)
+        .collect::<String>();
         println!(
-            "seed {seed}: {} violation(s), {:.2} s, energy residual {residual:.2e} of the gross flow",
+            "seed {seed}: {} violation(s), {:.2} s, energy residual {residual:.2e} of the gross flow{features}",
             o.violations.len(),
             started.elapsed().as_secs_f64()
         );

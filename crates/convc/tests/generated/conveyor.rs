@@ -95,8 +95,64 @@ pub enum StartSpec {
 
 #[derive(Clone, Debug)]
 pub enum TakeUpSpec {
-    Gravity { force: f64, mass: f64 },
-    Fixed { pretension: f64 },
+    Gravity {
+        force: f64,
+        mass: f64,
+    },
+    Fixed {
+        pretension: f64,
+    },
+    /// `take_up winch` (issue 8): the strand tension it holds, its tension
+    /// loop's bandwidth (rad/s), its travel either way (m) and its carriage's
+    /// speed limit (m/s).
+    Winch {
+        set_tension: f64,
+        bandwidth: f64,
+        travel: f64,
+        speed_limit: f64,
+    },
+}
+
+/// How a further drive at the tail shares the start (issue 8): what the
+/// checker accepts today (`conv_model::runnable`), a direct VFD chain like
+/// the head's under a curve start.
+#[derive(Clone, Debug)]
+pub enum SharingSpec {
+    /// `follows = head`, `torque_ratio`.
+    Follower { torque_ratio: f64 },
+    /// Its own speed loop with `droop` (fraction), and the head's droop
+    /// (0 for none).
+    Droop { droop: f64, head_droop: f64 },
+}
+
+/// A second drive turning the tail pulley: the head's chain (motor,
+/// reducer, pulley radius), its own lagging and wrap, the tail pulley's mass
+/// as the pulley's inertia, and a start delay.
+#[derive(Clone, Debug)]
+pub struct TailDriveSpec {
+    pub sharing: SharingSpec,
+    /// s after the programme's t = 0 (0 for none).
+    pub start_delay: f64,
+    pub pulley_friction: f64,
+    pub pulley_wrap_deg: f64,
+    /// About its shaft: the tail pulley's mass at its rim, kg*m^2.
+    pub pulley_inertia: f64,
+}
+
+impl TailDriveSpec {
+    /// The largest part of the belt's drive force the tail can take: r / (1
+    /// + r) for a follower with a like chain, d_h / (d_h + d_t) for two
+    /// drooping loops (torques in proportion to 1 / d), nothing beside a
+    /// head without droop (its droop line gives no torque at the target).
+    pub fn share(&self) -> f64 {
+        match self.sharing {
+            SharingSpec::Follower { torque_ratio } => torque_ratio / (1.0 + torque_ratio),
+            SharingSpec::Droop { droop, head_droop } if head_droop > 0.0 => {
+                head_droop / (head_droop + droop)
+            }
+            SharingSpec::Droop { .. } => 0.0,
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -136,6 +192,8 @@ pub struct Conveyor {
     /// drawn: the belt as a class and width, lifts as inclines, loads as a
     /// capacity at the belt's speed, idler masses as sets and a pitch.
     pub engineering: Option<EngineeringForm>,
+    /// A second drive at the tail (issue 8), when drawn.
+    pub tail_drive: Option<TailDriveSpec>,
 }
 
 /// How an engineering-form case writes its belt. Every input is an exact
@@ -213,6 +271,16 @@ impl Conveyor {
         c
     }
 
+    /// The tail pulley's line in the belt: a driven pulley's inertia is its
+    /// drive's, so it has no `mass` of its own.
+    fn tail_pulley(&self) -> String {
+        if self.tail_drive.is_some() {
+            "pulley tail { }".to_string()
+        } else {
+            format!("pulley tail {{ mass = {} kg }}", num(self.tail_mass))
+        }
+    }
+
     /// The scenario as `.conv` text: what a user would write.
     pub fn to_conv(&self) -> String {
         let mut t = String::new();
@@ -255,9 +323,16 @@ impl Conveyor {
                 let gain = speed_gain
                     .map(|g| format!("   speed_gain = {} N*m*s/rad", num(g)))
                     .unwrap_or_default();
+                let droop = match &self.tail_drive {
+                    Some(TailDriveSpec {
+                        sharing: SharingSpec::Droop { head_droop, .. },
+                        ..
+                    }) if *head_droop > 0.0 => format!("   droop = {} %", num(head_droop * 100.0)),
+                    _ => String::new(),
+                };
                 let _ = writeln!(
                     w,
-                    "    motor vfd {{ rated_speed = {} rpm   max_torque = {} N*m   rotor_inertia = {} kg*m^2{gain} }}",
+                    "    motor vfd {{ rated_speed = {} rpm   max_torque = {} N*m   rotor_inertia = {} kg*m^2{gain}{droop} }}",
                     num(rated / RPM),
                     num(*max_torque),
                     num(*rotor_inertia)
@@ -338,6 +413,57 @@ impl Conveyor {
             num(self.pulley_inertia)
         );
         let _ = writeln!(w, "}}\n");
+        if let (
+            Some(tail),
+            MotorSpec::Vfd {
+                rated,
+                max_torque,
+                rotor_inertia,
+                speed_gain,
+            },
+        ) = (&self.tail_drive, &self.motor)
+        {
+            let _ = writeln!(w, "drive tail_drive {{\n    at = tail");
+            let gain = speed_gain
+                .map(|g| format!("   speed_gain = {} N*m*s/rad", num(g)))
+                .unwrap_or_default();
+            let droop = match tail.sharing {
+                SharingSpec::Follower { torque_ratio } => {
+                    let _ = writeln!(
+                        w,
+                        "    follows = head\n    torque_ratio = {}",
+                        num(torque_ratio)
+                    );
+                    String::new()
+                }
+                SharingSpec::Droop { droop, .. } => format!("   droop = {} %", num(droop * 100.0)),
+            };
+            if tail.start_delay > 0.0 {
+                let _ = writeln!(w, "    start_delay = {} s", num(tail.start_delay));
+            }
+            let _ = writeln!(
+                w,
+                "    motor vfd {{ rated_speed = {} rpm   max_torque = {} N*m   rotor_inertia = {} kg*m^2{gain}{droop} }}",
+                num(rated / RPM),
+                num(*max_torque),
+                num(*rotor_inertia)
+            );
+            let _ = writeln!(
+                w,
+                "    reducer {{ ratio = {}   inertia = {} kg*m^2   efficiency = {} % }}",
+                num(self.reducer_ratio),
+                num(self.reducer_inertia),
+                num(self.reducer_efficiency * 100.0)
+            );
+            let _ = writeln!(
+                w,
+                "    pulley  {{ radius = {} m   wrap = {} deg   friction = {}   inertia = {} kg*m^2 }}\n}}\n",
+                num(self.pulley_radius),
+                num(tail.pulley_wrap_deg),
+                num(tail.pulley_friction),
+                num(tail.pulley_inertia)
+            );
+        }
         let _ = writeln!(w, "belt {{");
         if let Some(e) = &self.engineering {
             self.write_engineering_belt(w, e);
@@ -346,7 +472,7 @@ impl Conveyor {
             if let Some(e) = &self.engineering {
                 self.write_engineering_segment(w, e, s);
                 if self.tail_after == Some(i) {
-                    let _ = writeln!(w, "    pulley tail {{ mass = {} kg }}", num(self.tail_mass));
+                    let _ = writeln!(w, "    {}", self.tail_pulley());
                 }
                 continue;
             }
@@ -376,7 +502,7 @@ impl Conveyor {
                 s.units
             );
             if self.tail_after == Some(i) {
-                let _ = writeln!(w, "    pulley tail {{ mass = {} kg }}", num(self.tail_mass));
+                let _ = writeln!(w, "    {}", self.tail_pulley());
             }
         }
         if self.engineering.is_some() {
@@ -413,6 +539,21 @@ impl Conveyor {
                     w,
                     "take_up fixed {{ pretension = {} N   at = {last}.end }}\n",
                     num(*pretension)
+                );
+            }
+            TakeUpSpec::Winch {
+                set_tension,
+                bandwidth,
+                travel,
+                speed_limit,
+            } => {
+                let _ = writeln!(
+                    w,
+                    "take_up winch {{ set_tension = {} N   bandwidth = {} rad/s   travel = {} m   speed_limit = {} mm/s   at = {last}.end }}\n",
+                    num(*set_tension),
+                    num(*bandwidth),
+                    num(*travel),
+                    num(speed_limit * 1e3)
                 );
             }
         }
@@ -749,6 +890,7 @@ pub fn generate(seed: u64) -> Conveyor {
         output_every: *r.pick(&[0.02, 0.05, 0.1]),
         idler_field: idler_field(),
         engineering: None,
+        tail_drive: None,
     };
     let m_b = c.moving_mass();
     let lift_force = c.net_lift_force();
@@ -963,6 +1105,48 @@ pub fn generate(seed: u64) -> Conveyor {
         };
     }
 
+    // A second drive (issue 8) comes from a stream of its own, so that every
+    // other parameter of a seed is what it was before the tail drives
+    // existed. Only what the checker accepts today: a direct VFD chain like
+    // the head's at the tail pulley under a curve start, following the
+    // head's torque or on a droop line of its own, maybe switched on late.
+    let mut tail_stream = SplitMix64::new(seed ^ 0x7a11_d21e_0000_0000);
+    if let (DriveKind::VfdCurve, Some(_), StartSpec::Curve { time, .. }) =
+        (kind, c.tail_after, &c.start)
+    {
+        if tail_stream.chance(0.6) {
+            let d = &mut tail_stream;
+            let sharing = if d.chance(0.5) {
+                SharingSpec::Follower {
+                    torque_ratio: d.uniform(0.3, 1.0),
+                }
+            } else {
+                // Small droops: the belt settles d T / T_lim below its
+                // target, which must stay within the start verdict's 2 %.
+                SharingSpec::Droop {
+                    droop: d.uniform(0.005, 0.03),
+                    head_droop: if d.chance(0.8) {
+                        d.uniform(0.005, 0.03)
+                    } else {
+                        0.0
+                    },
+                }
+            };
+            let start_delay = if d.chance(0.3) {
+                d.uniform(0.0, 0.3) * time
+            } else {
+                0.0
+            };
+            c.tail_drive = Some(TailDriveSpec {
+                sharing,
+                start_delay,
+                pulley_friction: d.uniform(0.3, 0.45),
+                pulley_wrap_deg: d.uniform(180.0, 200.0),
+                pulley_inertia: c.tail_mass * pulley_radius * pulley_radius,
+            });
+        }
+    }
+
     // Take-up: the loose side holds the start's drive force with a slip
     // margin of 2.5 to 4 (eq. 13), and keeps the belt in tension where it
     // hangs lowest at rest.
@@ -989,8 +1173,16 @@ pub fn generate(seed: u64) -> Conveyor {
         .sum::<f64>();
     // On a downhill belt at rest the head side is the low one, F_2 + G
     // (G < 0), so the loose side carries |G| on top.
-    let loose = (margin * drive_force / (euler - 1.0) + (-lift_force).max(0.0))
+    let mut loose = (margin * drive_force / (euler - 1.0) + (-lift_force).max(0.0))
         .max(3.0 * hang + c.resistance);
+    // A tail drive's loose side is the return strand's tension less its own
+    // pull F_k: the take-up's strand must give it F_k (1 + margin / (e^(mu
+    // alpha) - 1)) (the return strand's own resistance left as a reserve).
+    if let Some(tail) = &c.tail_drive {
+        let tail_euler = (tail.pulley_friction * tail.pulley_wrap_deg.to_radians()).exp();
+        let tail_force = tail.share() * drive_force;
+        loose = loose.max(tail_force * (1.0 + margin / (tail_euler - 1.0)));
+    }
     c.take_up = if r.chance(0.7) {
         let force = 2.0 * loose;
         TakeUpSpec::Gravity {
@@ -1045,6 +1237,30 @@ pub fn generate(seed: u64) -> Conveyor {
         .max(12.0 * speed_loop)
         .clamp(5.0, 150.0)
         + closing;
+    // A winch take-up in place of a counterweight (issue 8), from a stream of
+    // its own: it holds the same strand tension, its tension error decays
+    // as exp(-omega_b t) (docs/model.md), so the run settles for 12 / omega_b
+    // more; its travel covers twice the stretch the start's whole drive
+    // force could put into the loop, and its speed limit is drawn.
+    let mut winch_stream = SplitMix64::new(seed ^ 0x3141_1c40_0000_0000);
+    if let TakeUpSpec::Gravity { force, .. } = c.take_up {
+        if winch_stream.chance(0.3) {
+            let w = &mut winch_stream;
+            let bandwidth = w.uniform(0.5, 3.0);
+            let compliance = loop_length / c.axial_rigidity;
+            // A winch slower than the start lets the loose side fall as a
+            // fixed take-up does (it lies between the two, docs/model.md), so
+            // it is sized by the fixed take-up's rule: the loose side plus the
+            // start's drive force (seed 7019 slipped at F_t / 2).
+            c.take_up = TakeUpSpec::Winch {
+                set_tension: force / 2.0 + drive_force,
+                bandwidth,
+                travel: 2.0 * drive_force * compliance + 0.05,
+                speed_limit: w.uniform(0.05, 0.5),
+            };
+            c.settle = c.settle.max(12.0 / bandwidth + closing);
+        }
+    }
     // A third of the cases are written from engineering inputs (issue 10).
     // Their draws come from a stream of their own, so that every other
     // parameter of a seed is what it was before the engineering form

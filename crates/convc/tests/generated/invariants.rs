@@ -143,6 +143,8 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
         }
     }
     settled_drive(s, r, &facts, &mut out);
+    follower_torque(s, r, &mut out);
+    settled_shares(s, r, &facts, &mut out);
     slack_is_reported(r, &mut out);
     // The standard verdicts (safety factor, sag, motor rating) judge the
     // generated design, which is drawn at random and may well overload its
@@ -419,18 +421,26 @@ pub fn lowest_period_bound(s: &Scenario) -> f64 {
 fn settled_statics(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
     let t = &r.trace;
     let d = &t.drives[0];
-    let (tight, loose) = (last(&d.tight_tension), last(&d.loose_tension));
+    let loose = last(&d.loose_tension);
     let v = last(&d.output_speed) * f.rim;
     let expected = f.resistance * (v / f.smoothing).tanh() + f.lift;
     let strand = s.take_up.strand_tension();
     let scale = f.resistance + f.lift.abs() + strand;
-    if ((tight - loose) - expected).abs() > STATICS * scale {
+    // With several drives each pulley pulls its share; their tension
+    // differences together balance the belt (issue 8).
+    let pulled: f64 = t
+        .drives
+        .iter()
+        .map(|d| last(&d.tight_tension) - last(&d.loose_tension))
+        .sum();
+    if (pulled - expected).abs() > STATICS * scale {
         push(
             out,
             "settled statics",
             format!(
-                "F1 - F2 = {:.6e} N at the end, statics give resistance + lift = {:.6e} N + {:.6e} N = {:.6e} N",
-                tight - loose,
+                "sum of F1 - F2 over {} drive(s) = {:.6e} N at the end, statics give resistance + lift = {:.6e} N + {:.6e} N = {:.6e} N",
+                t.drives.len(),
+                pulled,
                 f.resistance * (v / f.smoothing).tanh(),
                 f.lift,
                 expected
@@ -486,7 +496,8 @@ fn settled_statics(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violati
             }
         }
         // A winch holds its set tension once settled, as the counterweight
-        // holds F_t / 2 (the generator does not draw winches yet).
+        // holds F_t / 2: its tension error decays as exp(-omega_b t), and the
+        // generator settles for 12 / omega_b (e^-12 of the error is left).
         TakeUp::Winch { set_tension, .. } if take_up_loose => {
             if (loose - set_tension.si).abs() > STATICS * scale {
                 push(
@@ -503,12 +514,63 @@ fn settled_statics(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violati
     }
 }
 
-/// The drive at the end: its torque balances the belt through the chain's
-/// efficiencies and damping; a VFD sits at its reference.
-fn settled_drive(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
-    let t = &r.trace;
-    let d = &t.drives[0];
-    let drive = &s.drives[0];
+/// One drive's chain as the settled-drive invariant reads it.
+struct ChainFacts {
+    rim: f64,
+    reducer_efficiency: f64,
+    gear_efficiency: f64,
+    top_gear: f64,
+    input_damping: f64,
+    output_damping: f64,
+    torque_scale: f64,
+}
+
+impl ChainFacts {
+    fn of(d: &conv_sema::scenario::Drive) -> ChainFacts {
+        let (gear_efficiency, top_gear, input_damping, output_damping) = match &d.gearbox {
+            Some(g) => (
+                g.efficiency.si,
+                g.gears.last().map_or(1.0, |x| x.si),
+                g.input_damping.si,
+                g.output_damping.si,
+            ),
+            None => (1.0, 1.0, 0.0, 0.0),
+        };
+        ChainFacts {
+            rim: d.pulley.radius.si / d.reducer.ratio.si,
+            reducer_efficiency: d.reducer.efficiency.si,
+            gear_efficiency,
+            top_gear,
+            input_damping,
+            output_damping,
+            torque_scale: match &d.motor {
+                Motor::Induction(m) => m.breakdown_torque.si,
+                Motor::Vfd(v) => v.max_torque.si,
+            },
+        }
+    }
+}
+
+/// Every drive at the end: its torque balances its own pulley's tension
+/// difference through its chain's efficiencies and damping (per-drive
+/// settled statics, issue 8); a VFD with its own loop sits at its reference,
+/// lowered by its droop line `d n_rated T / T_lim`; an induction motor sits
+/// on its Kloss curve.
+fn settled_drive(s: &Scenario, r: &SimResult, _f: &Facts, out: &mut Vec<Violation>) {
+    for d in &r.trace.drives {
+        let Some(drive) = s.drives.get(d.index) else {
+            continue;
+        };
+        settled_chain(drive, d, out);
+    }
+}
+
+fn settled_chain(
+    drive: &conv_sema::scenario::Drive,
+    d: &conv_sim::trace::DriveSeries,
+    out: &mut Vec<Violation>,
+) {
+    let f = ChainFacts::of(drive);
     let (tight, loose) = (last(&d.tight_tension), last(&d.loose_tension));
     let w_o = last(&d.output_speed);
     let w_m = last(&d.motor_speed);
@@ -541,7 +603,9 @@ fn settled_drive(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation
             out,
             "settled drive",
             format!(
-                "motor torque {motor_torque:.6e} N*m at the end; the belt and the drive chain need {expected_torque:.6e} N*m"
+                "drive `{}`: motor torque {motor_torque:.6e} N*m at the end; its pulley's F1 - F2 = {:.6e} N through its chain needs {expected_torque:.6e} N*m",
+                drive.name,
+                tight - loose
             ),
         );
     }
@@ -550,19 +614,24 @@ fn settled_drive(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation
             out,
             "settled drive",
             format!(
-                "motor {w_m:.6e} rad/s and output shaft {w_o:.6e} rad/s do not turn as one through gear ratio {i_g}"
+                "drive `{}`: motor {w_m:.6e} rad/s and output shaft {w_o:.6e} rad/s do not turn as one through gear ratio {i_g}",
+                drive.name
             ),
         );
     }
     match &drive.motor {
+        // A follower has no speed loop: its speed is the belt's.
+        Motor::Vfd(_) if drive.follows.is_some() => {}
         Motor::Vfd(v) => {
-            let target = v.rated_speed.si;
+            let droop = v.droop.si * v.rated_speed.si / v.max_torque.si;
+            let target = v.rated_speed.si - droop * motor_torque;
             if ((w_m - target) / target).abs() > SPEED_CONTROL {
                 push(
                     out,
                     "speed control settles",
                     format!(
-                        "VFD motor at {:.6} rpm at the end, its target is {:.6} rpm ({:+.3} %)",
+                        "drive `{}`: VFD motor at {:.6} rpm at the end, its target (less its droop) is {:.6} rpm ({:+.3} %)",
+                        drive.name,
                         w_m * 30.0 / std::f64::consts::PI,
                         target * 30.0 / std::f64::consts::PI,
                         100.0 * (w_m - target) / target
@@ -581,10 +650,108 @@ fn settled_drive(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation
                     out,
                     "settled drive",
                     format!(
-                        "motor torque {motor_torque:.6e} N*m is off its Kloss curve ({kloss:.6e} N*m at {w_m:.6e} rad/s)"
+                        "drive `{}`: motor torque {motor_torque:.6e} N*m is off its Kloss curve ({kloss:.6e} N*m at {w_m:.6e} rad/s)",
+                        drive.name
                     ),
                 );
             }
+        }
+    }
+}
+
+/// A follower's torque is `torque_ratio` times the programme drive's,
+/// within its own limit, at every output from its `start_delay` on, and
+/// zero before (docs/model.md, "Master-follower").
+fn follower_torque(s: &Scenario, r: &SimResult, out: &mut Vec<Violation>) {
+    let t = &r.trace;
+    let Some(master) = t.drives.first() else {
+        return;
+    };
+    for d in t.drives.iter().skip(1) {
+        let Some(drive) = s.drives.get(d.index) else {
+            continue;
+        };
+        let (Some(follows), Motor::Vfd(v)) = (&drive.follows, &drive.motor) else {
+            continue;
+        };
+        let ratio = follows.torque_ratio.si;
+        let limit = v.max_torque.si;
+        let delay = drive.start_delay.si;
+        for (i, &time) in t.time.iter().enumerate() {
+            // The solver restarts at the delay; an output on it may be
+            // either side.
+            if (time - delay).abs() <= 1e-9 * delay.max(1.0) {
+                continue;
+            }
+            let expected = if time < delay {
+                0.0
+            } else {
+                (ratio * master.motor_torque[i]).clamp(-limit, limit)
+            };
+            if (d.motor_torque[i] - expected).abs() > 1e-9 * limit {
+                push(
+                    out,
+                    "follower torque ratio",
+                    format!(
+                        "drive `{}` at {time:.3} s: torque {:.6e} N*m, {ratio} x the master's {:.6e} N*m is {expected:.6e} N*m",
+                        drive.name, d.motor_torque[i], master.motor_torque[i]
+                    ),
+                );
+                return;
+            }
+        }
+    }
+}
+
+/// The design checks' load-sharing law (`conv_model::load_sharing`, the one
+/// formula every per-drive check judges by) gives the settled pulley forces
+/// the run settles to, where the law is a torque law (master-follower). A
+/// droop line's share is not held to it: its torque moves by `T_lim / d`
+/// per unit of relative speed error, so the speed loops' own settling
+/// tolerance (`SPEED_CONTROL`) already allows a fifth of `T_lim` at d = 0.5 %
+/// (docs/validation.md, "Generated scenarios"); each droop drive is held to
+/// its own droop line instead (`settled_drive`), and all together to the
+/// belt's statics (`settled_statics`).
+fn settled_shares(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
+    let t = &r.trace;
+    let droops = s
+        .drives
+        .iter()
+        .any(|d| matches!(&d.motor, Motor::Vfd(v) if v.droop.si > 0.0));
+    if t.drives.len() < 2 || droops {
+        return;
+    }
+    let Some(mut point) = conv_model::load_sharing::settled_point(s) else {
+        return;
+    };
+    let head = &t.drives[0];
+    point.speed = last(&head.output_speed) * f.rim;
+    let mut load = conv_model::load_sharing::BeltLoad::of(s);
+    // The resistance at the settled speed (its tanh smoothing) and the
+    // physical lift, as the settled statics take them.
+    load.resistance = f.resistance * (point.speed / f.smoothing).tanh();
+    load.lift = f.lift;
+    let splits = conv_model::load_sharing::splits(s, &load, point);
+    let [split] = splits.as_slice() else {
+        return;
+    };
+    let scale = f.resistance + f.lift.abs() + s.take_up.strand_tension();
+    for d in &t.drives {
+        let Some(share) = split.share(d.index) else {
+            continue;
+        };
+        let pulled = last(&d.tight_tension) - last(&d.loose_tension);
+        if (pulled - share.force).abs() > STATICS * scale {
+            push(
+                out,
+                "settled shares",
+                format!(
+                    "drive `{}` pulls F1 - F2 = {pulled:.6e} N at the end; load_sharing ({}) gives {:.6e} N",
+                    d.name,
+                    share.law.describe(),
+                    share.force
+                ),
+            );
         }
     }
 }
@@ -661,21 +828,46 @@ pub fn rigid_speed_loop_error(s: &Scenario) -> Option<f64> {
     let Start::Curve(_) = &s.start else {
         return None;
     };
-    let [drive] = s.drives.as_slice() else {
-        return None;
-    };
+    let (head, drive) = s.programme_drive()?;
     let Motor::Vfd(v) = &drive.motor else {
         return None;
     };
     if drive.gearbox.is_some() || drive.clutch.is_some() || v.droop.si != 0.0 {
         return None;
     }
+    let rim = drive.pulley.radius.si / drive.reducer.ratio.si;
+    // Followers with the head's rim ratio (the generator's like chains) add
+    // `torque_ratio` times the head's torque, within their own limit, from
+    // their start delay on, and their chains' inertia (issue 8); any other
+    // further drive leaves the start unpredicted.
+    let mut followers = Vec::new();
+    for (k, d) in s.drives.iter().enumerate() {
+        if k == head {
+            continue;
+        }
+        let (Some(f), Motor::Vfd(fv)) = (&d.follows, &d.motor) else {
+            return None;
+        };
+        let follower_rim = d.pulley.radius.si / d.reducer.ratio.si;
+        if (follower_rim - rim).abs() > 1e-12 * rim
+            || d.reducer.efficiency.si != drive.reducer.efficiency.si
+        {
+            return None;
+        }
+        let inertia = fv.rotor_inertia.si
+            + (d.reducer.inertia.si + d.pulley.inertia.si) / d.reducer.ratio.si.powi(2);
+        followers.push((
+            f.torque_ratio.si,
+            fv.max_torque.si,
+            d.start_delay.si,
+            inertia,
+        ));
+    }
     let programme = conv_model::programme::Programme::from_scenario(s).ok()?;
     let target = programme.final_speed();
     if target <= 0.0 {
         return None;
     }
-    let rim = drive.pulley.radius.si / drive.reducer.ratio.si;
     let belt_mass: f64 = s
         .belt
         .elements
@@ -687,7 +879,8 @@ pub fn rigid_speed_loop_error(s: &Scenario) -> Option<f64> {
         .sum();
     let inertia = v.rotor_inertia.si
         + (drive.reducer.inertia.si + drive.pulley.inertia.si) / drive.reducer.ratio.si.powi(2)
-        + belt_mass * rim * rim;
+        + belt_mass * rim * rim
+        + followers.iter().map(|f| f.3).sum::<f64>();
     let facts = Facts::of(s);
     let load = (facts.resistance + facts.lift) * rim / drive.reducer.efficiency.si;
     let (gain, integral_time, limit) = (v.speed_gain.si, v.integral_time.si, v.max_torque.si);
@@ -708,8 +901,14 @@ pub fn rigid_speed_loop_error(s: &Scenario) -> Option<f64> {
         let reference = scale * programme.speed(t);
         let error = reference - w;
         let unlimited = gain * error + z;
-        let torque = unlimited.clamp(-limit, limit);
-        z += dt * (gain / integral_time * error + (torque - unlimited) / integral_time);
+        let master = unlimited.clamp(-limit, limit);
+        z += dt * (gain / integral_time * error + (master - unlimited) / integral_time);
+        let torque = master
+            + followers
+                .iter()
+                .filter(|f| t >= f.2)
+                .map(|f| (f.0 * master).clamp(-f.1, f.1))
+                .sum::<f64>();
         // At rest the belt's static load holds it until the motor overcomes it.
         if w > 0.0 || torque > load {
             w = (w + dt * (torque - load) / inertia).max(0.0);
