@@ -140,10 +140,11 @@ pub struct TailDriveSpec {
 }
 
 impl TailDriveSpec {
-    /// The largest part of the belt's drive force the tail can take: r / (1
-    /// + r) for a follower with a like chain, d_h / (d_h + d_t) for two
-    /// drooping loops (torques in proportion to 1 / d), nothing beside a
-    /// head without droop (its droop line gives no torque at the target).
+    /// The largest part of the belt's drive force the tail can take:
+    /// `r / (1 + r)` for a follower with a like chain, `d_h / (d_h + d_t)`
+    /// for two drooping loops (torques in proportion to 1 / d), nothing
+    /// beside a head without droop (its droop line gives no torque at the
+    /// target).
     pub fn share(&self) -> f64 {
         match self.sharing {
             SharingSpec::Follower { torque_ratio } => torque_ratio / (1.0 + torque_ratio),
