@@ -1249,10 +1249,12 @@ pub fn generate(seed: u64) -> Conveyor {
             let w = &mut winch_stream;
             let bandwidth = w.uniform(0.5, 3.0);
             let compliance = loop_length / c.axial_rigidity;
-            // A winch slower than the start lets the loose side fall as a
-            // fixed take-up does (it lies between the two, docs/model.md), so
-            // it is sized by the fixed take-up's rule: the loose side plus the
-            // start's drive force (seed 7019 slipped at F_t / 2).
+            // A winch lies between a take-up that holds its tension and a
+            // fixed one (docs/model.md), and without a carriage inertia of
+            // its own it reflects the belt's waves unlike a counterweight
+            // (seed 7019 slipped at F_t / 2 in a ramp shorter than the belt's
+            // period), so it is sized by the fixed take-up's rule: the loose
+            // side plus the start's drive force.
             c.take_up = TakeUpSpec::Winch {
                 set_tension: force / 2.0 + drive_force,
                 bandwidth,
