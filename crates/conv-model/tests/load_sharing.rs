@@ -342,3 +342,37 @@ fn checked_allowing_errors(text: &str) -> (Scenario, Vec<Diagnostic>) {
     ));
     (report.scenario.expect("a scenario"), report.diagnostics)
 }
+
+#[test]
+fn a_further_drives_nameplate_is_judged_and_named() {
+    // The tail on an induction motor on its Kloss curve (a further drive may
+    // be one) with a nameplate of 30 kW: T_N = 30,000 W / (1485 rpm =
+    // 155.509 rad/s) = 192.9 N*m, while eq. 25 at the rated slip s = 0.01
+    // gives 2 * 4456.67 * 0.01 * 0.0416 / (0.01^2 + 0.0416^2) = 2025.5 N*m:
+    // 950 % apart, far beyond IEC 60034-1's 20 %.
+    let text = SHARES_HOLD
+        .replace("    follows      = head\n    torque_ratio = 2\n", "")
+        .replace(
+            "    at           = tail\n    motor vfd { rated_speed = motor_speed   max_torque = 2000 N*m }",
+            "    at           = tail\n    motor induction { synchronous_speed = 1500 rpm   rated_speed = 1485 rpm   breakdown_torque = 4456.67 N*m   critical_slip = 0.0416   rated_power = 30 kW }",
+        );
+    let (s, diags) = checked_allowing_errors(&text);
+    assert!(matches!(
+        s.drives[1].motor,
+        conv_sema::scenario::Motor::Induction(_)
+    ));
+    let plate: Vec<&Diagnostic> = diags
+        .iter()
+        .filter(|d| d.code == conv_model::design::motor_nameplate::CODE)
+        .collect();
+    assert_eq!(plate.len(), 1, "{plate:?}");
+    assert!(
+        plate[0].message.contains("drive `tail`"),
+        "{}",
+        plate[0].message
+    );
+    let plate_torque = 30_000.0 / (1485.0 * PI / 30.0);
+    let curve = 2.0 * 4456.67 * 0.01 * 0.0416 / (0.01f64.powi(2) + 0.0416f64.powi(2));
+    assert!(close(plate_torque, 192.92, 1e-4) && close(curve, 2025.5, 1e-4));
+    assert!(plate[0].message.contains("950 %"), "{}", plate[0].message);
+}

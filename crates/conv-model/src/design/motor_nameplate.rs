@@ -29,30 +29,32 @@ pub const CODE: &str = "conv::design::motor_nameplate";
 /// fraction of the nameplate's (IEC 60034-1: rated slip within 20 %).
 pub const TOLERANCE: f64 = 0.2;
 
+/// Every drive's motor is its own: each induction motor with a nameplate is
+/// judged, and the warning names its drive.
 pub fn check(s: &Scenario) -> Vec<Diagnostic> {
-    let Some((_, d)) = s.programme_drive() else {
-        return Vec::new();
-    };
+    s.drives_in_loop()
+        .iter()
+        .filter_map(|p| drive_check(p.drive))
+        .collect()
+}
+
+fn drive_check(d: &conv_sema::scenario::Drive) -> Option<Diagnostic> {
     let Motor::Induction(m) = &d.motor else {
-        return Vec::new();
+        return None;
     };
-    let Some(power) = m.rated_power else {
-        return Vec::new();
-    };
-    let Ok(p) = DriveParams::from_scenario(d) else {
-        return Vec::new();
-    };
+    let power = m.rated_power?;
+    let p = DriveParams::from_scenario(d).ok()?;
     let MotorModel::Kloss(kloss) = &p.motor else {
-        return Vec::new();
+        return None;
     };
     let plate_torque = power.si / kloss.rated_speed;
     let curve_torque = kloss.torque(kloss.rated_speed);
     let deviation = (curve_torque - plate_torque) / plate_torque;
     if deviation.abs() <= TOLERANCE {
-        return Vec::new();
+        return None;
     }
     let rpm = |w: f64| sig(w * 60.0 / (2.0 * std::f64::consts::PI), 4);
-    vec![Diagnostic::warning(
+    Some(Diagnostic::warning(
         CODE,
         format!(
             "motor of drive `{}`: its Kloss curve gives {} N*m at the rated {} rpm, its nameplate {} N*m ({} W / {} rpm), {} % apart",
@@ -80,5 +82,5 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
         rpm(kloss.rated_speed),
         sig(kloss.breakdown_torque, 4),
         sig(kloss.critical_slip, 3)
-    ))]
+    )))
 }
