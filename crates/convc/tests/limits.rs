@@ -379,7 +379,12 @@ fn the_output_size_estimate_counts_the_series_the_simulator_records() {
     // carriage is a state of the model, so the estimate may be two above,
     // never below. vfd-sine has a carriage: the estimate is exact.
     let estimate = conv_sema::resources::recorded_series(scenario);
-    assert_eq!(estimate, 3 + columns, "estimate {estimate}, recorded {}", 3 + columns);
+    assert_eq!(
+        estimate,
+        3 + columns,
+        "estimate {estimate}, recorded {}",
+        3 + columns
+    );
     assert!(
         (3 + columns..=3 + columns + 2).contains(&estimate),
         "estimate {estimate}, recorded {}",
