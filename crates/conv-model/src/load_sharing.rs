@@ -54,7 +54,7 @@
 //! law asks of a drive, and `conv::design::breakdown_torque` compares it
 //! with what the motor has.
 
-use crate::drive::{DriveParams, MotorModel};
+use crate::drive::{ClutchModel, DriveParams, MotorModel};
 use crate::programme::Programme;
 use crate::ring::Ring;
 use conv_sema::scenario::{Motor, Scenario};
@@ -102,6 +102,33 @@ impl BeltLoad {
     }
 }
 
+/// The shares of the belt's eq. 23 that the drives with a clutch and AMT
+/// ask their clutches for (docs/model.md, "Several AMT drives"): in
+/// proportion to the rim force each motor can give in the programme's first
+/// gear `first_gear`, so that like drives share equally and the shares add
+/// up to the whole belt. One entry per drive in `drives`, 0 for a drive
+/// without a clutch. `None` when fewer than two drives have a clutch (or
+/// none can pull): then the programme drive's law drives the whole belt.
+/// The simulator's TCU (`conv_sim::model::Model::new`) and the design
+/// checks (`ShareLaw::BeltShare`) both read it.
+pub fn clutch_drive_shares(first_gear: usize, drives: &[&DriveParams]) -> Option<Vec<f64>> {
+    let rim_capacity = |p: &DriveParams| -> f64 {
+        if matches!(p.clutch, ClutchModel::None) {
+            return 0.0;
+        }
+        let g = p.gearbox.ratios.get(first_gear).copied().unwrap_or(1.0);
+        p.motor.max_torque() * g * p.gearbox.efficiency * p.reducer.ratio * p.reducer.efficiency
+            / p.pulley.radius
+    };
+    let capacities: Vec<f64> = drives.iter().map(|p| rim_capacity(p)).collect();
+    let total: f64 = capacities.iter().sum();
+    let pulling = capacities.iter().filter(|&&c| c > 0.0).count();
+    if pulling < 2 || total <= 0.0 {
+        return None;
+    }
+    Some(capacities.iter().map(|c| c / total).collect())
+}
+
 /// Total force along the belt that gravity adds against travel, N (the
 /// lift forces of inclined segments; zero on a level belt).
 pub fn lift_force(ring: &Ring) -> f64 {
@@ -133,6 +160,11 @@ pub enum ShareLaw {
     Droop { droop: f64 },
     /// An induction motor on its Kloss curve at the belt's speed.
     Kloss,
+    /// A further drive with a clutch and AMT: the TCU asks its clutch for
+    /// this share of the belt's eq. 23 besides its own chain's inertia and
+    /// damping (`clutch_drive_shares`), so its pulley puts `share` of the
+    /// belt's drive force on the belt.
+    BeltShare { share: f64 },
     /// Before its `start_delay`.
     Off,
     /// A speed loop without droop beside another: in this split it holds its
@@ -156,6 +188,10 @@ impl ShareLaw {
                 format!("droop {} %", conv_units::sig(100.0 * droop, 3))
             }
             ShareLaw::Kloss => "induction motor on its Kloss curve".to_string(),
+            ShareLaw::BeltShare { share } => format!(
+                "clutch and AMT under the programme's TCU, {} % of the belt",
+                conv_units::sig(100.0 * share, 3)
+            ),
             ShareLaw::Off => "off before its start_delay".to_string(),
             ShareLaw::Undetermined => {
                 "speed loop without droop beside another (split undetermined)".to_string()
@@ -281,11 +317,21 @@ pub fn splits(s: &Scenario, load: &BeltLoad, point: OperatingPoint) -> Vec<LoadS
     let curve_start = matches!(s.start, conv_sema::scenario::Start::Curve(_));
     let placed = s.drives_in_loop();
     let alone = placed.len() == 1;
+    let Ok(all_params) = placed
+        .iter()
+        .map(|p| DriveParams::from_scenario(p.drive))
+        .collect::<Result<Vec<_>, _>>()
+    else {
+        return Vec::new();
+    };
+    let first_gear = programme
+        .as_ref()
+        .and_then(|p| p.steps.first())
+        .map_or(0, |st| st.gear);
+    let belt_shares = clutch_drive_shares(first_gear, &all_params.iter().collect::<Vec<_>>());
     let mut lines = Vec::with_capacity(placed.len());
-    for p in &placed {
-        let Ok(params) = DriveParams::from_scenario(p.drive) else {
-            return Vec::new();
-        };
+    for (k, (p, params)) in placed.iter().zip(all_params).enumerate() {
+        let has_clutch = !matches!(params.clutch, ClutchModel::None);
         let is_programme = p.index == programme_index;
         let own_loop_vfd = matches!(p.drive.motor, Motor::Vfd(_)) && p.drive.follows.is_none();
         let droop = match &p.drive.motor {
@@ -296,6 +342,8 @@ pub fn splits(s: &Scenario, load: &BeltLoad, point: OperatingPoint) -> Vec<LoadS
             ShareLaw::Alone
         } else if !is_programme && point.time < p.drive.start_delay.si {
             ShareLaw::Off
+        } else if let (false, true, Some(shares)) = (is_programme, has_clutch, &belt_shares) {
+            ShareLaw::BeltShare { share: shares[k] }
         } else if let (false, Some(f)) = (is_programme, &p.drive.follows) {
             ShareLaw::Follower {
                 ratio: f.torque_ratio.si,
@@ -307,7 +355,12 @@ pub fn splits(s: &Scenario, load: &BeltLoad, point: OperatingPoint) -> Vec<LoadS
         } else {
             ShareLaw::Kloss
         };
-        let gear = if is_programme { programme_gear } else { 0 };
+        // A clutch drive shifts with the programme drive (one TCU).
+        let gear = if is_programme || has_clutch {
+            programme_gear
+        } else {
+            0
+        };
         let i_g = params.gearbox.ratios.get(gear).copied().unwrap_or(1.0);
         let rho = params.rim_per_output_radian();
         let eta_g = params.gearbox.efficiency;
@@ -406,6 +459,10 @@ fn solve(
                 constant: 0.0,
             },
             ShareLaw::Off => Affine::constant(0.0),
+            ShareLaw::BeltShare { share } if line.per_torque > 0.0 => {
+                Affine::constant((share * belt_force + line.own) / line.per_torque)
+            }
+            ShareLaw::BeltShare { .. } => Affine::constant(0.0),
             ShareLaw::Undetermined => Affine::constant(line.torque_for(0.0)),
             ShareLaw::Kloss => match &line.params.motor {
                 MotorModel::Kloss(kloss) => Affine::constant(kloss.torque(line.motor_per_belt * v)),

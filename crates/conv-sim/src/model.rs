@@ -513,25 +513,12 @@ impl Model {
         // belt. Without further clutch drives the programme drive's law
         // drives the whole belt, as it always has.
         let first_gear = programme.steps.first().map_or(0, |step| step.gear);
-        let rim_capacity = |p: &DriveParams| -> f64 {
-            if matches!(p.clutch, ClutchModel::None) {
-                return 0.0;
-            }
-            let g = p.gearbox.ratios.get(first_gear).copied().unwrap_or(1.0);
-            p.motor.max_torque() * g * p.gearbox.efficiency * p.reducer.ratio * p.reducer.efficiency
-                / p.pulley.radius
-        };
-        let further_capacities: Vec<f64> = further_specs
-            .iter()
-            .map(|(_, _, params, _, _)| rim_capacity(params))
+        let all_params: Vec<&DriveParams> = std::iter::once(&drive)
+            .chain(further_specs.iter().map(|(_, _, params, _, _)| params))
             .collect();
-        let total_capacity = rim_capacity(&drive) + further_capacities.iter().sum::<f64>();
-        let shared = further_capacities.iter().any(|&c| c > 0.0) && total_capacity > 0.0;
-        let share = if shared {
-            rim_capacity(&drive) / total_capacity
-        } else {
-            1.0
-        };
+        // The one formula the design checks use too (`load_sharing`).
+        let shares = conv_model::load_sharing::clutch_drive_shares(first_gear, &all_params);
+        let share = shares.as_ref().map_or(1.0, |shares| shares[0]);
         let feed_forward = drive.feed_forward(share * belt_mass);
         let feedback_gain = match &s.start {
             Start::Segmented(seg) => seg.feedback_gain.si,
@@ -567,18 +554,20 @@ impl Model {
             .map(|(&k, &c)| (k, c))
             .collect();
         let mut scenario_drives = vec![head];
+        let further_shares: Vec<Option<f64>> = (1..=further_specs.len())
+            .map(|k| shares.as_ref().map(|shares| shares[k]))
+            .collect();
         let further: Vec<FurtherDrive> = further_specs
             .into_iter()
             .zip(further_grips)
-            .zip(further_capacities)
+            .zip(further_shares)
             .map(
-                |(((index, _, params, torque_ratio, start_delay), grip), capacity)| {
+                |(((index, _, params, torque_ratio, start_delay), grip), belt_share)| {
                     scenario_drives.push(index);
                     let has_clutch = !matches!(params.clutch, ClutchModel::None);
-                    let share = if has_clutch && shared {
-                        capacity / total_capacity
-                    } else {
-                        1.0
+                    let share = match belt_share {
+                        Some(share) if has_clutch => share,
+                        _ => 1.0,
                     };
                     // A drive with a clutch starts as the programme drive does:
                     // in the programme's first phase and gear (its own ratio),
