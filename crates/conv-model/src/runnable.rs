@@ -275,6 +275,35 @@ fn further_amt(
         );
         return;
     }
+    // A VFD holds its rated speed once its clutch is locked, while an
+    // induction motor runs at the speed its load gives it on its Kloss curve:
+    // beside a locked VFD drive the belt runs at the designed speed, the
+    // induction motor above it (its slip below the rated slip), and its
+    // clutch slips through every hold instead of locking (the paper's
+    // conveyor with a 200 kW Kloss head and a 100 kW VFD tail: about 1.3
+    // rad/s of slip in the holds of gears 1 to 6), and once both are locked
+    // the split is set by the VFD's speed loop, not by the motors' capacity.
+    let kind = |m: &conv_sema::scenario::Motor| match m {
+        conv_sema::scenario::Motor::Induction(i) => ("an induction motor", i.span),
+        conv_sema::scenario::Motor::Vfd(v) => ("a VFD", v.span),
+    };
+    let (own_kind, own_span) = kind(&d.motor);
+    let (master_kind, master_span) = kind(&programme_drive.motor);
+    if own_kind != master_kind {
+        out.push(
+            Diagnostic::error(
+                CODE_UNSUPPORTED,
+                format!(
+                    "drive `{}` has a clutch, an AMT and {own_kind}, but the programme drive `{}` has {master_kind}: the TCU shifts AMT drives of one motor kind",
+                    d.name, programme_drive.name
+                ),
+            )
+            .with_primary(own_span, own_kind)
+            .with_secondary(master_span, master_kind)
+            .with_help("give every AMT drive the same kind of motor (all `motor induction` or all `motor vfd`): a locked VFD holds its rated speed, so an induction motor's clutch beside it cannot lock in the holds and the start is not shared by the motors' capacity")
+            .with_note(note.clone()),
+        );
+    }
     if let Some(f) = &d.follows {
         out.push(
             Diagnostic::error(
