@@ -7,7 +7,6 @@
 //! passes silently (docs/reports.md, "Standard verdicts").
 
 use conv_model::drive::MotorModel;
-use conv_model::programme::head_drive_index;
 use conv_model::standard::{
     allowable_tension, belt_kind_name, din22101_safety_factors, lift_off_tension, rms_over,
     sag_ratio, sag_tension, vfd_available_torque,
@@ -528,8 +527,10 @@ fn largest_excursion(lo: Peak, hi: Peak) -> (f64, f64) {
 
 /// Every drive's motor against its curve (the further drives' too: a
 /// follower's torque is clamped to its limit, not to its constant-power
-/// curve above rated speed), and the programme drive's rms torque over the
-/// start against its rated torque.
+/// curve above rated speed), and every drive's rms torque over the start
+/// against its own rated torque: a further drive's motor has its own
+/// nameplate, and its share of the start can overload it while the
+/// programme drive's passes.
 fn motor_verdicts(s: &Scenario, model: &Model, trace: &Trace) -> Vec<Verdict> {
     if trace.drives.is_empty() {
         return Vec::new();
@@ -542,7 +543,9 @@ fn motor_verdicts(s: &Scenario, model: &Model, trace: &Trace) -> Vec<Verdict> {
             trace,
         ));
     }
-    out.push(thermal_verdict(s, model, trace));
+    for k in 0..trace.drives.len().min(model.drive_count()) {
+        out.push(thermal_verdict(s, model, trace, k));
+    }
     out
 }
 
@@ -646,12 +649,20 @@ fn least_series_verdict(
     }
 }
 
-/// The motor's rated torque and where it comes from: the nameplate's
-/// `rated_power / rated_speed` (IEC 60034-1's rated torque), else the Kloss
-/// curve's torque at the rated speed; a VFD motor has none.
-pub fn rated_torque(s: &Scenario, model: &Model) -> Option<(f64, &'static str)> {
-    let drive = s.drives.get(head_drive_index(s))?;
-    match (&drive.motor, &model.drive.motor) {
+/// Model drive `k`'s rated motor torque and where it comes from: the
+/// nameplate's `rated_power / rated_speed` (IEC 60034-1's rated torque),
+/// else the Kloss curve's torque at the rated speed; a VFD motor has none.
+/// The scenario's drive is found by the trace's name for model drive `k`
+/// (the model orders the programme drive first, the file need not).
+fn rated_torque(
+    s: &Scenario,
+    model: &Model,
+    trace: &Trace,
+    k: usize,
+) -> Option<(f64, &'static str)> {
+    let name = &trace.drives.get(k)?.name;
+    let drive = s.drives.iter().find(|d| &d.name == name)?;
+    match (&drive.motor, &model.chain(k, None).drive.motor) {
         (Motor::Induction(m), MotorModel::Kloss(k)) => Some(match m.rated_power {
             Some(p) => (p.si / k.rated_speed, "rated_power / rated_speed"),
             None => (k.torque(k.rated_speed), "the Kloss curve at rated_speed"),
@@ -660,10 +671,10 @@ pub fn rated_torque(s: &Scenario, model: &Model) -> Option<(f64, &'static str)> 
     }
 }
 
-/// The head drive's rms motor torque from 0 to `end_of_start` and the time
-/// the window ends at (the run's end, if earlier).
-fn start_rms_torque(model: &Model, trace: &Trace) -> Option<(f64, f64)> {
-    let d = trace.drives.first()?;
+/// Model drive `k`'s rms motor torque from 0 to `end_of_start` and the
+/// time the window ends at (the run's end, if earlier).
+fn start_rms_torque(model: &Model, trace: &Trace, k: usize) -> Option<(f64, f64)> {
+    let d = trace.drives.get(k)?;
     let end = model.programme.end_of_start;
     let rms = rms_over(&trace.time, &d.motor_torque, end)?;
     let ran_to = trace.time.last().copied().unwrap_or(0.0).min(end);
@@ -721,17 +732,17 @@ pub fn standard_value(
             Some((travel, time, "take_up.travel".into()))
         }
         StandardValue::MotorRmsTorque => {
-            let (rms, until) = start_rms_torque(model, trace)?;
+            let (rms, until) = start_rms_torque(model, trace, 0)?;
             let drive = &trace.drives.first()?.name;
             Some((rms, until, format!("motor.rms_torque at {drive}")))
         }
     }
 }
 
-/// Thermal load: the rms torque over the start (`conv_model::standard::rms_over`)
-/// at most the rated torque.
-fn thermal_verdict(s: &Scenario, model: &Model, trace: &Trace) -> Verdict {
-    let Some(d) = trace.drives.first() else {
+/// Thermal load of model drive `k`'s motor: the rms torque over the start
+/// (`conv_model::standard::rms_over`) at most its rated torque.
+fn thermal_verdict(s: &Scenario, model: &Model, trace: &Trace, k: usize) -> Verdict {
+    let Some(d) = trace.drives.get(k) else {
         return no_samples("motor thermal load".into(), "motor_torque");
     };
     let series = format!("{}.motor_torque", d.name);
@@ -739,14 +750,14 @@ fn thermal_verdict(s: &Scenario, model: &Model, trace: &Trace) -> Verdict {
         "motor of `{}`: rms torque over the start <= rated torque",
         d.name
     );
-    let Some((rated, source)) = rated_torque(s, model) else {
+    let Some((rated, source)) = rated_torque(s, model, trace, k) else {
         return not_applicable(
             format!("{title}: not applicable"),
             &series,
             "a VFD motor has no rated torque in the scenario (its `max_torque` is the drive's limit, not a thermal rating)".into(),
         );
     };
-    let Some((rms, ran_to)) = start_rms_torque(model, trace) else {
+    let Some((rms, ran_to)) = start_rms_torque(model, trace, k) else {
         return no_samples(title, &series);
     };
     Verdict {

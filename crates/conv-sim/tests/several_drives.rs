@@ -715,3 +715,65 @@ fn two_amt_drives_under_a_curve_start_share_by_their_motors_capacity() {
         "{compared} outputs with both clutches slipping"
     );
 }
+
+#[test]
+fn every_induction_motor_gets_its_own_thermal_verdict() {
+    // The example's tail motor with a 60 kW nameplate instead of 100 kW:
+    // its Kloss curve (and so its share of the start, 1/3 by breakdown
+    // torque) is unchanged, its rated torque 60 kW / 1485 rpm = 385.8 N*m.
+    // The tail passes F_f / 3 = 16,940 N at the rim once running, 16,940 N
+    // * 0.5 m / (1.8 * 10) = 470.6 N*m at its motor in gear 8, above that
+    // rating; before, only the programme drive's motor had a thermal
+    // verdict, and the run passed every verdict with the tail overloaded.
+    let mut s = common::load_scenario("../../examples/two-drives/head-tail-amt.conv");
+    let tail = s
+        .drives
+        .iter_mut()
+        .find(|d| d.name == "tail")
+        .expect("the tail drive");
+    let conv_sema::scenario::Motor::Induction(m) = &mut tail.motor else {
+        panic!("the example's tail motor is an induction motor");
+    };
+    let nameplate = m.rated_power.as_mut().expect("a rated power");
+    nameplate.si = 60e3;
+    let rated_speed = m.rated_speed.si;
+    let rated_torque = 60e3 / rated_speed;
+    assert!((rated_torque - 385.8).abs() < 0.1, "{rated_torque}");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
+    let thermal = |name: &str| {
+        r.verdicts
+            .iter()
+            .find(|v| {
+                v.text
+                    .starts_with(&format!("motor of `{name}`: rms torque"))
+            })
+            .unwrap_or_else(|| panic!("no thermal verdict for `{name}`"))
+    };
+    let tail = thermal("tail");
+    assert!((tail.target - rated_torque).abs() < 1e-6, "{tail:?}");
+    // The verdict's value is the rms of the tail's own motor torque over
+    // the start (the exact integral of the linear interpolant's square).
+    let torque = series(&r, "tail.motor_torque");
+    let end = r.summary.end_of_start;
+    let (mut integral, mut covered) = (0.0, 0.0);
+    for i in 1..r.trace.time.len() {
+        let (t0, t1) = (r.trace.time[i - 1], r.trace.time[i]);
+        if t1 > end + 1e-9 {
+            break;
+        }
+        let (a, b) = (torque[i - 1], torque[i]);
+        integral += (t1 - t0) * (a * a + a * b + b * b) / 3.0;
+        covered = t1;
+    }
+    let rms = (integral / covered).sqrt();
+    assert!(
+        (tail.value - rms).abs() < 1e-3 * rms,
+        "{} against {rms}",
+        tail.value
+    );
+    assert!(!tail.passed, "the 60 kW tail is overloaded: {tail:?}");
+    // The head keeps its own verdict, against its own 200 kW nameplate.
+    let head = thermal("head");
+    assert!((head.target - 200e3 / rated_speed).abs() < 1e-6, "{head:?}");
+    assert!(head.passed, "{head:?}");
+}
