@@ -309,6 +309,18 @@ pub fn evaluate_with(s: &Scenario, trace: &Trace, standard: &StandardValues) -> 
         .collect();
     out.extend(trace.drives.iter().map(|d| slip_verdict(s, d, &trace.time)));
     out.extend(start_verdict(s, trace));
+    out.extend(
+        trace
+            .drives
+            .iter()
+            .skip(1)
+            .filter(|d| {
+                s.drives
+                    .iter()
+                    .any(|x| x.name == d.name && x.clutch.is_some())
+            })
+            .map(|d| further_clutch_verdict(d, &trace.time)),
+    );
     fill_units(&mut out, trace);
     out
 }
@@ -420,6 +432,40 @@ fn start_verdict(s: &Scenario, trace: &Trace) -> Option<Verdict> {
         not_applicable: None,
         standard: false,
     })
+}
+
+/// A further AMT drive's clutch locked at the end of the run. The start
+/// verdict judges the belt at the programme drive, whose clutch carries what
+/// a further clutch does not: a further clutch too weak for its share slips
+/// on at its capacity (heating for as long as the belt runs) while the belt
+/// reaches its speed. Judged at the last output, not at `end_of_start`:
+/// under a curve start the TCU closes every slip only after the curve
+/// (docs/model.md, section 4). Deciding value: the clutch's slip there,
+/// rad/s (0 when locked).
+fn further_clutch_verdict(d: &crate::trace::DriveSeries, time: &[f64]) -> Verdict {
+    let slip = d.clutch_slip.last().copied().unwrap_or(f64::NAN);
+    let t = time.last().copied().unwrap_or(f64::NAN);
+    // A locked clutch's slip is the difference of two equal speeds, 0 or a
+    // roundoff of the motor speed (2.8e-14 rad/s at 157 rad/s seen); one
+    // the TCU is still closing is many orders above it.
+    let roundoff = 1e-12 * d.motor_speed.last().copied().unwrap_or(0.0).abs().max(1.0);
+    Verdict {
+        text: format!(
+            "the clutch of `{}` is locked at the end of the run (clutch slip == 0, to roundoff)",
+            d.name
+        ),
+        passed: slip.abs() <= roundoff,
+        value: slip,
+        time: t,
+        series: format!("{}.clutch_slip", d.name),
+        compare: "==",
+        target: 0.0,
+        tolerance: roundoff,
+        margin: roundoff - slip.abs(),
+        unit: "",
+        not_applicable: None,
+        standard: false,
+    }
 }
 
 /// A run in which the Euler-Eytelwein limit is exceeded fails with this

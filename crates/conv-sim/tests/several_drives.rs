@@ -777,3 +777,72 @@ fn every_induction_motor_gets_its_own_thermal_verdict() {
     assert!((head.target - 200e3 / rated_speed).abs() < 1e-6, "{head:?}");
     assert!(head.passed, "{head:?}");
 }
+
+#[test]
+fn a_further_clutch_that_never_locks_fails_its_verdict() {
+    // The example's tail clutch with a capacity of 300 N*m: the tail's
+    // share of the running belt, F_f / 3 = 16,940 N at its rim, is 16,940 N
+    // * 0.5 m / (1.8 * 10) = 470.6 N*m at its clutch in gear 8, so the
+    // clutch cannot lock and slips on at its capacity while the head takes
+    // the rest (its pulley given more grip, 210 deg at mu = 0.6, so that it
+    // does not slip). Before, such a run passed every verdict, with the
+    // tail's clutch heating at 300 N*m times its slip for as long as the
+    // belt runs.
+    let mut s = common::load_scenario("../../examples/two-drives/head-tail-amt.conv");
+    let locked = |r: &SimResult, name: &str| {
+        r.verdicts
+            .iter()
+            .find(|v| {
+                v.text
+                    .starts_with(&format!("the clutch of `{name}` is locked"))
+            })
+            .unwrap_or_else(|| panic!("no clutch verdict for `{name}`"))
+            .clone()
+    };
+    let plain = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
+    let v = locked(&plain, "tail");
+    assert!(v.passed, "the example's tail clutch locks: {v:?}");
+    assert!(
+        !plain
+            .verdicts
+            .iter()
+            .any(|v| v.text.starts_with("the clutch of `head`")),
+        "the programme drive's clutch is judged by the start verdict"
+    );
+    for d in &mut s.drives {
+        match d.name.as_str() {
+            "tail" => {
+                let Some(conv_sema::scenario::Clutch::TorqueControlled { capacity, .. }) =
+                    &mut d.clutch
+                else {
+                    panic!("the example's tail clutch is torque-controlled");
+                };
+                capacity.si = 300.0;
+            }
+            "head" => {
+                d.pulley.wrap.si = 210f64.to_radians();
+                d.pulley.friction.si = 0.6;
+            }
+            _ => {}
+        }
+    }
+    // The example's expectations are for its own tail clutch.
+    s.expectations.clear();
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
+    let slip = series(&r, "tail.clutch_slip");
+    let last = *slip.last().expect("outputs");
+    assert!(
+        last > 0.1,
+        "the weak clutch still slips at the end: {last} rad/s"
+    );
+    let v = locked(&r, "tail");
+    assert!(!v.passed, "{v:?}");
+    assert_eq!(v.value, last, "the deciding value is the last slip");
+    // The head's pulley holds, so this verdict is the one that fails.
+    let failed: Vec<_> = r
+        .verdicts
+        .iter()
+        .filter(|v| !v.passed && v.not_applicable.is_none())
+        .collect();
+    assert_eq!(failed.len(), 1, "{failed:#?}");
+}
