@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use conv_cvode::{LinearSolver, Options, Solver, Step, Tolerance};
+use conv_cvode::{LinearSolver, OdeSystem, Options, Solver, Step, Tolerance};
 use conv_model::drive::{ClutchModel, MotorModel};
 use conv_model::programme::{Phase, PhaseKind};
 use conv_sema::scenario::Scenario;
@@ -165,6 +165,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                 Step::Root { t, roots } => {
                     let mut y = solver.y().to_vec();
                     let model = solver.system_mut();
+                    let mut pulley_roots_found = false;
                     for k in 0..model.drive_count() {
                         let r = model.drive_roots(k);
                         if roots[r.pulley_slip] != 0 {
@@ -173,7 +174,27 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         if roots[r.belt_slip] < 0 {
                             recorder.note_belt_slip(k, t);
                         }
+                        pulley_roots_found |= roots[r.pulley_slip] != 0 || roots[r.belt_slip] != 0;
                     }
+                    // A pulley's slip reserve is exactly zero while the belt
+                    // is slack on both its sides (`F_2 (e^(mu alpha) - 1) -
+                    // (F_1 - F_2)` with F_1 = F_2 = 0), a root function
+                    // identically zero on which CVODE's next step stops with
+                    // "root found at and very near t" (CV_ILL_INPUT; a tail
+                    // pulley on an empty light belt,
+                    // tests/scenarios/head-tail-amt-slack-tail.conv). As for
+                    // a clutch root rising from zero below, a restart at t
+                    // lets its start-up check set that root function aside
+                    // until it leaves zero; only then, so that an ordinary
+                    // crossing keeps its integration history.
+                    let pulley_root_at_zero = pulley_roots_found && {
+                        let mut g = vec![0.0; model.num_roots()];
+                        model.roots(t, &y, &mut g).is_ok()
+                            && (0..model.drive_count()).any(|k| {
+                                let r = model.drive_roots(k);
+                                g[r.pulley_slip] == 0.0 || g[r.belt_slip] == 0.0
+                            })
+                    };
                     // The take-up's carriage reaching an end stop, or let go
                     // by it (`take_up.rs`).
                     let mut take_up_changed = false;
@@ -245,7 +266,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         stats.reinits += 1;
                         solver.reinit(t, &y).map_err(fail)?;
                         solver.set_stop_time(phase.end).map_err(fail)?;
-                    } else if rising {
+                    } else if rising || pulley_root_at_zero {
                         // A clutch root rising from zero is no event, but the
                         // slip (or the holding margin) may graze zero so
                         // slowly that it still reads zero a roundoff step

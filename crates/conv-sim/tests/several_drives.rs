@@ -846,3 +846,26 @@ fn a_further_clutch_that_never_locks_fails_its_verdict() {
         .collect();
     assert_eq!(failed.len(), 1, "{failed:#?}");
 }
+
+#[test]
+fn a_slack_further_pulley_does_not_stop_the_solver() {
+    // Both sides of the tail pulley slack: its slip reserve is exactly zero
+    // for as long as they are, a root function identically zero, on which
+    // CVODE stopped with CV_ILL_INPUT ("root found at and very near t").
+    let r = run("tests/scenarios/head-tail-amt-slack-tail.conv");
+    let tight = series(&r, "tail.tight_tension");
+    let loose = series(&r, "tail.loose_tension");
+    assert!(
+        tight
+            .iter()
+            .zip(&loose)
+            .any(|(a, b)| *a == 0.0 && *b == 0.0),
+        "the scenario slackens both sides of the tail pulley"
+    );
+    let e = &r.summary.energy;
+    assert!(
+        e.relative_residual.abs() < 1e-3,
+        "the balance closes: {}",
+        e.relative_residual
+    );
+}
