@@ -247,7 +247,9 @@ pub const DESIGNED_SPEED_TOLERANCE: f64 = 0.01;
 /// programme drive has a clutch and an AMT (a TCU) too; `d` has every gear
 /// the programme engages, each giving the programme drive's designed belt
 /// speed (the belt has one speed: with other overall ratios one clutch would
-/// still slip, or brake the belt, when the other locks); and it starts with
+/// still slip, or brake the belt, when the other locks); its motor is of the
+/// programme drive's kind (a locked VFD holds its rated speed, so a Kloss
+/// motor's clutch beside it could not lock in the holds); and it starts with
 /// the programme, its clutch commanded by the law, not following a master.
 fn further_amt(
     s: &Scenario,
