@@ -715,3 +715,157 @@ fn two_amt_drives_under_a_curve_start_share_by_their_motors_capacity() {
         "{compared} outputs with both clutches slipping"
     );
 }
+
+#[test]
+fn every_induction_motor_gets_its_own_thermal_verdict() {
+    // The example's tail motor with a 60 kW nameplate instead of 100 kW:
+    // its Kloss curve (and so its share of the start, 1/3 by breakdown
+    // torque) is unchanged, its rated torque 60 kW / 1485 rpm = 385.8 N*m.
+    // The tail passes F_f / 3 = 16,940 N at the rim once running, 16,940 N
+    // * 0.5 m / (1.8 * 10) = 470.6 N*m at its motor in gear 8, above that
+    // rating; before, only the programme drive's motor had a thermal
+    // verdict, and the run passed every verdict with the tail overloaded.
+    let mut s = common::load_scenario("../../examples/two-drives/head-tail-amt.conv");
+    let tail = s
+        .drives
+        .iter_mut()
+        .find(|d| d.name == "tail")
+        .expect("the tail drive");
+    let conv_sema::scenario::Motor::Induction(m) = &mut tail.motor else {
+        panic!("the example's tail motor is an induction motor");
+    };
+    let nameplate = m.rated_power.as_mut().expect("a rated power");
+    nameplate.si = 60e3;
+    let rated_speed = m.rated_speed.si;
+    let rated_torque = 60e3 / rated_speed;
+    assert!((rated_torque - 385.8).abs() < 0.1, "{rated_torque}");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
+    let thermal = |name: &str| {
+        r.verdicts
+            .iter()
+            .find(|v| {
+                v.text
+                    .starts_with(&format!("motor of `{name}`: rms torque"))
+            })
+            .unwrap_or_else(|| panic!("no thermal verdict for `{name}`"))
+    };
+    let tail = thermal("tail");
+    assert!((tail.target - rated_torque).abs() < 1e-6, "{tail:?}");
+    // The verdict's value is the rms of the tail's own motor torque over
+    // the start (the exact integral of the linear interpolant's square).
+    let torque = series(&r, "tail.motor_torque");
+    let end = r.summary.end_of_start;
+    let (mut integral, mut covered) = (0.0, 0.0);
+    for i in 1..r.trace.time.len() {
+        let (t0, t1) = (r.trace.time[i - 1], r.trace.time[i]);
+        if t1 > end + 1e-9 {
+            break;
+        }
+        let (a, b) = (torque[i - 1], torque[i]);
+        integral += (t1 - t0) * (a * a + a * b + b * b) / 3.0;
+        covered = t1;
+    }
+    let rms = (integral / covered).sqrt();
+    assert!(
+        (tail.value - rms).abs() < 1e-3 * rms,
+        "{} against {rms}",
+        tail.value
+    );
+    assert!(!tail.passed, "the 60 kW tail is overloaded: {tail:?}");
+    // The head keeps its own verdict, against its own 200 kW nameplate.
+    let head = thermal("head");
+    assert!((head.target - 200e3 / rated_speed).abs() < 1e-6, "{head:?}");
+    assert!(head.passed, "{head:?}");
+}
+
+#[test]
+fn a_further_clutch_that_never_locks_fails_its_verdict() {
+    // The example's tail clutch with a capacity of 300 N*m: the tail's
+    // share of the running belt, F_f / 3 = 16,940 N at its rim, is 16,940 N
+    // * 0.5 m / (1.8 * 10) = 470.6 N*m at its clutch in gear 8, so the
+    // clutch cannot lock and slips on at its capacity while the head takes
+    // the rest (its pulley given more grip, 210 deg at mu = 0.6, so that it
+    // does not slip). Before, such a run passed every verdict, with the
+    // tail's clutch heating at 300 N*m times its slip for as long as the
+    // belt runs.
+    let mut s = common::load_scenario("../../examples/two-drives/head-tail-amt.conv");
+    let locked = |r: &SimResult, name: &str| {
+        r.verdicts
+            .iter()
+            .find(|v| {
+                v.text
+                    .starts_with(&format!("the clutch of `{name}` is locked"))
+            })
+            .unwrap_or_else(|| panic!("no clutch verdict for `{name}`"))
+            .clone()
+    };
+    let plain = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
+    let v = locked(&plain, "tail");
+    assert!(v.passed, "the example's tail clutch locks: {v:?}");
+    assert!(
+        !plain
+            .verdicts
+            .iter()
+            .any(|v| v.text.starts_with("the clutch of `head`")),
+        "the programme drive's clutch is judged by the start verdict"
+    );
+    for d in &mut s.drives {
+        match d.name.as_str() {
+            "tail" => {
+                let Some(conv_sema::scenario::Clutch::TorqueControlled { capacity, .. }) =
+                    &mut d.clutch
+                else {
+                    panic!("the example's tail clutch is torque-controlled");
+                };
+                capacity.si = 300.0;
+            }
+            "head" => {
+                d.pulley.wrap.si = 210f64.to_radians();
+                d.pulley.friction.si = 0.6;
+            }
+            _ => {}
+        }
+    }
+    // The example's expectations are for its own tail clutch.
+    s.expectations.clear();
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
+    let slip = series(&r, "tail.clutch_slip");
+    let last = *slip.last().expect("outputs");
+    assert!(
+        last > 0.1,
+        "the weak clutch still slips at the end: {last} rad/s"
+    );
+    let v = locked(&r, "tail");
+    assert!(!v.passed, "{v:?}");
+    assert_eq!(v.value, last, "the deciding value is the last slip");
+    // The head's pulley holds, so this verdict is the one that fails.
+    let failed: Vec<_> = r
+        .verdicts
+        .iter()
+        .filter(|v| !v.passed && v.not_applicable.is_none())
+        .collect();
+    assert_eq!(failed.len(), 1, "{failed:#?}");
+}
+
+#[test]
+fn a_slack_further_pulley_does_not_stop_the_solver() {
+    // Both sides of the tail pulley slack: its slip reserve is exactly zero
+    // for as long as they are, a root function identically zero, on which
+    // CVODE stopped with CV_ILL_INPUT ("root found at and very near t").
+    let r = run("tests/scenarios/head-tail-amt-slack-tail.conv");
+    let tight = series(&r, "tail.tight_tension");
+    let loose = series(&r, "tail.loose_tension");
+    assert!(
+        tight
+            .iter()
+            .zip(&loose)
+            .any(|(a, b)| *a == 0.0 && *b == 0.0),
+        "the scenario slackens both sides of the tail pulley"
+    );
+    let e = &r.summary.energy;
+    assert!(
+        e.relative_residual.abs() < 1e-3,
+        "the balance closes: {}",
+        e.relative_residual
+    );
+}
