@@ -376,3 +376,62 @@ fn a_further_drives_nameplate_is_judged_and_named() {
     assert!(close(plate_torque, 192.92, 1e-4) && close(curve, 2025.5, 1e-4));
     assert!(plate[0].message.contains("950 %"), "{}", plate[0].message);
 }
+
+/// A further drive with a clutch and AMT carries, in the checks, the share
+/// of the belt's drive force the run's TCU asks its clutch for
+/// (`clutch_drive_shares`), not its Kloss torque in gear 1: in
+/// examples/two-drives/head-tail-amt.conv both drives have the paper's AMT,
+/// reducer and pulley radius, so their rim capacities in gear 1 are in the
+/// ratio of their breakdown torques, and the tail's share is
+/// 1485.56 / (2971.11 + 1485.56), about 1/3, of the belt at any moment of
+/// the start.
+#[test]
+fn a_further_amt_drive_carries_the_share_the_tcu_gives_it() {
+    let (s, _) = checked_with_stdlib(include_str!(
+        "../../../examples/two-drives/head-tail-amt.conv"
+    ));
+    let load = BeltLoad::of(&s);
+    let point = OperatingPoint {
+        time: 2.0,
+        accel: 0.18,
+        speed: 0.36,
+    };
+    let splits = load_sharing::splits(&s, &load, point);
+    assert_eq!(splits.len(), 1);
+    let tail = s
+        .drives
+        .iter()
+        .position(|d| d.name == "tail")
+        .expect("tail");
+    let share = splits[0].share(tail).expect("tail share");
+    let expected = 1485.56 / (2971.11 + 1485.56);
+    let ShareLaw::BeltShare { share: law_share } = share.law else {
+        panic!("the tail's law is {:?}", share.law);
+    };
+    assert!(close(law_share, expected, 1e-12), "{law_share}");
+    let total: f64 = splits[0].shares.iter().map(|d| d.force).sum();
+    assert!(
+        close(share.force, expected * total, 1e-9),
+        "{} of {total}",
+        share.force
+    );
+}
+
+/// `checked` for a file that uses the standard library (resolved from the
+/// repository's `stdlib`, as the examples' tests do).
+fn checked_with_stdlib(text: &str) -> (Scenario, Vec<Diagnostic>) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/two-drives/head-tail-amt.conv");
+    let report = conv_model::pipeline::complete(conv_sema::check_source(
+        SourceFile::new("head-tail-amt.conv", Some(path), text),
+        &conv_sema::RealFs,
+    ));
+    let errors: Vec<String> = report
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| format!("{}: {}", d.code, d.message))
+        .collect();
+    assert!(errors.is_empty(), "{errors:?}");
+    (report.scenario.expect("a scenario"), report.diagnostics)
+}
