@@ -17,8 +17,14 @@ const SHARES_HOLD: &str =
     include_str!("../../../tests/fixtures/ok/two_drives_each_pulley_holds_its_share.conv");
 
 fn checked(text: &str) -> (Scenario, Vec<Diagnostic>) {
+    checked_at(text, None)
+}
+
+/// `checked` for a file at `path` (a file that uses the standard library
+/// resolves it from the repository's `stdlib`, as the examples' tests do).
+fn checked_at(text: &str, path: Option<std::path::PathBuf>) -> (Scenario, Vec<Diagnostic>) {
     let report = conv_model::pipeline::complete(conv_sema::check_source(
-        SourceFile::new("case.conv", None, text),
+        SourceFile::new("case.conv", path, text),
         &conv_sema::RealFs,
     ));
     let errors: Vec<String> = report
@@ -387,9 +393,12 @@ fn a_further_drives_nameplate_is_judged_and_named() {
 /// the start.
 #[test]
 fn a_further_amt_drive_carries_the_share_the_tcu_gives_it() {
-    let (s, _) = checked_with_stdlib(include_str!(
-        "../../../examples/two-drives/head-tail-amt.conv"
-    ));
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/two-drives/head-tail-amt.conv");
+    let (s, _) = checked_at(
+        include_str!("../../../examples/two-drives/head-tail-amt.conv"),
+        Some(path),
+    );
     let load = BeltLoad::of(&s);
     let point = OperatingPoint {
         time: 2.0,
@@ -415,23 +424,4 @@ fn a_further_amt_drive_carries_the_share_the_tcu_gives_it() {
         "{} of {total}",
         share.force
     );
-}
-
-/// `checked` for a file that uses the standard library (resolved from the
-/// repository's `stdlib`, as the examples' tests do).
-fn checked_with_stdlib(text: &str) -> (Scenario, Vec<Diagnostic>) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples/two-drives/head-tail-amt.conv");
-    let report = conv_model::pipeline::complete(conv_sema::check_source(
-        SourceFile::new("head-tail-amt.conv", Some(path), text),
-        &conv_sema::RealFs,
-    ));
-    let errors: Vec<String> = report
-        .diagnostics
-        .iter()
-        .filter(|d| d.is_error())
-        .map(|d| format!("{}: {}", d.code, d.message))
-        .collect();
-    assert!(errors.is_empty(), "{errors:?}");
-    (report.scenario.expect("a scenario"), report.diagnostics)
 }

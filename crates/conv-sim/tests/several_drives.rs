@@ -58,20 +58,7 @@ fn two_like_drives_sharing_one_to_one_give_the_one_drives_belt_response() {
         one.stats.steps,
         two.stats.nonlin_conv_fails
     );
-    let (v1, v2) = (series(&one, "front.speed"), series(&two, "front.speed"));
-    let target = 3.0;
-    let speed_gap = largest_gap(&v2, |i| v1[i]);
-    assert!(
-        speed_gap <= 0.005 * target,
-        "front speed differs by {speed_gap} m/s (0.5 % of {target} m/s allowed)"
-    );
-    let (f1, f2) = (series(&one, "front.tension"), series(&two, "front.tension"));
-    let peak_tension = f1.iter().copied().fold(0.0, f64::max);
-    let tension_gap = largest_gap(&f2, |i| f1[i]);
-    assert!(
-        tension_gap <= 0.005 * peak_tension,
-        "front tension differs by {tension_gap} N of {peak_tension} N"
-    );
+    same_belt_response(&one, &two, 3.0, 0.005);
     let whole = series(&one, "head.motor_torque");
     let peak_torque = whole.iter().map(|t| t.abs()).fold(0.0, f64::max);
     for half in ["head.motor_torque", "second.motor_torque"] {
@@ -365,20 +352,7 @@ fn the_papers_amt_drive_split_into_two_like_halves_gives_its_belt_response() {
     let one = run("tests/scenarios/li2022-tandem-one-amt.conv");
     let two = run("tests/scenarios/li2022-tandem-two-amt.conv");
     assert_eq!(one.trace.time, two.trace.time, "the same output times");
-    let (v1, v2) = (series(&one, "front.speed"), series(&two, "front.speed"));
-    let target = 4.32;
-    let speed_gap = largest_gap(&v2, |i| v1[i]);
-    assert!(
-        speed_gap <= 0.005 * target,
-        "front speed differs by {speed_gap} m/s (0.5 % of {target} m/s allowed)"
-    );
-    let (f1, f2) = (series(&one, "front.tension"), series(&two, "front.tension"));
-    let peak_tension = f1.iter().copied().fold(0.0, f64::max);
-    let tension_gap = largest_gap(&f2, |i| f1[i]);
-    assert!(
-        tension_gap <= 0.03 * peak_tension,
-        "front tension differs by {tension_gap} N of {peak_tension} N"
-    );
+    same_belt_response(&one, &two, 4.32, 0.03);
     // The torque the belt sees is the two clutches' sum.
     let whole = series(&one, "head.clutch_torque");
     let peak_torque = whole.iter().map(|t| t.abs()).fold(0.0, f64::max);
@@ -867,5 +841,24 @@ fn a_slack_further_pulley_does_not_stop_the_solver() {
         e.relative_residual.abs() < 1e-3,
         "the balance closes: {}",
         e.relative_residual
+    );
+}
+
+/// The split run `two` moves the belt as the one-drive run `one` does: the
+/// front probe's speed within 0.5 % of the `target` speed at every output,
+/// its tension within `tension_fraction` of the one-drive run's peak.
+fn same_belt_response(one: &SimResult, two: &SimResult, target: f64, tension_fraction: f64) {
+    let (v1, v2) = (series(one, "front.speed"), series(two, "front.speed"));
+    let speed_gap = largest_gap(&v2, |i| v1[i]);
+    assert!(
+        speed_gap <= 0.005 * target,
+        "front speed differs by {speed_gap} m/s (0.5 % of {target} m/s allowed)"
+    );
+    let (f1, f2) = (series(one, "front.tension"), series(two, "front.tension"));
+    let peak_tension = f1.iter().copied().fold(0.0, f64::max);
+    let tension_gap = largest_gap(&f2, |i| f1[i]);
+    assert!(
+        tension_gap <= tension_fraction * peak_tension,
+        "front tension differs by {tension_gap} N of {peak_tension} N"
     );
 }
