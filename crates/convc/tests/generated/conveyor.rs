@@ -398,20 +398,11 @@ impl Conveyor {
             }
             let _ = writeln!(w, "    }}");
         }
-        let _ = writeln!(
+        self.write_reducer_and_pulley(
             w,
-            "    reducer {{ ratio = {}   inertia = {} kg*m^2   efficiency = {} % }}",
-            num(self.reducer_ratio),
-            num(self.reducer_inertia),
-            num(self.reducer_efficiency * 100.0)
-        );
-        let _ = writeln!(
-            w,
-            "    pulley  {{ radius = {} m   wrap = {} deg   friction = {}   inertia = {} kg*m^2 }}",
-            num(self.pulley_radius),
-            num(self.pulley_wrap_deg),
-            num(self.pulley_friction),
-            num(self.pulley_inertia)
+            self.pulley_wrap_deg,
+            self.pulley_friction,
+            self.pulley_inertia,
         );
         let _ = writeln!(w, "}}\n");
         if let (
@@ -449,21 +440,13 @@ impl Conveyor {
                 num(*max_torque),
                 num(*rotor_inertia)
             );
-            let _ = writeln!(
+            self.write_reducer_and_pulley(
                 w,
-                "    reducer {{ ratio = {}   inertia = {} kg*m^2   efficiency = {} % }}",
-                num(self.reducer_ratio),
-                num(self.reducer_inertia),
-                num(self.reducer_efficiency * 100.0)
+                tail.pulley_wrap_deg,
+                tail.pulley_friction,
+                tail.pulley_inertia,
             );
-            let _ = writeln!(
-                w,
-                "    pulley  {{ radius = {} m   wrap = {} deg   friction = {}   inertia = {} kg*m^2 }}\n}}\n",
-                num(self.pulley_radius),
-                num(tail.pulley_wrap_deg),
-                num(tail.pulley_friction),
-                num(tail.pulley_inertia)
-            );
+            let _ = writeln!(w, "}}\n");
         }
         let _ = writeln!(w, "belt {{");
         if let Some(e) = &self.engineering {
@@ -612,6 +595,27 @@ impl Conveyor {
 
 impl Conveyor {
     /// The belt's class, width and (for a capacity) design speed.
+    /// A drive block's reducer and pulley lines: every drive has the
+    /// conveyor's reducer and pulley radius, and its own wrap, friction and
+    /// pulley inertia.
+    fn write_reducer_and_pulley(&self, w: &mut String, wrap_deg: f64, friction: f64, inertia: f64) {
+        let _ = writeln!(
+            w,
+            "    reducer {{ ratio = {}   inertia = {} kg*m^2   efficiency = {} % }}",
+            num(self.reducer_ratio),
+            num(self.reducer_inertia),
+            num(self.reducer_efficiency * 100.0)
+        );
+        let _ = writeln!(
+            w,
+            "    pulley  {{ radius = {} m   wrap = {} deg   friction = {}   inertia = {} kg*m^2 }}",
+            num(self.pulley_radius),
+            num(wrap_deg),
+            num(friction),
+            num(inertia)
+        );
+    }
+
     fn write_engineering_belt(&self, w: &mut String, e: &EngineeringForm) {
         let belt = self.segments[0].belt;
         let damping = match e.damping_ratio {

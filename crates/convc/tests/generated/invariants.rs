@@ -79,30 +79,19 @@ impl Facts {
                 _ => 0.0,
             })
             .sum();
-        let d = &s.drives[0];
-        let (gear_efficiency, top_gear, ci, co) = match &d.gearbox {
-            Some(g) => (
-                g.efficiency.si,
-                g.gears.last().map_or(1.0, |x| x.si),
-                g.input_damping.si,
-                g.output_damping.si,
-            ),
-            None => (1.0, 1.0, 0.0, 0.0),
-        };
+        // The programme drive's chain, read as every drive's is.
+        let chain = ChainFacts::of(&s.drives[0]);
         Facts {
             resistance,
             lift,
             smoothing: belt.resistance_smoothing.si,
-            rim: d.pulley.radius.si / d.reducer.ratio.si,
-            reducer_efficiency: d.reducer.efficiency.si,
-            gear_efficiency,
-            top_gear,
-            input_damping: ci,
-            output_damping: co,
-            torque_scale: match &d.motor {
-                Motor::Induction(m) => m.breakdown_torque.si,
-                Motor::Vfd(v) => v.max_torque.si,
-            },
+            rim: chain.rim,
+            reducer_efficiency: chain.reducer_efficiency,
+            gear_efficiency: chain.gear_efficiency,
+            top_gear: chain.top_gear,
+            input_damping: chain.input_damping,
+            output_damping: chain.output_damping,
+            torque_scale: chain.torque_scale,
         }
     }
 }
