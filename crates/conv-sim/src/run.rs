@@ -129,10 +129,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                 if close(t_now, at) || t_now > at {
                     switch_ons.remove(0);
                     let y = solver.y().to_vec();
-                    stats.add(solver.stats());
-                    stats.reinits += 1;
-                    solver.reinit(t_now, &y).map_err(fail)?;
-                    solver.set_stop_time(phase.end).map_err(fail)?;
+                    restart(&mut solver, &mut stats, t_now, &y, phase.end).map_err(fail)?;
                     continue;
                 }
                 if at < phase.end {
@@ -257,28 +254,18 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                                 });
                             }
                         }
-                        stats.add(solver.stats());
-                        stats.reinits += 1;
-                        solver.reinit(t, &y).map_err(fail)?;
-                        solver.set_stop_time(phase.end).map_err(fail)?;
-                    } else if take_up_changed {
-                        stats.add(solver.stats());
-                        stats.reinits += 1;
-                        solver.reinit(t, &y).map_err(fail)?;
-                        solver.set_stop_time(phase.end).map_err(fail)?;
-                    } else if rising || pulley_root_at_zero {
-                        // A clutch root rising from zero is no event, but the
-                        // slip (or the holding margin) may graze zero so
-                        // slowly that it still reads zero a roundoff step
-                        // later; CVODE then stops with "root found at and
-                        // very near t" (CV_ILL_INPUT) on the next step. A
-                        // restart at t lets its start-up check set such a
-                        // root function aside until it leaves zero (the
-                        // generator's seed 7110, tests/generated).
-                        stats.add(solver.stats());
-                        stats.reinits += 1;
-                        solver.reinit(t, &y).map_err(fail)?;
-                        solver.set_stop_time(phase.end).map_err(fail)?;
+                    }
+                    // A clutch event or a take-up stop changes the right-hand
+                    // side; a clutch root rising from zero is no event, but
+                    // the slip (or the holding margin) may graze zero so
+                    // slowly that it still reads zero a roundoff step later,
+                    // and CVODE then stops with "root found at and very near
+                    // t" (CV_ILL_INPUT) on the next step. A restart at t lets
+                    // its start-up check set such a root function aside
+                    // until it leaves zero (the generator's seed 7110,
+                    // tests/generated). Each restarts the solver at t.
+                    if changed || take_up_changed || rising || pulley_root_at_zero {
+                        restart(&mut solver, &mut stats, t, &y, phase.end).map_err(fail)?;
                     }
                 }
             }
@@ -418,6 +405,23 @@ fn absolute_tolerances(model: &Model, s: &Scenario) -> Vec<f64> {
         *slot = strand * atol_x;
     }
     atol
+}
+
+/// Starts the integration afresh at `t` from `y` (after a jump or a change
+/// of the right-hand side CVODE keeps no history across), counting the
+/// restart and carrying the solver's counters over, and stops it again at
+/// `stop`.
+fn restart(
+    solver: &mut Solver<Model>,
+    stats: &mut SolverStats,
+    t: f64,
+    y: &[f64],
+    stop: f64,
+) -> Result<(), conv_cvode::CvodeError> {
+    stats.add(solver.stats());
+    stats.reinits += 1;
+    solver.reinit(t, y)?;
+    solver.set_stop_time(stop)
 }
 
 /// Switches the model into `phase` at its start and applies the phase's
