@@ -75,6 +75,12 @@ use std::ptr;
 
 use sundials_sys as sys;
 
+mod band_lu;
+mod band_solver;
+
+use band_lu::BandShape;
+use band_solver::{BandSolver, SavedJacobian};
+
 // ---------------------------------------------------------------------------
 // Public types
 // ---------------------------------------------------------------------------
@@ -326,7 +332,21 @@ pub enum LinearSolver {
     Dense,
     /// Band LU factorisation with the given bandwidths: `J[i, j]` may be non-zero
     /// only for `j - upper <= i <= j + lower`. Both must be less than `n`.
+    ///
+    /// This crate's own band solver: SUNDIALS' arithmetic, bit for bit, but
+    /// each column worked only as far as its entries are not exactly zero, and
+    /// the Newton matrix `I - gamma J` written in one pass (see `band_lu.rs`).
     Band {
+        /// Upper bandwidth.
+        upper: usize,
+        /// Lower bandwidth.
+        lower: usize,
+    },
+    /// SUNDIALS' own band solver (`SUNLinSol_Band`, with CVODE's default
+    /// Newton-matrix update), with the same bandwidths as [`Band`](Self::Band).
+    /// It gives the same results; it is kept so that this can be tested and
+    /// the two measured against each other.
+    SundialsBand {
         /// Upper bandwidth.
         upper: usize,
         /// Lower bandwidth.
@@ -609,6 +629,9 @@ struct UserData<S> {
     /// Copy of `y` used only if CVODE ever passes the same vector as input and
     /// output, so that the callback never sees aliasing `&` and `&mut` slices.
     y_copy: Vec<f64>,
+    /// The last Jacobian, for [`LinearSolver::Band`]'s Newton-matrix updates
+    /// (`None` for the other solvers, which use CVODE's own copy).
+    saved_jacobian: Option<SavedJacobian>,
 }
 
 impl<S> UserData<S> {
@@ -879,6 +902,10 @@ pub struct Solver<S: OdeSystem> {
     scratch: sys::N_Vector,
     matrix: sys::SUNMatrix,
     lin_solver: sys::SUNLinearSolver,
+    /// Content of `lin_solver` for [`LinearSolver::Band`] (null otherwise);
+    /// heap-allocated (via `Box::into_raw`) so that its address, held by
+    /// SUNDIALS, is stable; freed after the linear solver.
+    band_solver: *mut BandSolver,
     /// Heap-allocated (via `Box::into_raw`) so that its address, registered as
     /// CVODE user data, is stable and no `Box` uniqueness is asserted while C
     /// holds the pointer.
@@ -953,7 +980,9 @@ fn validate_options(options: &Options, n: usize) -> Result<(), CvodeError> {
             return invalid(format!("atol[{i}] and rtol are both zero"));
         }
     }
-    if let LinearSolver::Band { upper, lower } = options.linear_solver {
+    if let LinearSolver::Band { upper, lower } | LinearSolver::SundialsBand { upper, lower } =
+        options.linear_solver
+    {
         if upper >= n || lower >= n {
             return invalid(format!(
                 "band widths (upper {upper}, lower {lower}) must be less than n = {n}"
@@ -1015,12 +1044,14 @@ impl<S: OdeSystem> Solver<S> {
             scratch: ptr::null_mut(),
             matrix: ptr::null_mut(),
             lin_solver: ptr::null_mut(),
+            band_solver: ptr::null_mut(),
             user: Box::into_raw(Box::new(UserData {
                 system,
                 n,
                 n_roots,
                 failure: None,
                 y_copy: Vec::with_capacity(n),
+                saved_jacobian: None,
             })),
             errlog: Box::into_raw(Box::<ErrorLog>::default()),
             n,
@@ -1131,7 +1162,8 @@ impl<S: OdeSystem> Solver<S> {
                     }
                     self.lin_solver = sys::SUNLinSol_Dense(self.y, self.matrix, self.ctx);
                 }
-                LinearSolver::Band { upper, lower } => {
+                LinearSolver::Band { upper, lower }
+                | LinearSolver::SundialsBand { upper, lower } => {
                     // Bandwidths were checked to be < n, so they fit.
                     self.matrix = sys::SUNBandMatrix(
                         n_c,
@@ -1142,7 +1174,14 @@ impl<S: OdeSystem> Solver<S> {
                     if self.matrix.is_null() {
                         return Err(CvodeError::Allocation("band SUNMatrix"));
                     }
-                    self.lin_solver = sys::SUNLinSol_Band(self.y, self.matrix, self.ctx);
+                    if matches!(options.linear_solver, LinearSolver::Band { .. }) {
+                        let shape = BandShape::new(self.n, upper, lower);
+                        self.band_solver = Box::into_raw(Box::new(BandSolver::new(shape)));
+                        self.lin_solver =
+                            band_solver::new_linear_solver(self.ctx, self.band_solver);
+                    } else {
+                        self.lin_solver = sys::SUNLinSol_Band(self.y, self.matrix, self.ctx);
+                    }
                 }
             }
             if self.lin_solver.is_null() {
@@ -1152,7 +1191,18 @@ impl<S: OdeSystem> Solver<S> {
         // SAFETY: all three handles are valid and compatible (created above).
         let rc = unsafe { sys::CVodeSetLinearSolver(self.mem, self.lin_solver, self.matrix) };
         self.check("CVodeSetLinearSolver", rc, Family::Ls)?;
-        if has_jacobian {
+        if let (true, LinearSolver::Band { upper, lower }) = (has_jacobian, options.linear_solver) {
+            // SAFETY: no CVODE call is in progress, so nothing else refers to
+            // the user data.
+            unsafe {
+                (*self.user).saved_jacobian =
+                    Some(SavedJacobian::new(BandShape::new(self.n, upper, lower)));
+            }
+            // SAFETY: `self.mem` is valid with a band matrix attached.
+            let rc =
+                unsafe { sys::CVodeSetLinSysFn(self.mem, Some(band_solver::linear_system::<S>)) };
+            self.check("CVodeSetLinSysFn", rc, Family::Ls)?;
+        } else if has_jacobian {
             // SAFETY: `self.mem` is valid with a linear solver attached.
             let rc = unsafe { sys::CVodeSetJacFn(self.mem, Some(jac_trampoline::<S>)) };
             self.check("CVodeSetJacFn", rc, Family::Ls)?;
@@ -1475,9 +1525,13 @@ impl<S: OdeSystem> Solver<S> {
 impl<S: OdeSystem> Drop for Solver<S> {
     fn drop(&mut self) {
         self.free_c();
-        // SAFETY: both pointers came from `Box::into_raw` (or were nulled by
+        // SAFETY: the pointers came from `Box::into_raw` (or were nulled by
         // `into_system`), and after `free_c` no C object refers to them.
         unsafe {
+            if !self.band_solver.is_null() {
+                drop(Box::from_raw(self.band_solver));
+                self.band_solver = ptr::null_mut();
+            }
             if !self.user.is_null() {
                 drop(Box::from_raw(self.user));
                 self.user = ptr::null_mut();
