@@ -942,3 +942,88 @@ fn many_solvers_coexist_and_drop_cleanly() {
     assert_eq!(systems.len(), 4);
     drop(solvers);
 }
+
+/// A stiff nonlinear chain with a reaction term, so that Newton matrices change
+/// with the state and pivoting happens, declared with a band wider than it uses
+/// (as a conveyor's drive block widens the band for the whole belt).
+struct ReactionChain {
+    n: usize,
+    analytic: bool,
+}
+
+impl OdeSystem for ReactionChain {
+    fn len(&self) -> usize {
+        self.n
+    }
+    fn rhs(&mut self, _t: f64, u: &[f64], du: &mut [f64]) -> Result<(), RhsError> {
+        for i in 0..self.n {
+            let left = if i > 0 { u[i - 1] } else { 1.0 };
+            let right = if i + 1 < self.n { u[i + 1] } else { 0.0 };
+            // Diffusion, a stiff reaction, and a drift that couples two ahead.
+            let ahead = if i + 2 < self.n { u[i + 2] } else { 0.0 };
+            du[i] = 400.0 * (left - 2.0 * u[i] + right) - 1e4 * u[i] * u[i] * u[i] + 3.0 * ahead;
+        }
+        Ok(())
+    }
+    fn has_jacobian(&self) -> bool {
+        self.analytic
+    }
+    fn jacobian(
+        &mut self,
+        _t: f64,
+        u: &[f64],
+        _fy: &[f64],
+        jac: &mut JacobianMut<'_>,
+    ) -> Result<(), RhsError> {
+        for i in 0..self.n {
+            jac.set(i, i, -800.0 - 3e4 * u[i] * u[i]);
+            if i > 0 {
+                jac.set(i, i - 1, 400.0);
+            }
+            if i + 1 < self.n {
+                jac.set(i, i + 1, 400.0);
+            }
+            if i + 2 < self.n {
+                jac.set(i, i + 2, 3.0);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The crate's band solver is SUNDIALS' arithmetic without the additions of
+/// exact zeros: the same trajectory bit for bit and the same counters, with an
+/// analytic Jacobian (our Newton-matrix update) and with CVODE's
+/// difference-quotient one (CVODE's update, our factorisation).
+#[test]
+fn band_solver_gives_sundials_band_results_bit_for_bit() {
+    for analytic in [true, false] {
+        let run = |linear_solver| {
+            let n = 40;
+            let options = Options {
+                rtol: 1e-8,
+                atol: Tolerance::Scalar(1e-10),
+                linear_solver,
+                max_order: Some(2),
+                ..Options::default()
+            };
+            let u0: Vec<f64> = (0..n).map(|i| 0.5 * (i as f64 * 0.3).cos().abs()).collect();
+            let mut solver = Solver::new(ReactionChain { n, analytic }, 0.0, &u0, options).unwrap();
+            let mut outputs = Vec::new();
+            for k in 1..=40 {
+                let t = k as f64 * 0.005;
+                assert_eq!(solver.step_to(t).unwrap(), Step::Reached(t));
+                outputs.extend(solver.y().iter().map(|v| v.to_bits()));
+            }
+            (outputs, solver.stats())
+        };
+        let (ours, our_stats) = run(LinearSolver::Band { upper: 5, lower: 4 });
+        let (theirs, their_stats) = run(LinearSolver::SundialsBand { upper: 5, lower: 4 });
+        assert!(our_stats.lin_setups > 5, "{our_stats:?}");
+        assert_eq!(our_stats, their_stats, "analytic Jacobian: {analytic}");
+        assert!(
+            ours == theirs,
+            "trajectories differ (analytic Jacobian: {analytic})"
+        );
+    }
+}
