@@ -189,6 +189,7 @@ pub fn complete(cx: &Context<'_>, pos: Position) -> Vec<CompletionItem> {
         let fs = innermost.and_then(|s| s.field(field));
         return match fs.map(|f| f.ty) {
             Some(FieldType::Location) => places(&model),
+            Some(FieldType::DriveName) => drive_names(&model),
             Some(FieldType::Segments) => segment_items(&model),
             Some(FieldType::Quantity(units)) => {
                 if after_number(value) {
@@ -338,6 +339,28 @@ fn segment_items(model: &Model) -> Vec<CompletionItem> {
                 &name,
                 CompletionItemKind::VALUE,
                 format!("segment `{name}`"),
+                None,
+            )
+        })
+        .collect()
+}
+
+/// The scenario's drives, by the names of their `drive` blocks (for
+/// `follows`, whose value is the master drive's name).
+fn drive_names(model: &Model) -> Vec<CompletionItem> {
+    model
+        .file
+        .items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Block(b) if b.kind.name == "drive" => b.labels.first().map(|l| l.text()),
+            _ => None,
+        })
+        .map(|name| {
+            item(
+                &name,
+                CompletionItemKind::VALUE,
+                format!("drive `{name}`"),
                 None,
             )
         })

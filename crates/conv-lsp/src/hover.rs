@@ -155,6 +155,7 @@ pub fn type_text(fs: &FieldSpec) -> String {
         FieldType::Text => "string".into(),
         FieldType::List(u) => format!("list of [{u}]"),
         FieldType::Location => "place in the belt loop".into(),
+        FieldType::DriveName => "name of a drive".into(),
         FieldType::Segments => "list of segment names".into(),
     }
 }

@@ -467,6 +467,28 @@ fn completion_offers_what_is_valid_at_the_cursor() {
 }
 
 #[test]
+fn follows_completes_drive_names_not_belt_places() {
+    // `follows` names the master drive; offering belt places there (as it
+    // once did, the field being typed as a place) would suggest an error.
+    let example = include_str!("../../../examples/two-drives/head-tail.conv");
+    let text = example.replace("follows      = head", "follows      = ");
+    assert_ne!(text, example, "the example's `follows` line moved");
+    let mut client = Client::start();
+    client.open(URI, &text, 1);
+    let items = complete(&mut client, &text, "follows      = ", 15);
+    // The master; the drive being written (`tail`, not parsed while its
+    // `follows` has no value) is not offered.
+    assert_eq!(items, ["head"], "{items:?}");
+    assert!(
+        !items
+            .iter()
+            .any(|i| i.ends_with(".start") || i.ends_with(".end")),
+        "{items:?}"
+    );
+    assert_eq!(client.shutdown(), 0);
+}
+
+#[test]
 fn definition_references_and_rename_of_lets_and_probes() {
     let mut client = Client::start();
     client.open(URI, CLEAN, 1);

@@ -259,6 +259,7 @@ fn example_value(fs: &FieldSpec) -> String {
         FieldType::Text => "\"...\"".into(),
         FieldType::List(_) => "[...]".into(),
         FieldType::Location => "SEGMENT.end".into(),
+        FieldType::DriveName => "DRIVE".into(),
         FieldType::Segments => "[SEGMENT, ...]".into(),
     }
 }
@@ -320,9 +321,12 @@ fn read_value(
     per: Option<Per>,
     name: &str,
 ) -> Option<FieldVal> {
-    // Places and segment names are names of the belt, not values: the
-    // lowering resolves them against the belt (`Fields::loc`).
-    if matches!(fs.ty, FieldType::Location | FieldType::Segments) {
+    // Places, segment and drive names are names of the scenario, not values:
+    // the lowering resolves them (`Fields::loc`).
+    if matches!(
+        fs.ty,
+        FieldType::Location | FieldType::Segments | FieldType::DriveName
+    ) {
         return Some(FieldVal::Loc {
             expr: f.value.clone(),
         });
@@ -437,7 +441,9 @@ fn read_value(
             }
             Some(FieldVal::List { items: out, span })
         }
-        FieldType::Location | FieldType::Segments => unreachable!("handled above"),
+        FieldType::Location | FieldType::Segments | FieldType::DriveName => {
+            unreachable!("handled above")
+        }
     }
 }
 

@@ -232,7 +232,9 @@ fn index_fields(
                 if spec.field(&f.name.name).is_some_and(|fs| {
                     !matches!(
                         fs.ty,
-                        schema::FieldType::Location | schema::FieldType::Segments
+                        schema::FieldType::Location
+                            | schema::FieldType::Segments
+                            | schema::FieldType::DriveName
                     )
                 }) =>
             {

@@ -16,6 +16,8 @@ pub enum FieldType {
     List(&'static str),
     /// A place in the belt loop: `return.end`, `carry.start`, or a pulley name.
     Location,
+    /// The name of a `drive` block of the scenario (`follows = head`).
+    DriveName,
     /// A list of the belt's segment names: `[carry, incline]`.
     Segments,
 }
@@ -624,7 +626,7 @@ pub static DRIVE: BlockSpec = required(repeated(block(
     ),
     field(
         "follows",
-        FieldType::Location,
+        FieldType::DriveName,
         Optional,
         Range::ANY,
         "VFD master-follower load sharing: the name of the master drive (the programme drive). This drive's VFD then has no speed loop of its own: its motor-torque command is `torque_ratio` times the master's.",

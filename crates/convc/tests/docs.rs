@@ -38,6 +38,7 @@ fn type_text(ty: FieldType) -> String {
         FieldType::Text => "string".to_string(),
         FieldType::List(unit) => format!("list of {}", dimension_text(unit)),
         FieldType::Location => "belt place".to_string(),
+        FieldType::DriveName => "drive name".to_string(),
         FieldType::Segments => "list of segment names".to_string(),
     }
 }
