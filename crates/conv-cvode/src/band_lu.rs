@@ -50,8 +50,9 @@ impl BandShape {
     }
 
     /// Index of entry `(i, j)` in the band storage (`j - stored_upper <= i <=
-    /// j + lower`).
-    #[inline]
+    /// j + lower`); the factorisation and solve compute the same offsets
+    /// with pointers.
+    #[cfg(test)]
     fn at(&self, i: usize, j: usize) -> usize {
         j * self.ldim + i + self.stored_upper - j
     }
@@ -182,21 +183,35 @@ impl BandLu {
             // in rows k and `pivot`: nothing to swap or eliminate there.
             let reach = self.row_reach[k].max(self.row_reach[pivot]);
             let last_col = (k + smu).min(n - 1).min(reach);
-            for j in k + 1..last_col + 1 {
-                let (at_pivot, at_k) = (shape.at(pivot, j), shape.at(k, j));
-                let a_kj = a[at_pivot];
-                if swap {
-                    a[at_pivot] = a[at_k];
-                    a[at_k] = a_kj;
-                }
-                if a_kj != 0.0 {
-                    // Rows k + 1 ..= low of column j, against the multipliers
-                    // of column k; the two ranges never overlap (j > k).
-                    let start = shape.at(k + 1, j);
-                    let (head, tail) = a.split_at_mut(start);
-                    let multipliers = &head[diag + 1..diag + 1 + count];
-                    for (target, &m) in tail[..count].iter_mut().zip(multipliers) {
-                        *target += a_kj * m;
+            // The column loop is the factorisation's inner loop (a few
+            // products per column, so bounds checks and loop set-up cost
+            // more than the arithmetic): raw pointers into the storage.
+            let base = a.as_mut_ptr();
+            // SAFETY: `a` has `n * ldim` values (asserted). Entry (i, j) is at
+            // `j * ldim + smu - j + i` and lies in column j's `ldim` values
+            // for `j - smu <= i <= j + ml`. Here `k < j <= k + smu` and
+            // `j < n`, the rows used are `k`, `pivot` and `k + 1 ..= low`
+            // with `pivot, low <= k + ml`: all of them satisfy both bounds.
+            // The multipliers (column k) and the targets (column j > k) are
+            // distinct values of the one allocation, reached only through
+            // `base`.
+            unsafe {
+                let multipliers = base.add(diag + 1) as *const f64;
+                for j in k + 1..last_col + 1 {
+                    let row_zero_of_j = base.add(j * ldim + smu - j);
+                    let (at_pivot, at_k) = (row_zero_of_j.add(pivot), row_zero_of_j.add(k));
+                    let a_kj = *at_pivot;
+                    if swap {
+                        *at_pivot = *at_k;
+                        *at_k = a_kj;
+                    }
+                    if a_kj != 0.0 {
+                        // Rows k + 1 ..= low of column j, against the
+                        // multipliers of column k.
+                        let targets = row_zero_of_j.add(k + 1);
+                        for i in 0..count {
+                            *targets.add(i) += a_kj * *multipliers.add(i);
+                        }
                     }
                 }
             }
@@ -266,30 +281,60 @@ impl BandLu {
             "band storage has the wrong length"
         );
         assert_eq!(b.len(), n, "right-hand side has the wrong length");
-        // L y = P b.
-        for (k, column) in a.chunks_exact(ldim).enumerate().take(n - 1) {
-            let pivot = self.pivots[k];
-            let mult = b[pivot];
-            if pivot != k {
-                b[pivot] = b[k];
-                b[k] = mult;
+        // The loops are short (a handful of entries per column), so bounds
+        // checks and loop set-up were most of the solve's cost: it is
+        // written with raw pointers, relying on the bookkeeping's invariants,
+        // which `factor` keeps and `new` starts with (whatever a failed
+        // factorisation left): `k <= pivots[k] <= min(n - 1, k + lower)`
+        // once factored (0 before), `k <= last_multiplier_row[k] <= min(n -
+        // 1, k + lower)`, `k - stored_upper <= first_upper_row[k] <= k`.
+        debug_assert!(self.bookkeeping_in_bounds());
+        let (a, b) = (a.as_ptr(), b.as_mut_ptr());
+        // SAFETY: by the invariants above every index is below `n` for `b`
+        // and inside column `k`'s `ldim` values (rows k - stored_upper ..= k
+        // + lower of column k) for `a`, whose length was asserted to be
+        // `n * ldim`; `a` and `b` are distinct slices.
+        unsafe {
+            // L y = P b.
+            for k in 0..n - 1 {
+                let pivot = *self.pivots.get_unchecked(k);
+                let mult = *b.add(pivot);
+                if pivot != k {
+                    *b.add(pivot) = *b.add(k);
+                    *b.add(k) = mult;
+                }
+                let count = *self.last_multiplier_row.get_unchecked(k) - k;
+                let multipliers = a.add(k * ldim + smu + 1);
+                let targets = b.add(k + 1);
+                for i in 0..count {
+                    *targets.add(i) += mult * *multipliers.add(i);
+                }
             }
-            let count = self.last_multiplier_row[k] - k;
-            let multipliers = &column[smu + 1..smu + 1 + count];
-            for (target, &m) in b[k + 1..k + 1 + count].iter_mut().zip(multipliers) {
-                *target += mult * m;
+            // U x = y, from the last row up.
+            for k in (0..n).rev() {
+                let diag = a.add(k * ldim + smu);
+                *b.add(k) /= *diag;
+                let mult = -*b.add(k);
+                let first = *self.first_upper_row.get_unchecked(k);
+                let count = k - first;
+                let above = diag.sub(count);
+                let targets = b.add(first);
+                for i in 0..count {
+                    *targets.add(i) += mult * *above.add(i);
+                }
             }
         }
-        // U x = y, from the last row up.
-        for (k, column) in a.chunks_exact(ldim).enumerate().rev() {
-            b[k] /= column[smu];
-            let mult = -b[k];
-            let first = self.first_upper_row[k];
-            let above = &column[smu - (k - first)..smu];
-            for (target, &u) in b[first..k].iter_mut().zip(above) {
-                *target += mult * u;
-            }
-        }
+    }
+
+    /// The invariants [`solve`](Self::solve) relies on for its indices.
+    fn bookkeeping_in_bounds(&self) -> bool {
+        let (n, ml, smu) = (self.shape.n, self.shape.lower, self.shape.stored_upper);
+        (0..n).all(|k| {
+            let top = (n - 1).min(k + ml);
+            self.pivots[k] <= top
+                && (k..=top).contains(&self.last_multiplier_row[k])
+                && (k.saturating_sub(smu)..=k).contains(&self.first_upper_row[k])
+        })
     }
 }
 
