@@ -144,6 +144,33 @@ pub struct DriveEval {
     pub motor_speed: f64,
 }
 
+/// One drive at the state `eval_rhs` last saw: its chain's evaluation, the
+/// grip of its pulley and its powers `(motor, clutch heat, drive losses,
+/// slip heat)`. `observe` reads them for the drive rows of `J f` instead of
+/// evaluating the chain a second time at the same state.
+#[derive(Clone, Copy, Debug)]
+struct DriveAtState {
+    eval: DriveEval,
+    grip: Grip,
+    powers: [f64; 4],
+}
+
+/// Which rows of the Jacobian [`Model::jacobian_entries`] walks.
+#[derive(Clone, Copy, Debug)]
+enum JacobianRows<'a> {
+    /// Every row of the non-quadrature states (the band matrix CVODE
+    /// factors); the tensions and the drive chains are evaluated afresh.
+    All,
+    /// What the jerks of an output read of `J f`: the speed rows of the
+    /// listed belt nodes (every belt node when `nodes` is `None`) and each
+    /// drive's output-shaft speed row, at the state the output's
+    /// `eval_rhs` has just evaluated (its tensions, slopes and drive
+    /// evaluations are reused, not computed again). The other rows are not
+    /// walked: nothing reads them, and a row's entries come in the same
+    /// order as in `All`, so the rows walked sum to the same bits.
+    Jerks { nodes: Option<&'a [usize]> },
+}
+
 /// Observed quantities at one output time (`Model::observe`). The element
 /// tensions are `Model::tensions`.
 #[derive(Clone, Debug, Default)]
@@ -315,10 +342,12 @@ pub struct Model {
     /// the element law is nonlinear at slack, so its Jacobian entries depend
     /// on the state (`tension_gradient` reads them).
     slope_buf: Vec<(f64, f64)>,
+    /// The rates at an output (`observe`). Not cleared between outputs:
+    /// `eval_rhs` writes every state's rate, which state it writes being
+    /// fixed by the layout (a test fills the buffer with NaN first).
     ydot_buf: Vec<f64>,
-    /// Each drive's evaluation and its powers `(motor, clutch heat, drive
-    /// losses, slip heat)` at the state `eval_rhs` last saw.
-    eval_buf: Vec<(DriveEval, [f64; 4])>,
+    /// Each drive at the state `eval_rhs` last saw.
+    eval_buf: Vec<DriveAtState>,
     /// `J f` at an output (the jerks), one entry per state; 0 outside an
     /// output, so that an output clears only the rows it wrote
     /// (`jf_rows`), not the whole vector.
@@ -1661,7 +1690,11 @@ impl Model {
             if let Some(&own) = l.drive_clutch_heat.get(k) {
                 ydot[own] = powers[1];
             }
-            evals.push((d, powers));
+            evals.push(DriveAtState {
+                eval: d,
+                grip,
+                powers,
+            });
         }
         let mut resistance_power = 0.0;
         for i in 1..n {
@@ -1708,7 +1741,7 @@ impl Model {
         if let (Some(w), Some((_, cv))) = (l.take_up_work, l.carriage) {
             ydot[w] = 2.0 * tensions[self.take_up_element()] * y[cv];
         }
-        let first = evals[0].0;
+        let first = evals[0].eval;
         self.eval_buf = evals;
         first
     }
@@ -1730,7 +1763,7 @@ impl Model {
     /// "Several drives"); `observe` keeps them for the jerks.
     pub fn eval_jacobian(&mut self, t: f64, y: &[f64], jac: &mut JacobianMut<'_>) {
         let (upper, lower) = (self.upper, self.lower);
-        self.jacobian_entries(t, y, None, |row, col, v| {
+        self.jacobian_entries(t, y, JacobianRows::All, |row, col, v| {
             if col <= row + upper && row <= col + lower {
                 jac.add(row, col, v);
             }
@@ -1741,42 +1774,37 @@ impl Model {
     /// than once; the values add up), for the band matrix CVODE factors and
     /// for the product `J f` of the jerks in [`observe`](Model::observe),
     /// which then needs no matrix at all. Returns the drive evaluation.
-    /// `belt_rows`, when given, limits the belt rows (and drops the
-    /// carriage's) to the marked nodes - what `observe` needs for the
-    /// recorded jerks - and reuses the tensions `eval_rhs` just filled for
-    /// the same state.
+    /// `rows` says which rows: all of them, or only those the jerks read
+    /// ([`JacobianRows::Jerks`]), which reuse what `eval_rhs` has just
+    /// evaluated for the same state.
     fn jacobian_entries(
         &mut self,
         t: f64,
         y: &[f64],
-        belt_rows: Option<&[bool]>,
+        rows: JacobianRows<'_>,
         mut put: impl FnMut(usize, usize, f64),
     ) -> DriveEval {
         let n = self.layout.nodes;
-        if belt_rows.is_none() {
+        let all = matches!(rows, JacobianRows::All);
+        if all {
             self.fill_tensions(y);
         }
-        let l = &self.layout;
-        for i in 1..n {
-            if !l.is_belt_node(i)
-                || belt_rows.is_some_and(|rows| !rows.get(i).copied().unwrap_or(true))
-            {
-                continue;
+        let model: &Model = self;
+        match rows {
+            JacobianRows::Jerks { nodes: Some(nodes) } => {
+                for &i in nodes {
+                    model.belt_jacobian_row(i, y, &mut put);
+                }
             }
-            let row = l.node_v[i];
-            put(l.node_x[i], l.node_v[i], 1.0);
-            let inv_m = 1.0 / self.mass[i];
-            for &(col, dv) in self.tension_gradient(i - 1).entries() {
-                put(row, col, dv * inv_m);
+            _ => {
+                for i in 1..n {
+                    model.belt_jacobian_row(i, y, &mut put);
+                }
             }
-            for &(col, dv) in self.tension_gradient(i).entries() {
-                put(row, col, -dv * inv_m);
-            }
-            let (_, dfriction) = self.resistance_force(i, y[l.node_v[i]]);
-            put(row, l.node_v[i], -dfriction * inv_m);
         }
-        if let (Some((cy, cv)), TakeUpModel::Gravity { element, mass, .. }, None, None) =
-            (l.carriage, self.take_up, belt_rows, self.take_up_stop)
+        let l = &self.layout;
+        if let (Some((cy, cv)), TakeUpModel::Gravity { element, mass, .. }, true, None) =
+            (l.carriage, self.take_up, all, self.take_up_stop)
         {
             put(cy, cv, 1.0);
             if let Some(w) = self.take_up_winch() {
@@ -1802,13 +1830,23 @@ impl Model {
             let chain = self.chain(k, master);
             let b = chain.block;
             let (tight_element, loose_element) = self.side_elements(b.node);
-            let grip = chain.grip.grip(
-                tensions[tight_element],
-                tensions[loose_element],
-                y[b.pulley_slip_speed],
-            );
-            let d = chain.drive_eval(t, y, grip.force);
-            put(b.output_angle, b.output_speed, 1.0);
+            // The jerks' rows are taken at the state `eval_rhs` has just
+            // evaluated: its grip and drive evaluation are the ones the chain
+            // would give again (the same function of the same state).
+            let (grip, d) = if all {
+                let grip = chain.grip.grip(
+                    tensions[tight_element],
+                    tensions[loose_element],
+                    y[b.pulley_slip_speed],
+                );
+                (grip, chain.drive_eval(t, y, grip.force))
+            } else {
+                let at = &self.eval_buf[k];
+                (at.grip, at.eval)
+            };
+            if all {
+                put(b.output_angle, b.output_speed, 1.0);
+            }
             let (tight, loose) = (
                 self.tension_gradient(tight_element),
                 self.tension_gradient(loose_element),
@@ -1819,40 +1857,27 @@ impl Model {
                 master_torque = d.motor_torque;
                 master_grip = (tight, loose, grip);
             }
-            // The grip's partial derivatives, column by column: through the two
-            // side tensions (its capacity) and the slip speed `rho w_o - v_w`.
-            let grip_entries = |factor: f64,
-                                put: &mut dyn FnMut(usize, usize, f64),
-                                row,
-                                (tight, loose, grip): (&Gradient, &Gradient, &Grip),
-                                slip: usize| {
-                for &(col, dv) in tight.entries() {
-                    put(row, col, factor * grip.d_tight * dv);
-                }
-                for &(col, dv) in loose.entries() {
-                    put(row, col, factor * grip.d_loose * dv);
-                }
-                put(row, slip, factor * grip.d_slip);
-            };
-            // The slip: `u' = rho w_o' - (T_loose - T_tight + F_grip) / m_w`; the
-            // rim's part comes with the drive rows below.
-            put(b.pulley_slip_distance, b.pulley_slip_speed, 1.0);
-            let inv_wrap = 1.0 / chain.grip.wrap_mass;
-            for &(col, dv) in loose.entries() {
-                put(b.pulley_slip_speed, col, -dv * inv_wrap);
-            }
-            for &(col, dv) in tight.entries() {
-                put(b.pulley_slip_speed, col, dv * inv_wrap);
-            }
             let own = (&tight, &loose, &grip);
-            grip_entries(
-                -inv_wrap,
-                &mut put,
-                b.pulley_slip_speed,
-                own,
-                b.pulley_slip_speed,
-            );
-            let rows = [
+            let inv_wrap = 1.0 / chain.grip.wrap_mass;
+            if all {
+                // The slip: `u' = rho w_o' - (T_loose - T_tight + F_grip) / m_w`;
+                // the rim's part comes with the drive rows below.
+                put(b.pulley_slip_distance, b.pulley_slip_speed, 1.0);
+                for &(col, dv) in loose.entries() {
+                    put(b.pulley_slip_speed, col, -dv * inv_wrap);
+                }
+                for &(col, dv) in tight.entries() {
+                    put(b.pulley_slip_speed, col, dv * inv_wrap);
+                }
+                grip_entries(
+                    -inv_wrap,
+                    &mut put,
+                    b.pulley_slip_speed,
+                    own,
+                    b.pulley_slip_speed,
+                );
+            }
+            let drive_rows = [
                 (Some(b.motor_speed), d.motor_dot),
                 (Some(b.input_speed), d.input_dot),
                 (Some(b.output_speed), d.output_dot),
@@ -1861,8 +1886,12 @@ impl Model {
                 (b.speed_loop, d.speed_loop_dot),
             ];
             let m = self.layout.drives[0];
-            for (row, value) in rows {
+            for (row, value) in drive_rows {
                 let Some(row) = row else { continue };
+                // The jerks read only the output shaft's row.
+                if !all && row != b.output_speed {
+                    continue;
+                }
                 put(row, b.motor_speed, value.d[I_WM]);
                 put(row, b.input_speed, value.d[I_WI]);
                 put(row, b.output_speed, value.d[I_WO]);
@@ -1904,6 +1933,27 @@ impl Model {
             }
         }
         first.unwrap_or_else(|| unreachable!("the model has a programme drive"))
+    }
+
+    /// The Jacobian's rows of belt node `i` (its displacement's and its
+    /// speed's); nothing for a drive pulley's node, whose rows are its
+    /// drive's.
+    fn belt_jacobian_row(&self, i: usize, y: &[f64], put: &mut impl FnMut(usize, usize, f64)) {
+        let l = &self.layout;
+        if i == 0 || !l.is_belt_node(i) {
+            return;
+        }
+        let row = l.node_v[i];
+        put(l.node_x[i], l.node_v[i], 1.0);
+        let inv_m = 1.0 / self.mass[i];
+        for &(col, dv) in self.tension_gradient(i - 1).entries() {
+            put(row, col, dv * inv_m);
+        }
+        for &(col, dv) in self.tension_gradient(i).entries() {
+            put(row, col, -dv * inv_m);
+        }
+        let (_, dfriction) = self.resistance_force(i, y[l.node_v[i]]);
+        put(row, l.node_v[i], -dfriction * inv_m);
     }
 
     /// Every `(row, col)` the banded Jacobian holds, from the layout alone
@@ -2004,8 +2054,9 @@ impl Model {
     /// `d f / dt = J f + df/dt` with the analytic Jacobian (belt rows have no
     /// explicit time dependence; the drive's comes from the dual numbers).
     pub fn observe(&mut self, t: f64, y: &[f64]) {
+        // `eval_rhs` writes every rate (`ydot_buf`), so the buffer is not
+        // cleared first: on a 2,000-unit belt that was 6 % of the recording.
         let mut ydot = std::mem::take(&mut self.ydot_buf);
-        ydot.iter_mut().for_each(|v| *v = 0.0);
         let d = self.eval_rhs(t, y, &mut ydot);
         // While the pulley grips, the slip's rate is the rate of a stiff
         // state (the creep relaxes at `F_cap / (v_c m_w)`, 10^5 to 10^6 /s):
@@ -2026,22 +2077,26 @@ impl Model {
         // `J f` accumulated entry by entry, without assembling the band
         // matrix: building and zeroing the matrix and reading it back was most
         // of the cost of a run (docs/performance.md). The quadrature columns
-        // are left out, as the Jacobian leaves them out. Only the rows
-        // written are cleared afterwards: zeroing all of `J f` (and
-        // allocating the node vectors) at every output was a fifth of the
-        // recording of a 2,000-unit belt.
+        // are left out, as the Jacobian leaves them out. Only the rows the
+        // jerks read are walked (`JacobianRows::Jerks`: the recorded nodes'
+        // and the output shafts', with the drive evaluations `eval_rhs` has
+        // just made), and only the rows written are cleared afterwards:
+        // zeroing all of `J f` (and allocating the node vectors) at every
+        // output was a fifth of the recording of a 2,000-unit belt, and
+        // walking every drive row with a second evaluation of each chain a
+        // fifth of an output of the paper's example.
         let mut product = std::mem::take(&mut self.jf_buf);
         let mut rows_written = std::mem::take(&mut self.jf_rows);
         let quadrature = self.layout.quadrature;
-        let recorded = std::mem::take(&mut self.recorded_nodes);
-        let rows = (!recorded.is_empty()).then_some(recorded.as_slice());
-        self.jacobian_entries(t, y, rows, |row, col, v| {
+        let recorded = std::mem::take(&mut self.recorded_list);
+        let nodes = (!self.recorded_nodes.is_empty()).then_some(recorded.as_slice());
+        self.jacobian_entries(t, y, JacobianRows::Jerks { nodes }, |row, col, v| {
             if col < quadrature {
                 product[row] += v * ydot[col];
                 rows_written.push(row);
             }
         });
-        self.recorded_nodes = recorded;
+        self.recorded_list = recorded;
         let n = self.layout.nodes;
         let mut obs = std::mem::take(&mut self.observation);
         if obs.node_accel.len() != n {
@@ -2062,7 +2117,8 @@ impl Model {
         }
         // A drive pulley's node records its rim.
         obs.drives.clear();
-        for (k, (e, powers)) in self.eval_buf.iter().enumerate() {
+        for (k, at) in self.eval_buf.iter().enumerate() {
+            let (e, powers) = (&at.eval, &at.powers);
             let b = &l.drives[k];
             let rho = self.drive_rho(k);
             let output_jerk = product[b.output_speed] + e.output_dot.d[I_T];
@@ -2269,8 +2325,20 @@ impl OdeSystem for Model {
             g[belt_slip] = crate::pulley_slip::GRIP_LIMIT_IN_CREEP_SPEEDS
                 * chain.grip.pulley.creep_speed
                 - y[b.pulley_slip_speed].abs();
-            if k > 0 && matches!(chain.drive.clutch, ClutchModel::None) {
+            let no_clutch = matches!(chain.drive.clutch, ClutchModel::None);
+            if no_clutch && (k > 0 || chain.mode.locked) {
+                // A locked drive without a clutch has no limit to break
+                // away from: its chain's evaluation would give these very
+                // values (an infinite limit), so it is not made.
                 g[lock] = 1.0;
+                g[breakaway] = 1.0;
+                continue;
+            }
+            if !chain.mode.locked && chain.drive.motor_inertia > 0.0 {
+                // A motor with rotor inertia behind a slipping clutch turns
+                // at its state's speed, which is all the lock root reads:
+                // the chain's evaluation is not needed for it.
+                g[lock] = chain.mode.slip_dir * (y[b.motor_speed] - y[b.input_speed]);
                 g[breakaway] = 1.0;
                 continue;
             }
@@ -2291,6 +2359,27 @@ impl OdeSystem for Model {
         g[ROOT_TAKE_UP] = crate::take_up::root(self, y);
         Ok(())
     }
+}
+
+/// The grip's partial derivatives in row `row`, times `factor`, column by
+/// column: through the two side tensions (its capacity) and the slip speed
+/// `rho w_o - v_w` (state `slip`). A generic function rather than a closure
+/// over `&mut dyn FnMut`, so that each entry is not a call through a
+/// pointer.
+fn grip_entries(
+    factor: f64,
+    put: &mut impl FnMut(usize, usize, f64),
+    row: usize,
+    (tight, loose, grip): (&Gradient, &Gradient, &Grip),
+    slip: usize,
+) {
+    for &(col, dv) in tight.entries() {
+        put(row, col, factor * grip.d_tight * dv);
+    }
+    for &(col, dv) in loose.entries() {
+        put(row, col, factor * grip.d_loose * dv);
+    }
+    put(row, slip, factor * grip.d_slip);
 }
 
 /// The partial derivatives of one element's tension: at most two nodes with
@@ -2356,4 +2445,87 @@ pub fn ramp_scale(programme: &Programme, step: usize, speed: f64) -> f64 {
         return 1.0;
     }
     ((plan.designed_speed - speed) / gain).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model_of(relative: &str) -> Model {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
+        let checked = conv_sema::check_file(&path).expect("scenario readable");
+        let scenario = checked.scenario.expect("scenario lowers");
+        Model::new(&scenario).expect("model builds")
+    }
+
+    /// `J f` in the rows `rows` walks, at the state `eval_rhs` last saw.
+    fn product(model: &mut Model, t: f64, y: &[f64], ydot: &[f64], rows: JacobianRows) -> Vec<f64> {
+        let quadrature = model.layout.quadrature;
+        let mut out = vec![0.0; model.layout.len];
+        model.jacobian_entries(t, y, rows, |row, col, v| {
+            if col < quadrature {
+                out[row] += v * ydot[col];
+            }
+        });
+        out
+    }
+
+    /// The rows `JacobianRows::Jerks` walks (the belt nodes' speed rows and
+    /// the output shafts' rows, with the drive evaluations of the last
+    /// `eval_rhs`) sum to the same bits as those rows of the whole Jacobian
+    /// walked afresh: `observe`'s jerks do not depend on which walk made
+    /// them. Checked at states off the rest state (every state moved by a
+    /// different small amount) in scenarios with each kind of drive: the
+    /// paper's torque-controlled clutch behind a motor without inertia, a
+    /// dry clutch, a VFD with a follower at the tail, two AMT drives.
+    #[test]
+    fn the_jerks_rows_are_the_jacobians_rows_bit_for_bit() {
+        for file in [
+            "../../examples/li2022/amt-8-gear.conv",
+            "../../examples/two-drives/head-tail.conv",
+            "../../examples/two-drives/head-tail-amt.conv",
+            "../../examples/vfd-sine/vfd-sine.conv",
+            "../../examples/variants/winch-take-up.conv",
+            "tests/scenarios/head-tail-amt-dry.conv",
+            "tests/scenarios/seed-7005-vfd-rotor-inertia-dry.conv",
+        ] {
+            let mut model = model_of(file);
+            let len = model.layout.len;
+            let mut y = model.initial_state();
+            for (i, v) in y.iter_mut().enumerate() {
+                *v += 1e-3 * (1.0 + (i as f64).sin());
+            }
+            let t = 0.37;
+            let mut ydot = vec![0.0; len];
+            model.eval_rhs(t, &y, &mut ydot);
+            let every_node: Vec<usize> = (0..model.layout.nodes).collect();
+            let jerks = product(
+                &mut model,
+                t,
+                &y,
+                &ydot,
+                JacobianRows::Jerks {
+                    nodes: Some(&every_node),
+                },
+            );
+            let all = product(&mut model, t, &y, &ydot, JacobianRows::All);
+            let l = &model.layout;
+            let mut rows: Vec<usize> = (1..l.nodes)
+                .filter(|&i| l.is_belt_node(i))
+                .map(|i| l.node_v[i])
+                .collect();
+            rows.extend(l.drives.iter().map(|b| b.output_speed));
+            for row in rows {
+                assert_eq!(
+                    jerks[row].to_bits(),
+                    all[row].to_bits(),
+                    "{file}: row {row}: {} against {}",
+                    jerks[row],
+                    all[row]
+                );
+            }
+            // The rows are not trivially zero: the belt moves off its rest.
+            assert!(all.iter().any(|v| *v != 0.0), "{file}: J f is zero");
+        }
+    }
 }
