@@ -38,8 +38,11 @@ pub struct ElementSlack {
     pub least_tension: Peak,
 }
 
+/// One element's slack from output to output. The recorder keeps one per
+/// element beside the element's tension envelope and updates both in its
+/// one pass over the elements (`summary::Recorder::record`).
 #[derive(Clone, Debug, Default)]
-struct Track {
+pub struct SlackTrack {
     slack: bool,
     first_time: Option<f64>,
     last_time: f64,
@@ -49,73 +52,60 @@ struct Track {
     least: Option<Peak>,
 }
 
-/// Follows every element's slack from output to output.
-#[derive(Clone, Debug)]
-pub struct SlackRecorder {
-    tracks: Vec<Track>,
-    end_of_start: f64,
-    output_every: f64,
+impl SlackTrack {
+    /// One output at time `t` (`in_start`: at or before `end_of_start`,
+    /// `summary::in_start`): the element's stretch (m) and tension (N).
+    #[inline]
+    pub fn record(&mut self, t: f64, in_start: bool, stretch: f64, tension: f64) {
+        if self.least.is_none_or(|p| tension < p.value) {
+            self.least = Some(Peak {
+                value: tension,
+                time: t,
+            });
+        }
+        let slack = stretch < 0.0;
+        if slack {
+            if !self.slack {
+                self.episodes += 1;
+            }
+            self.first_time.get_or_insert(t);
+            self.last_time = t;
+            self.outputs += 1;
+            if in_start {
+                self.outputs_in_start += 1;
+            }
+        }
+        self.slack = slack;
+    }
 }
 
-impl SlackRecorder {
-    pub fn new(elements: usize, end_of_start: f64, output_every: f64) -> SlackRecorder {
-        SlackRecorder {
-            tracks: vec![Track::default(); elements],
-            end_of_start,
-            output_every,
-        }
-    }
-
-    /// One output: every element's stretch (m) and tension (N) at time `t`.
-    pub fn record(&mut self, t: f64, stretch: impl Fn(usize) -> f64, tensions: &[f64]) {
-        let in_start = t <= self.end_of_start + 1e-9 * self.end_of_start.abs().max(1.0);
-        for (j, track) in self.tracks.iter_mut().enumerate() {
-            let tension = tensions[j];
-            if track.least.is_none_or(|p| tension < p.value) {
-                track.least = Some(Peak {
-                    value: tension,
-                    time: t,
-                });
-            }
-            let slack = stretch(j) < 0.0;
-            if slack {
-                if !track.slack {
-                    track.episodes += 1;
-                }
-                track.first_time.get_or_insert(t);
-                track.last_time = t;
-                track.outputs += 1;
-                if in_start {
-                    track.outputs_in_start += 1;
-                }
-            }
-            track.slack = slack;
-        }
-    }
-
-    /// The elements that went slack, in loop order.
-    pub fn finish(&self, ring: &Ring) -> Vec<ElementSlack> {
-        let n = ring.len();
-        let carry = carry_elements(ring);
-        self.tracks
-            .iter()
-            .enumerate()
-            .filter_map(|(j, track)| {
-                let first_time = track.first_time?;
-                Some(ElementSlack {
-                    element: j,
-                    place: format!("{} -> {}", ring.nodes[j].name, ring.nodes[(j + 1) % n].name),
-                    carry: j < carry,
-                    first_time,
-                    last_time: track.last_time,
-                    duration: track.outputs as f64 * self.output_every,
-                    duration_in_start: track.outputs_in_start as f64 * self.output_every,
-                    episodes: track.episodes,
-                    least_tension: track.least.unwrap_or_default(),
-                })
+/// The elements that went slack, in loop order, from every element's track
+/// (element `j` the `j`-th); `output_every` turns a count of outputs into a
+/// duration.
+pub fn slack_elements<'a>(
+    tracks: impl Iterator<Item = &'a SlackTrack>,
+    ring: &Ring,
+    output_every: f64,
+) -> Vec<ElementSlack> {
+    let n = ring.len();
+    let carry = carry_elements(ring);
+    tracks
+        .enumerate()
+        .filter_map(|(j, track)| {
+            let first_time = track.first_time?;
+            Some(ElementSlack {
+                element: j,
+                place: format!("{} -> {}", ring.nodes[j].name, ring.nodes[(j + 1) % n].name),
+                carry: j < carry,
+                first_time,
+                last_time: track.last_time,
+                duration: track.outputs as f64 * output_every,
+                duration_in_start: track.outputs_in_start as f64 * output_every,
+                episodes: track.episodes,
+                least_tension: track.least.unwrap_or_default(),
             })
-            .collect()
-    }
+        })
+        .collect()
 }
 
 /// The number of elements of the carry strand: the belt from the head pulley

@@ -398,6 +398,21 @@ pub struct EnergyBalance {
     pub relative_residual: f64,
 }
 
+/// One belt element's running record: its tension envelope over the run,
+/// its extremes during the start and after it, its slack, and its tension
+/// at the last output. Kept together so that an output updates them in one
+/// pass over the elements (four passes were a tenth of the recording of a
+/// 2,000-unit belt).
+#[derive(Clone, Debug)]
+struct ElementRecord {
+    max: Peak,
+    min: Peak,
+    during_start: Option<Extremes>,
+    after_start: Option<Extremes>,
+    slack: crate::slack::SlackTrack,
+    final_value: f64,
+}
+
 struct GearAcc {
     summary: GearSummary,
     heat_start: Option<f64>,
@@ -408,7 +423,11 @@ struct GearAcc {
 pub struct Recorder {
     trace: Trace,
     gears: Vec<GearAcc>,
-    envelope: Vec<(Peak, Peak)>,
+    /// Per element, in ring order.
+    elements: Vec<ElementRecord>,
+    /// s (`simulate.output_every`): an element's slack time is its count of
+    /// slack outputs times this.
+    output_every: f64,
     slip: SlipSummary,
     take_up: Option<(Peak, Peak)>,
     slip_start: Option<f64>,
@@ -416,11 +435,7 @@ pub struct Recorder {
     drive_slip_roots: Vec<Option<f64>>,
     /// Per drive, the first time its belt-slip root fell through zero.
     drive_belt_slip_roots: Vec<Option<f64>>,
-    last_tensions: Vec<f64>,
-    slack: crate::slack::SlackRecorder,
     stops: crate::take_up::StopRecorder,
-    /// Per element: the extremes during the start and after it.
-    windows: Vec<(Option<Extremes>, Option<Extremes>)>,
 }
 
 fn bigger(p: &mut Peak, value: f64, time: f64) {
@@ -545,19 +560,24 @@ impl Recorder {
         Recorder {
             trace,
             gears,
-            envelope: vec![
-                (
-                    Peak {
+            elements: vec![
+                ElementRecord {
+                    max: Peak {
                         value: f64::NEG_INFINITY,
-                        time: 0.0
+                        time: 0.0,
                     },
-                    Peak {
+                    min: Peak {
                         value: f64::INFINITY,
-                        time: 0.0
-                    }
-                );
+                        time: 0.0,
+                    },
+                    during_start: None,
+                    after_start: None,
+                    slack: crate::slack::SlackTrack::default(),
+                    final_value: 0.0,
+                };
                 n
             ],
+            output_every: s.simulate.output_every.si,
             slip: SlipSummary {
                 euler_factor: model.drive.pulley.euler_factor(),
                 first_slip_time: None,
@@ -592,14 +612,7 @@ impl Recorder {
             slip_start: None,
             drive_slip_roots: vec![None; model.drive_count()],
             drive_belt_slip_roots: vec![None; model.drive_count()],
-            last_tensions: vec![0.0; n],
-            slack: crate::slack::SlackRecorder::new(
-                n,
-                model.programme.end_of_start,
-                s.simulate.output_every.si,
-            ),
             stops: crate::take_up::StopRecorder::new(s.simulate.output_every.si),
-            windows: vec![(None, None); n],
         }
     }
 
@@ -781,18 +794,22 @@ impl Recorder {
                 bigger(hi, y[cy], t);
             }
         }
-        self.last_tensions.copy_from_slice(tensions);
-        // `observe` has just evaluated every element at this state.
+        // One pass over the elements, with the stretches `observe` has
+        // just evaluated at this state.
         let stretches = model.last_stretches();
-        self.slack.record(t, |j| stretches[j], tensions);
-        for (j, (hi, lo)) in self.envelope.iter_mut().enumerate() {
-            bigger(hi, tensions[j], t);
-            smaller(lo, tensions[j], t);
-        }
         let during_start = in_start(t, model.programme.end_of_start);
-        for (j, (start, after)) in self.windows.iter_mut().enumerate() {
-            let window = if during_start { start } else { after };
-            Extremes::add(window, tensions[j], t);
+        for ((element, &tension), &stretch) in self.elements.iter_mut().zip(tensions).zip(stretches)
+        {
+            bigger(&mut element.max, tension, t);
+            smaller(&mut element.min, tension, t);
+            let window = if during_start {
+                &mut element.during_start
+            } else {
+                &mut element.after_start
+            };
+            Extremes::add(window, tension, t);
+            element.slack.record(t, during_start, stretch, tension);
+            element.final_value = tension;
         }
         smaller(&mut self.slip.least_margin, margin, t);
         if margin < 1.0 {
@@ -884,22 +901,22 @@ impl Recorder {
         let n = model.layout.nodes;
         let positions = element_positions(&model.ring);
         let envelope: Vec<ElementEnvelope> = self
-            .envelope
+            .elements
             .iter()
             .enumerate()
-            .map(|(j, (hi, lo))| ElementEnvelope {
+            .map(|(j, element)| ElementEnvelope {
                 element: j,
                 from: node_name(j),
                 to: node_name((j + 1) % n),
-                max: *hi,
-                min: *lo,
-                final_value: self.last_tensions[j],
+                max: element.max,
+                min: element.min,
+                final_value: element.final_value,
                 position: positions.as_ref().map(|p| p[j]),
                 length: model.ring.elements[j].length,
                 segment: element_segment(&model.ring, j)
                     .map_or_else(String::new, |e| s.belt.elements[e].name().to_string()),
-                during_start: self.windows[j].0,
-                after_start: self.windows[j].1,
+                during_start: element.during_start,
+                after_start: element.after_start,
             })
             .collect();
         for g in &mut self.gears {
@@ -932,7 +949,11 @@ impl Recorder {
             }),
             _ => None,
         };
-        let slack = self.slack.finish(&model.ring);
+        let slack = crate::slack::slack_elements(
+            self.elements.iter().map(|element| &element.slack),
+            &model.ring,
+            self.output_every,
+        );
         let warnings = crate::slack::slack_warning(&slack, n).into_iter().collect();
         let summary = Summary {
             schema_version: SUMMARY_SCHEMA_VERSION,
