@@ -144,14 +144,13 @@ pub struct DriveEval {
     pub motor_speed: f64,
 }
 
-/// One drive at the state `eval_rhs` last saw: its chain's evaluation, the
-/// grip of its pulley and its powers `(motor, clutch heat, drive losses,
-/// slip heat)`. `observe` reads them for the drive rows of `J f` instead of
-/// evaluating the chain a second time at the same state.
+/// One drive at the state `eval_rhs` last saw: its chain's evaluation and
+/// its powers `(motor, clutch heat, drive losses, slip heat)`. `observe`
+/// reads the evaluation for the drive rows of `J f` instead of evaluating
+/// the chain a second time at the same state.
 #[derive(Clone, Copy, Debug)]
 struct DriveAtState {
     eval: DriveEval,
-    grip: Grip,
     powers: [f64; 4],
 }
 
@@ -1690,11 +1689,7 @@ impl Model {
             if let Some(&own) = l.drive_clutch_heat.get(k) {
                 ydot[own] = powers[1];
             }
-            evals.push(DriveAtState {
-                eval: d,
-                grip,
-                powers,
-            });
+            evals.push(DriveAtState { eval: d, powers });
         }
         let mut resistance_power = 0.0;
         for i in 1..n {
@@ -1830,19 +1825,18 @@ impl Model {
             let chain = self.chain(k, master);
             let b = chain.block;
             let (tight_element, loose_element) = self.side_elements(b.node);
+            let grip = chain.grip.grip(
+                tensions[tight_element],
+                tensions[loose_element],
+                y[b.pulley_slip_speed],
+            );
             // The jerks' rows are taken at the state `eval_rhs` has just
-            // evaluated: its grip and drive evaluation are the ones the chain
-            // would give again (the same function of the same state).
-            let (grip, d) = if all {
-                let grip = chain.grip.grip(
-                    tensions[tight_element],
-                    tensions[loose_element],
-                    y[b.pulley_slip_speed],
-                );
-                (grip, chain.drive_eval(t, y, grip.force))
+            // evaluated: its drive evaluation is the one the chain would give
+            // again (the same function of the same state and grip).
+            let d = if all {
+                chain.drive_eval(t, y, grip.force)
             } else {
-                let at = &self.eval_buf[k];
-                (at.grip, at.eval)
+                self.eval_buf[k].eval
             };
             if all {
                 put(b.output_angle, b.output_speed, 1.0);
@@ -2055,7 +2049,7 @@ impl Model {
     /// explicit time dependence; the drive's comes from the dual numbers).
     pub fn observe(&mut self, t: f64, y: &[f64]) {
         // `eval_rhs` writes every rate (`ydot_buf`), so the buffer is not
-        // cleared first: on a 2,000-unit belt that was 6 % of the recording.
+        // cleared first: on a 2,000-unit belt that was 5 % of the recording.
         let mut ydot = std::mem::take(&mut self.ydot_buf);
         let d = self.eval_rhs(t, y, &mut ydot);
         // While the pulley grips, the slip's rate is the rate of a stiff
@@ -2084,7 +2078,7 @@ impl Model {
         // zeroing all of `J f` (and allocating the node vectors) at every
         // output was a fifth of the recording of a 2,000-unit belt, and
         // walking every drive row with a second evaluation of each chain a
-        // fifth of an output of the paper's example.
+        // third of an output of the paper's example.
         let mut product = std::mem::take(&mut self.jf_buf);
         let mut rows_written = std::mem::take(&mut self.jf_rows);
         let quadrature = self.layout.quadrature;

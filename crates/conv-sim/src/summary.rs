@@ -401,7 +401,7 @@ pub struct EnergyBalance {
 /// One belt element's running record: its tension envelope over the run,
 /// its extremes during the start and after it, its slack, and its tension
 /// at the last output. Kept together so that an output updates them in one
-/// pass over the elements (four passes were a tenth of the recording of a
+/// pass over the elements (four passes were a sixth of the recording of a
 /// 2,000-unit belt).
 #[derive(Clone, Debug)]
 struct ElementRecord {
