@@ -9,6 +9,7 @@
 
 use conv_sema::scenario::{CurveKind, Drive, Scenario, Start};
 use conv_sema::timeline::Timeline;
+pub use conv_sema::timeline::TimedStop;
 pub use conv_sema::timeline::{PhaseKind, SHIFT_SEQUENCE};
 
 use crate::curves::{self, SegmentedCurve, TrapezoidSegment};
@@ -79,6 +80,9 @@ pub struct Programme {
     pub end_of_start: f64,
     /// `simulate.until`, s.
     pub until: f64,
+    /// The stop after the start (`stop coast { at = ... }`), if any: from
+    /// its time on, every drive's motor is off.
+    pub stop: Option<TimedStop>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -129,7 +133,9 @@ impl Programme {
 
     fn plan(s: &Scenario, drive: &Drive) -> Result<Programme, ProgrammeError> {
         let params = DriveParams::from_scenario(drive).map_err(ProgrammeError::Drive)?;
-        let timeline = Timeline::plan(&s.start, Some(drive)).map_err(|problems| {
+        let timeline = Timeline::plan(&s.start, Some(drive))
+            .and_then(|t| t.with_stop(s.stop.as_ref()))
+            .map_err(|problems| {
             ProgrammeError::Invalid(problems.first().map_or_else(
                 || "the start cannot be planned".into(),
                 |d| d.message.clone(),
@@ -225,6 +231,7 @@ impl Programme {
             command,
             end_of_start: timeline.end_of_start,
             until,
+            stop: timeline.stop,
         })
     }
 

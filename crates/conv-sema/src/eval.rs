@@ -63,8 +63,8 @@ pub struct Evaluator<'a> {
     in_progress_at: HashMap<Span, usize>,
     /// The end of the start programme, once known (for `end_of_start`).
     pub end_of_start: Option<f64>,
-    /// True while the `simulate` block is evaluated: the only place where
-    /// `end_of_start` means something.
+    /// True while the `simulate` or the `stop` block is evaluated: the only
+    /// places where `end_of_start` means something.
     pub in_simulate: bool,
     /// Names that may appear but have no value in this context (reported by the caller).
     pub unit_names: &'a dyn Fn(&str) -> bool,
@@ -529,9 +529,9 @@ impl<'a> Evaluator<'a> {
         if root.name == "end_of_start" && rest.is_empty() {
             if !self.in_simulate {
                 return self.err(
-                    Diagnostic::error(codes::NAME_UNKNOWN, "`end_of_start` is only defined inside `simulate`")
+                    Diagnostic::error(codes::NAME_UNKNOWN, "`end_of_start` is only defined inside `simulate` and `stop`")
                         .with_primary(span, "not known here")
-                        .with_help("use it in `simulate { until = end_of_start + 5 s }`; elsewhere write the time itself"),
+                        .with_help("use it in `simulate { until = end_of_start + 5 s }` or `stop coast { at = end_of_start + 10 s }`; elsewhere write the time itself"),
                 );
             }
             // `None`: the programme could not be computed, which was
@@ -573,7 +573,7 @@ impl<'a> Evaluator<'a> {
                     "`{dotted}` is a unit; write it after a number: `1 {dotted}`"
                 )),
                 None if dotted == "end_of_start" => {
-                    d.with_help("`end_of_start` is only defined inside `simulate`")
+                    d.with_help("`end_of_start` is only defined inside `simulate` and `stop`")
                 }
                 None => d.with_help("define it with `let`, or import it with `use`"),
             };

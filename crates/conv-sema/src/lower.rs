@@ -347,12 +347,32 @@ impl Cx<'_> {
             }
             _ => None,
         };
+        // The stop may be written relative to the start's end
+        // (`at = end_of_start + 30 s`), so it is read once that is known;
+        // the timeline then judges it (`Timeline::with_stop`) with the start.
+        let stop = of(matched, "stop").next().map(|(spec, b)| {
+            self.ev.in_simulate = true;
+            let stop = self.stop(spec, b);
+            self.ev.in_simulate = false;
+            stop
+        });
+        if let (Some(Some(stop)), Some(start), Some(lowered)) = (&stop, &start, &lowered_drives) {
+            if let Ok(timeline) = Timeline::plan(start, programme_drive(lowered).map(|(_, d)| d)) {
+                if let Err(problems) = timeline.with_stop(Some(stop)) {
+                    self.diags.extend(problems);
+                }
+            }
+        }
         let simulate = of(matched, "simulate").next().and_then(|(spec, b)| {
             self.ev.in_simulate = true;
             let simulate = self.simulate(spec, b);
             self.ev.in_simulate = false;
             simulate
         });
+        if let (Some(Some(stop)), Some(simulate)) = (&stop, &simulate) {
+            self.diags
+                .extend(crate::timeline::stop_beyond_run(stop, &simulate.until));
+        }
         let limits = match of(matched, "limits").next() {
             Some((spec, b)) => self.limits(spec, b),
             None => self.limits_default(),
@@ -404,6 +424,12 @@ impl Cx<'_> {
             belt: belt?,
             take_up: take_up?,
             start: start?,
+            // No stop block is no stop; one that failed to lower is none of
+            // the scenario's (its problem was reported).
+            stop: match stop {
+                None => None,
+                Some(stop) => Some(stop?),
+            },
             simulate: simulate?,
             limits: limits?,
             probes: probes?,
@@ -1347,6 +1373,19 @@ impl Cx<'_> {
             target_speed: f.num("target")?,
             time: f.num("time")?,
         }))
+    }
+
+    fn stop(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Stop> {
+        let f = self.read(spec, b, "stop");
+        let kind_span = b.labels.first().map(|l| l.span).unwrap_or(b.header_span);
+        // `coast` is the one stop type of the schema (`schema::STOP_COAST`).
+        let kind = StopKind::Coast;
+        Some(Stop {
+            span: b.header_span,
+            kind,
+            kind_span,
+            at: f.num("at")?,
+        })
     }
 
     fn simulate(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Simulate> {

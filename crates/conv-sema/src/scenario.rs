@@ -44,6 +44,10 @@ pub struct Scenario {
     pub belt: Belt,
     pub take_up: TakeUp,
     pub start: Start,
+    /// What follows the start on the programme's one timeline: a stop at a
+    /// time (`stop coast { at = 60 s }`), or none (the drive runs on to
+    /// `simulate.until`).
+    pub stop: Option<Stop>,
     pub simulate: Simulate,
     pub limits: Limits,
     pub probes: Vec<Probe>,
@@ -719,6 +723,35 @@ pub struct CurveStart {
     pub target_speed: Val,
     /// T, s.
     pub time: Val,
+}
+
+/// A stop after the start (`stop coast { at = 60 s }`): the timeline's last
+/// event (`conv_sema::timeline`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stop {
+    /// The block's header.
+    pub span: Span,
+    pub kind: StopKind,
+    /// The span of the stop's type label (`coast`).
+    pub kind_span: Span,
+    /// When the stop begins, s from the run's start (t = 0).
+    pub at: Val,
+}
+
+/// How the belt is stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopKind {
+    /// Power off: every drive's motor torque falls to zero at `at`, and the
+    /// belt, pulleys and drive trains run down against the resistance.
+    Coast,
+}
+
+impl StopKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            StopKind::Coast => "coast",
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -1179,6 +1179,21 @@ pub static START_TRAPEZOID: BlockSpec = required(block(
     "Song's trapezoidal curve (eq. 3).",
 ));
 
+pub static STOP_COAST: BlockSpec = block(
+    "stop",
+    Some("coast"),
+    LabelRule::Type,
+    &[field(
+        "at",
+        q(&["s"]),
+        Required,
+        Range::ANY,
+        "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. At or after `end_of_start`.",
+    )],
+    &[],
+    "A coast stop after the start: at `at` every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
+);
+
 pub static SIMULATE: BlockSpec = required(block(
     "simulate",
     None,
@@ -1344,6 +1359,7 @@ pub static TOP_LEVEL: &[&BlockSpec] = &[
     &START_TRIANGULAR,
     &START_TRAPEZOID,
     &START_PARABOLIC,
+    &STOP_COAST,
     &SIMULATE,
     &LIMITS,
     &EXPECT,

@@ -21,7 +21,7 @@
 //! more than the gearbox has: the AMT upshifts one gear at a time.
 
 use crate::codes;
-use crate::scenario::{CurveKind, Drive, DriveLocation, ShiftTiming, Start, Val};
+use crate::scenario::{CurveKind, Drive, DriveLocation, ShiftTiming, Start, Stop, StopKind, Val};
 use conv_syntax::Diagnostic;
 use conv_units::sig;
 
@@ -48,6 +48,8 @@ pub enum PhaseKind {
     Touch,
     /// After the start: the drive runs on.
     Run,
+    /// After a `stop coast`: the power is off and the belt runs down.
+    Coast,
 }
 
 impl PhaseKind {
@@ -65,11 +67,12 @@ impl PhaseKind {
             PhaseKind::CloseGap => "close_gap",
             PhaseKind::Touch => "touch",
             PhaseKind::Run => "run",
+            PhaseKind::Coast => "coast",
         }
     }
 
     /// Every phase kind, in the order a start runs them.
-    pub const ALL: [PhaseKind; 10] = [
+    pub const ALL: [PhaseKind; 11] = [
         PhaseKind::Ramp,
         PhaseKind::Hold,
         PhaseKind::Release,
@@ -80,6 +83,7 @@ impl PhaseKind {
         PhaseKind::CloseGap,
         PhaseKind::Touch,
         PhaseKind::Run,
+        PhaseKind::Coast,
     ];
 
     /// The phase kind [`name`](Self::name) gives `name`, if any (traces name
@@ -90,7 +94,15 @@ impl PhaseKind {
 
     /// True for the phases of an upshift, when drive power is interrupted.
     pub fn is_shift(self) -> bool {
-        !matches!(self, PhaseKind::Ramp | PhaseKind::Hold | PhaseKind::Run)
+        !matches!(
+            self,
+            PhaseKind::Ramp | PhaseKind::Hold | PhaseKind::Run | PhaseKind::Coast
+        )
+    }
+
+    /// True for the phases of a stop, when the power is off.
+    pub fn is_stop(self) -> bool {
+        matches!(self, PhaseKind::Coast)
     }
 
     /// True while the gear lever is out of gear: from `Neutral` to the end of
@@ -184,12 +196,42 @@ pub struct Timeline {
     pub steps: Vec<TimedStep>,
     /// End of the last hold (segmented) or of the curve, s.
     pub end_of_start: f64,
+    /// The stop that follows the start, if the programme has one.
+    pub stop: Option<TimedStop>,
+}
+
+/// The stop on the timeline: its kind and when it begins.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimedStop {
+    pub kind: StopKind,
+    /// s, at or after `end_of_start`.
+    pub at: f64,
 }
 
 impl Timeline {
     /// The timeline of the scenario's start, run by its programme drive.
     pub fn of(s: &crate::scenario::Scenario) -> Result<Timeline, Vec<Diagnostic>> {
-        Timeline::plan(&s.start, programme_drive(&s.drives).map(|(_, d)| d))
+        Timeline::plan(&s.start, programme_drive(&s.drives).map(|(_, d)| d))?
+            .with_stop(s.stop.as_ref())
+    }
+
+    /// This start's timeline followed by `stop`, or every reason the stop
+    /// cannot follow it, as `conv::design::programme` errors. A stop is
+    /// planned only after the start: `stop.at` may be written relative to
+    /// `end_of_start`, which the start's plan gives.
+    pub fn with_stop(mut self, stop: Option<&Stop>) -> Result<Timeline, Vec<Diagnostic>> {
+        let Some(stop) = stop else {
+            return Ok(self);
+        };
+        let problems = stop_problems(stop, self.end_of_start);
+        if !problems.is_empty() {
+            return Err(problems);
+        }
+        self.stop = Some(TimedStop {
+            kind: stop.kind,
+            at: stop.at.si,
+        });
+        Ok(self)
     }
 
     /// The timeline of `start` run by `drive` (the programme drive), or every
@@ -265,6 +307,7 @@ impl Timeline {
             phases,
             steps,
             end_of_start,
+            stop: None,
         })
     }
 
@@ -273,13 +316,31 @@ impl Timeline {
     /// phases after `until` are dropped, the last one is cut at it).
     pub fn phases_until(&self, until: f64) -> Vec<TimedPhase> {
         let mut phases = self.phases.clone();
-        if until > self.end_of_start {
+        let last_step = self.steps.len().saturating_sub(1);
+        // The drive runs on from the start's end to the stop (if any), and
+        // the stop's phase lasts to the end of the run; a stop at the
+        // start's end has no `Run` phase before it.
+        let stop_at = self.stop.map_or(f64::INFINITY, |s| s.at);
+        let run_end = until.min(stop_at);
+        if run_end > self.end_of_start {
             phases.push(TimedPhase {
                 kind: PhaseKind::Run,
                 start: self.end_of_start,
-                end: until,
-                step: self.steps.len().saturating_sub(1),
+                end: run_end,
+                step: last_step,
             });
+        }
+        if let Some(stop) = self.stop {
+            if until > stop.at {
+                phases.push(TimedPhase {
+                    kind: match stop.kind {
+                        StopKind::Coast => PhaseKind::Coast,
+                    },
+                    start: stop.at,
+                    end: until,
+                    step: last_step,
+                });
+            }
         }
         phases.retain(|p| p.start < until);
         if let Some(last) = phases.last_mut() {
@@ -433,6 +494,72 @@ fn problems(start: &Start, drive: Option<&Drive>) -> Vec<Diagnostic> {
         }
     }
     out
+}
+
+/// Every reason `stop` cannot follow a start that ends at `end_of_start`:
+/// it must not begin at a negative time (before the run), nor before the
+/// start has ended - a stop during the start (a power failure in a shift or
+/// on a ramp) is not modelled yet, and reporting it is better than running
+/// a start whose end the stop would silently cut.
+fn stop_problems(stop: &Stop, end_of_start: f64) -> Vec<Diagnostic> {
+    let code = codes::DESIGN_PROGRAMME;
+    let at = stop.at.si;
+    let what = format!("stop {}", stop.kind.name());
+    let inputs = format!(
+        "inputs: stop at {}, end_of_start = {}",
+        secs(at),
+        secs(end_of_start)
+    );
+    if !non_negative(at) {
+        return vec![Diagnostic::error(
+            code,
+            format!("the {what} is at {}; it must not be before the run starts", secs(at)),
+        )
+        .with_primary(stop.at.span, format!("at = {}", secs(at)))
+        .with_secondary(stop.kind_span, "this stop")
+        .with_help("`at` counts from the run's start (t = 0): write a time at or after `end_of_start`, e.g. `at = end_of_start + 10 s`")
+        .with_note(inputs)];
+    }
+    if at < end_of_start {
+        return vec![Diagnostic::error(
+            code,
+            format!(
+                "the {what} at {} comes before the start ends at {}",
+                secs(at),
+                secs(end_of_start)
+            ),
+        )
+        .with_primary(stop.at.span, format!("at = {}", secs(at)))
+        .with_secondary(stop.kind_span, "this stop")
+        .with_help("stop at or after `end_of_start` (`at = end_of_start + 10 s`); a stop during the start (a power failure on a ramp or in a shift) is not modelled yet")
+        .with_note(inputs)];
+    }
+    Vec::new()
+}
+
+/// The stop of a programme when it begins at or after the run's end
+/// `until` (`simulate.until`): the run would end before the stop, which
+/// would then be silently ignored.
+pub fn stop_beyond_run(stop: &Stop, until: &Val) -> Option<Diagnostic> {
+    (stop.at.si >= until.si).then(|| {
+        Diagnostic::error(
+            codes::DESIGN_PROGRAMME,
+            format!(
+                "the stop {} at {} is not before the run ends at {}",
+                stop.kind.name(),
+                secs(stop.at.si),
+                secs(until.si)
+            ),
+        )
+        .with_primary(stop.at.span, format!("at = {}", secs(stop.at.si)))
+        .with_secondary(until.span, format!("until = {}", secs(until.si)))
+        .with_help("end the run well after the stop: the run ends when the belt is at rest, so `until` is only its limit (e.g. `until = end_of_start + 120 s`)")
+        .with_note(format!(
+            "inputs: stop at {}, until = {}",
+            secs(stop.at.si),
+            secs(until.si)
+        ))
+    })
 }
 
 /// True for a positive number; false for zero, negatives and NaN, so that a

@@ -17,6 +17,7 @@ pub mod run_dir;
 pub mod second_law;
 pub mod slack;
 pub mod standard;
+pub mod stop;
 pub mod summary;
 pub mod synchroniser;
 pub mod take_up;

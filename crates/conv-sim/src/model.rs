@@ -790,6 +790,41 @@ impl Model {
         }
     }
 
+    /// Where the rest root is: after every drive's roots, so that the
+    /// indices of the others do not move. It watches the belt's mean speed
+    /// falling to the rest speed in a stop phase (`stop::at_rest`).
+    pub fn rest_root(&self) -> usize {
+        ROOTS + ROOTS_PER_DRIVE * self.further.len() + self.drive_count()
+    }
+
+    /// The belt's mean speed, m/s: the momentum of its units over their
+    /// mass (the drive pulleys' belt is left out, its mass is the pulley's).
+    /// A long elastic belt's units oscillate about it as the stopping wave
+    /// travels, so it is the speed at which the belt as a whole moves.
+    pub fn mean_belt_speed(&self, y: &[f64]) -> f64 {
+        let (mut momentum, mut mass) = (0.0, 0.0);
+        for i in 0..self.layout.nodes {
+            if self.layout.is_belt_node(i) {
+                momentum += self.mass[i] * y[self.layout.node_v[i]];
+                mass += self.mass[i];
+            }
+        }
+        if mass > 0.0 {
+            momentum / mass
+        } else {
+            0.0
+        }
+    }
+
+    /// The belt speed below which a stopping belt is at rest, m/s: the
+    /// resistance law's smoothing speed `v_s`. Below it the regularised
+    /// Coulomb law `F_r tanh(v / v_s)` is a viscous drag `F_r v / v_s` that
+    /// would let the belt creep towards rest for ever (exponentially, with
+    /// the time constant `m v_s / F_r`), where real friction has stopped it.
+    pub fn rest_speed(&self) -> f64 {
+        self.smoothing
+    }
+
     /// Model drive `k`'s discrete state (the programme drive's is `mode`).
     pub fn mode_of(&self, k: usize) -> &Mode {
         match k.checked_sub(1).and_then(|i| self.further.get(i)) {
@@ -1088,7 +1123,10 @@ impl Chain<'_> {
     /// `T = K_p (w_ref - c T - w) + z` is solved for `T` (docs/model.md,
     /// "Load sharing"); `d = 0` is the plain PI loop.
     fn motor_torque(&self, t: D, wm: D, z: D) -> (D, D) {
-        if t.v < self.start_delay {
+        // After a stop the power is off at every drive (the programme
+        // drive's phase is the one timeline's): no torque, and a VFD's loop
+        // integral frozen, since its converter no longer runs.
+        if t.v < self.start_delay || self.model.mode.phase.is_stop() {
             return (D::c(0.0), D::c(0.0));
         }
         if let Some((ratio, master)) = self.follows {
@@ -2241,7 +2279,7 @@ impl OdeSystem for Model {
     }
 
     fn num_roots(&self) -> usize {
-        ROOTS + ROOTS_PER_DRIVE * self.further.len() + self.drive_count()
+        self.rest_root() + 1
     }
 
     /// Per drive: the clutch's lock-up (the slip reaching zero in its
@@ -2289,6 +2327,11 @@ impl OdeSystem for Model {
             }
         }
         g[ROOT_TAKE_UP] = crate::take_up::root(self, y);
+        g[self.rest_root()] = if self.mode.phase.is_stop() {
+            self.mean_belt_speed(y) - self.rest_speed()
+        } else {
+            1.0
+        };
         Ok(())
     }
 }

@@ -48,6 +48,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     let energy = enter_phase(&mut model, &phases[0], &mut y);
     add_event_energy(&mut event_energy, energy, &model, &y, 0.0)?;
     let mut recorder = Recorder::new(scenario, &model);
+    let mut stop_recorder = crate::stop::StopRecorder::new(scenario, &model);
     model.record_only(&recorder.recorded_nodes());
 
     let (upper, lower) = (model.upper, model.lower);
@@ -100,7 +101,10 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         .collect();
     switch_ons.sort_by(f64::total_cmp);
 
-    for (index, phase) in phases.iter().enumerate() {
+    // When a stopping belt came to rest and stays there (`stop::at_rest`):
+    // the run ends then, not at `simulate.until`.
+    let mut at_rest: Option<f64> = None;
+    'phases: for (index, phase) in phases.iter().enumerate() {
         let fail = |source| SimError::Solver {
             t: phase.start,
             phase: phase.kind.name(),
@@ -111,6 +115,9 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
             let mut y = solver.y().to_vec();
             let energy = enter_phase(solver.system_mut(), phase, &mut y);
             add_event_energy(&mut event_energy, energy, solver.system(), &y, phase.start)?;
+            if phase.kind.is_stop() {
+                stop_recorder.begin(phase.start, &y, solver.system());
+            }
             stats.add(solver.stats());
             stats.reinits += 1;
             solver.reinit(phase.start, &y).map_err(fail)?;
@@ -155,6 +162,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     if is_output && close(t, target) {
                         let y = solver.y().to_vec();
                         recorder.record(t, &y, solver.system_mut())?;
+                        stop_recorder.record(t, &y, solver.system());
                         next_output += 1;
                         progress(t);
                     }
@@ -192,6 +200,18 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                                 g[r.pulley_slip] == 0.0 || g[r.belt_slip] == 0.0
                             })
                     };
+                    // The stopping belt's mean speed reaching the rest
+                    // speed: if the resistance can hold it there, the belt
+                    // is at rest and the run ends (`stop.rs`); if not (an
+                    // incline's weight beyond it) it runs back, and the run
+                    // goes on to show it.
+                    if roots[model.rest_root()] < 0 && crate::stop::stays_at_rest(model) {
+                        recorder.record(t, &y, model)?;
+                        stop_recorder.record(t, &y, model);
+                        progress(t);
+                        at_rest = Some(t);
+                        break 'phases;
+                    }
                     // The take-up's carriage reaching an end stop, or let go
                     // by it (`take_up.rs`).
                     let mut take_up_changed = false;
@@ -301,6 +321,8 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     ));
     verdict::fill_units(&mut verdicts, &trace);
     let mut summary = summary;
+    summary.stop = stop_recorder.finish(at_rest);
+    verdicts.extend(crate::stop::verdicts(&model, summary.stop.as_ref()));
     summary.verdicts = verdicts.clone();
     Ok(SimResult {
         trace,

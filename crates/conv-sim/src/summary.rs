@@ -38,6 +38,9 @@ pub struct Summary {
     pub envelope: Vec<ElementEnvelope>,
     pub slip: SlipSummary,
     pub take_up: Option<TakeUpSummary>,
+    /// The stop after the start (`stop.rs`); absent without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stop: Option<crate::stop::StopSummary>,
     /// Every element that went slack: when, for how long, its least tension
     /// (`slack.rs`).
     pub slack: Vec<crate::slack::ElementSlack>,
@@ -952,6 +955,8 @@ impl Recorder {
             envelope,
             slip: self.slip,
             take_up,
+            // Filled in by the run from its `stop::StopRecorder`.
+            stop: None,
             slack,
             energy: EnergyBalance {
                 motor_work,

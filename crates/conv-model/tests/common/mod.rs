@@ -253,6 +253,7 @@ pub fn paper(damping: f64, mu: f64) -> Fixture {
             belt,
             take_up,
             start,
+            stop: None,
             simulate,
             limits,
             probes: Vec::new(),

@@ -1,0 +1,285 @@
+//! The stop after the start (`stop coast { at = ... }`, docs/model.md,
+//! "Stops"): when a stopping belt is at rest, what the stop did to the belt
+//! (stopping time and distance, each strand's peak and least tension, the
+//! take-up's travel, a run back) as summary.json's `stop`, and the verdicts
+//! every run with a stop carries.
+//!
+//! The power goes off at the stop's time (`Chain::motor_torque`); the belt
+//! then runs down against its resistance. "At rest" is the belt's mean speed
+//! (`Model::mean_belt_speed`) falling to the rest speed `v_s`
+//! (`Model::rest_speed`), a root of the solver (`Model::rest_root`), and
+//! only if the resistance can hold the belt there against its weight
+//! ([`stays_at_rest`]); the run then ends. A belt that is not at rest by
+//! `simulate.until` fails its verdict, as does one that runs back.
+
+use serde::Serialize;
+
+use crate::model::Model;
+use crate::summary::Peak;
+use crate::verdict::Verdict;
+
+/// Whether a belt at the rest speed stays at rest: the net weight along the
+/// loop `|sum G_i|` (an incline's load pulling it back, a decline's
+/// forward) is no more than the resistance can hold, the running
+/// resistance `F_f` times the breakaway factor `b` (1 without a
+/// breakaway): Coulomb friction at rest holds any force up to its
+/// breakaway value. The regularised law the solver integrates has no
+/// static friction (`F_r tanh(v / v_s)` is zero at rest), so this is
+/// decided here, where the run would otherwise let a level belt creep on
+/// below `v_s` for ever and an incline's belt run back at once.
+pub fn stays_at_rest(model: &Model) -> bool {
+    let breakaway = model.resistance_law.breakaway.map_or(1.0, |(b, _)| b);
+    model.total_gravity.abs() <= model.total_resistance * breakaway
+}
+
+/// summary.json's `stop`: what happened from the stop's time to the end of
+/// the run.
+#[derive(Clone, Debug, Serialize)]
+pub struct StopSummary {
+    /// `coast`.
+    pub kind: &'static str,
+    /// When the stop began, s.
+    pub at: f64,
+    /// The belt's mean speed when it began, m/s.
+    pub speed_at_stop: f64,
+    /// The rest speed `v_s` below which the belt counts as at rest, m/s.
+    pub rest_speed: f64,
+    /// When the belt came to rest, s; `None` if it had not by the end of the
+    /// run (`simulate.until`).
+    pub rest_time: Option<f64>,
+    /// From the stop to rest, s; `None` without rest.
+    pub stopping_time: Option<f64>,
+    /// How far the belt (its mean position) travelled from the stop to rest,
+    /// or to the end of the run without rest, m.
+    pub stopping_distance: f64,
+    /// The largest distance the belt ran back after the stop (below the
+    /// furthest position it had reached), m; 0 when it never ran back.
+    pub reverse_distance: f64,
+    /// The belt's least mean speed after the stop, m/s (negative when it ran
+    /// back).
+    pub least_speed: Peak,
+    /// Per belt segment, the peak and least tension of its elements during
+    /// the stop, N.
+    pub strands: Vec<StrandStop>,
+    /// The take-up carriage's least and largest position during the stop,
+    /// m from its position at rest (a gravity or winch take-up only).
+    pub take_up: Option<TakeUpStop>,
+}
+
+/// One segment's tensions during the stop.
+#[derive(Clone, Debug, Serialize)]
+pub struct StrandStop {
+    pub segment: String,
+    pub max_tension: Peak,
+    pub min_tension: Peak,
+}
+
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct TakeUpStop {
+    pub min_position: Peak,
+    pub max_position: Peak,
+}
+
+/// Builds the [`StopSummary`] from the outputs of the stop phase. It reads
+/// the model's last observation (`Model::tensions`), so it is called right
+/// after the recorder's `record` at every output.
+pub struct StopRecorder {
+    /// The segment of each element (`summary::element_segment`), or `None`
+    /// for the few elements that belong to none.
+    element_segment: Vec<Option<usize>>,
+    segment_names: Vec<String>,
+    summary: Option<StopSummary>,
+    start_position: f64,
+    furthest: f64,
+    last_position: f64,
+}
+
+impl StopRecorder {
+    pub fn new(s: &conv_sema::scenario::Scenario, model: &Model) -> StopRecorder {
+        let n = model.ring.len();
+        StopRecorder {
+            element_segment: (0..n)
+                .map(|j| crate::summary::element_segment(&model.ring, j))
+                .collect(),
+            segment_names: s
+                .belt
+                .elements
+                .iter()
+                .map(|e| e.name().to_string())
+                .collect(),
+            summary: None,
+            start_position: 0.0,
+            furthest: f64::NEG_INFINITY,
+            last_position: 0.0,
+        }
+    }
+
+    /// The stop begins at `t` (state `y`): the belt's speed and position
+    /// then, from which the stopping distance counts. The tensions wait for
+    /// the first output (the model's last observation may be older).
+    pub fn begin(&mut self, t: f64, y: &[f64], model: &Model) {
+        let position = mean_belt_position(model, y);
+        self.start(t, y, model);
+        self.start_position = position;
+        self.furthest = position;
+    }
+
+    fn start(&mut self, t: f64, y: &[f64], model: &Model) -> Option<&mut StopSummary> {
+        let stop = model.programme.stop?;
+        let speed = model.mean_belt_speed(y);
+        let carriage = model.layout.carriage.map(|(cy, _)| y[cy]);
+        Some(self.summary.get_or_insert_with(|| {
+            let peak = |value| Peak { value, time: t };
+            StopSummary {
+                kind: stop.kind.name(),
+                at: stop.at,
+                speed_at_stop: speed,
+                rest_speed: model.rest_speed(),
+                rest_time: None,
+                stopping_time: None,
+                stopping_distance: 0.0,
+                reverse_distance: 0.0,
+                least_speed: peak(speed),
+                strands: Vec::new(),
+                take_up: carriage.map(|c| TakeUpStop {
+                    min_position: peak(c),
+                    max_position: peak(c),
+                }),
+            }
+        }))
+    }
+
+    /// One output at `t` (state `y`); only the outputs of a stop phase count.
+    pub fn record(&mut self, t: f64, y: &[f64], model: &Model) {
+        if !model.mode.phase.is_stop() {
+            return;
+        }
+        if self.summary.is_none() {
+            self.begin(t, y, model);
+        }
+        let speed = model.mean_belt_speed(y);
+        let position = mean_belt_position(model, y);
+        let tensions = model.tensions();
+        let carriage = model.layout.carriage.map(|(cy, _)| y[cy]);
+        let Some(summary) = self.summary.as_mut() else {
+            return;
+        };
+        for (j, &tension) in tensions.iter().enumerate() {
+            let Some(segment) = self.element_segment.get(j).copied().flatten() else {
+                continue;
+            };
+            let name = &self.segment_names[segment];
+            let strand = match summary.strands.iter_mut().position(|s| &s.segment == name) {
+                Some(i) => &mut summary.strands[i],
+                None => {
+                    summary.strands.push(StrandStop {
+                        segment: name.clone(),
+                        max_tension: Peak {
+                            value: tension,
+                            time: t,
+                        },
+                        min_tension: Peak {
+                            value: tension,
+                            time: t,
+                        },
+                    });
+                    summary.strands.last_mut().expect("just pushed")
+                }
+            };
+            if tension > strand.max_tension.value {
+                strand.max_tension = Peak {
+                    value: tension,
+                    time: t,
+                };
+            }
+            if tension < strand.min_tension.value {
+                strand.min_tension = Peak {
+                    value: tension,
+                    time: t,
+                };
+            }
+        }
+        if speed < summary.least_speed.value {
+            summary.least_speed = Peak { value: speed, time: t };
+        }
+        if let (Some(take_up), Some(c)) = (&mut summary.take_up, carriage) {
+            if c < take_up.min_position.value {
+                take_up.min_position = Peak { value: c, time: t };
+            }
+            if c > take_up.max_position.value {
+                take_up.max_position = Peak { value: c, time: t };
+            }
+        }
+        self.furthest = self.furthest.max(position);
+        summary.reverse_distance = summary.reverse_distance.max(self.furthest - position);
+        self.last_position = position;
+        summary.stopping_distance = position - self.start_position;
+    }
+
+    /// The summary at the end of the run; `rest` is when the belt came to
+    /// rest, if it did. `None` for a run without a stop, or one that ended
+    /// before it.
+    pub fn finish(mut self, rest: Option<f64>) -> Option<StopSummary> {
+        if let (Some(summary), Some(t)) = (&mut self.summary, rest) {
+            summary.rest_time = Some(t);
+            summary.stopping_time = Some(t - summary.at);
+        }
+        self.summary
+    }
+}
+
+/// The belt's mean position, m: its units' displacements weighted by their
+/// mass, as `Model::mean_belt_speed` weights their speeds.
+fn mean_belt_position(model: &Model, y: &[f64]) -> f64 {
+    let l = &model.layout;
+    let (mut moment, mut mass) = (0.0, 0.0);
+    for i in 0..l.nodes {
+        if l.is_belt_node(i) {
+            moment += model.mass[i] * y[l.node_x[i]];
+            mass += model.mass[i];
+        }
+    }
+    if mass > 0.0 {
+        moment / mass
+    } else {
+        0.0
+    }
+}
+
+/// The verdicts of a run with a stop: the belt comes to rest before the run
+/// ends, and it does not run back (its least mean speed after the stop no
+/// lower than minus the rest speed). A run that ended before its stop has
+/// none (the lowering refuses a stop at or after `simulate.until`).
+pub fn verdicts(model: &Model, summary: Option<&StopSummary>) -> Vec<Verdict> {
+    let Some(stop) = summary else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    let (rest, time) = match stop.rest_time {
+        Some(t) => (1.0, t),
+        None => (0.0, model.programme.until),
+    };
+    let mut at_rest = Verdict::at_most(
+        format!(
+            "the belt comes to rest after the stop {} (mean speed <= {} m/s before the run ends)",
+            stop.kind,
+            conv_units::sig(stop.rest_speed, 3)
+        ),
+        "stop.at_rest".into(),
+        1.0 - rest,
+        time,
+        0.0,
+    );
+    at_rest.unit = "1";
+    out.push(at_rest);
+    let mut reverse = Verdict::at_most(
+        "the belt does not run back after the stop (reverse speed <= the rest speed)".into(),
+        "stop.reverse_speed".into(),
+        -stop.least_speed.value,
+        stop.least_speed.time,
+        stop.rest_speed,
+    );
+    reverse.unit = "m/s";
+    out.push(reverse);
+    out
+}

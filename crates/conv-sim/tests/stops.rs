@@ -1,0 +1,69 @@
+//! Stops after the start (`stop coast`): the coast-down of a nearly rigid
+//! belt against the hand value, the stopping wave's travel time, and the
+//! energy balance through the stop. Expected values are derived by hand
+//! here from the scenario files' inputs.
+
+mod common;
+
+/// 1500 rpm in rad/s.
+const RATED_SPEED: f64 = 1500.0 * std::f64::consts::PI / 30.0;
+
+#[test]
+fn a_rigid_level_belt_coasts_to_rest_in_the_hand_time() {
+    let s = common::load_scenario("tests/scenarios/coast-rigid-level.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    // The inputs of tests/scenarios/coast-rigid-level.conv.
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let (rotor, reducer, pulley) = (2.0, 20.0, 50.0);
+    let belt = 3000.0 + 3000.0;
+    let tail = 300.0;
+    // Without segment lengths the belt on the drive pulley is a hundredth
+    // of the unit that runs onto it (docs/model.md, "Wrap mass"): 1000 kg.
+    let wrap = 0.01 * 3000.0 / 3.0;
+    // Each shaft's inertia seen at the belt: J (omega / v)^2, the motor
+    // turning i_r / r_d per metre of belt, reducer and pulley 1 / r_d.
+    let reflected =
+        rotor * (reducer_ratio / radius).powi(2) + (reducer + pulley) / (radius * radius);
+    let moving_mass = belt + tail + wrap + reflected;
+    let resistance = 2000.0;
+    // The resistance law is F_r tanh(v / v_s) (docs/model.md, section 5),
+    // so M v' = -F_r tanh(v / v_s) takes the belt from v_0 to the rest
+    // speed v_s in (M v_s / F_r) (ln sinh(v_0 / v_s) - ln sinh 1), which for
+    // v_0 >> v_s is (M / F_r) (v_0 - v_s (ln 2 + ln sinh 1)).
+    let v_s: f64 = 0.01;
+    let hand = moving_mass / resistance * (speed - v_s * (2f64.ln() + 1f64.sinh().ln()));
+    let stop = r.summary.stop.as_ref().expect("a stop summary");
+    let measured = stop.stopping_time.expect("the belt came to rest");
+    eprintln!("stopping time {measured} s, by hand {hand} s; distance {} m; {stop:?}", stop.stopping_distance);
+    assert!(
+        (measured - hand).abs() <= 0.02 * hand,
+        "stopping time {measured} s, by hand {hand} s (M = {moving_mass} kg)"
+    );
+    // The stopping distance of a uniform deceleration: v_0 t / 2.
+    let distance = speed * hand / 2.0;
+    assert!(
+        (stop.stopping_distance - distance).abs() <= 0.02 * distance,
+        "stopping distance {} m, by hand {distance} m",
+        stop.stopping_distance
+    );
+    // The run ends at rest, not at `until`.
+    assert!((r.summary.end_time - stop.rest_time.unwrap()).abs() < 1e-9);
+    assert!(r.summary.end_time < s.simulate.until.si);
+    assert!(stop.reverse_distance < 1e-3, "{stop:?}");
+    // The power is off: no motor torque after the stop.
+    let head = &r.trace.drives[0];
+    for (t, torque) in r.trace.time.iter().zip(&head.motor_torque) {
+        if *t > stop.at + 1e-9 {
+            assert_eq!(*torque, 0.0, "motor torque {torque} N*m at {t} s");
+        }
+    }
+    let balance = &r.summary.energy;
+    assert!(
+        balance.relative_residual.abs() < 1e-3,
+        "energy balance {balance:?}"
+    );
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}
