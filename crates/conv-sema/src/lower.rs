@@ -401,6 +401,7 @@ impl Cx<'_> {
             take_up_type: of(matched, "take_up")
                 .next()
                 .and_then(|(spec, _)| spec.type_name),
+            has_stop: of(matched, "stop").next().is_some(),
         };
         let expectations = self.expectations(
             of(matched, "expect").map(|(_, b)| b).collect(),
@@ -1745,6 +1746,7 @@ impl Cx<'_> {
         let context = standard_expect::StandardContext {
             belt: owners.belt,
             take_up_type: owners.take_up_type,
+            has_stop: owners.has_stop,
         };
         let (value, unit) = self.standard_value(owner, name, a.lhs.span, series_owner, &context)?;
         let name = format!("{}.{}", owner.name, name.name);
@@ -1856,6 +1858,8 @@ struct SignalOwners<'a> {
     segments: Vec<(String, usize)>,
     /// The take-up's type (`gravity`, `fixed`), when there is one.
     take_up_type: Option<&'static str>,
+    /// Whether the programme has a stop (for the `stop.*` values).
+    has_stop: bool,
 }
 
 fn probe_quantity(name: &str) -> ProbeQuantity {

@@ -859,6 +859,12 @@ pub enum StandardValue {
     /// `motor.rms_torque`: the head drive's rms motor torque from 0 to
     /// `end_of_start`, N*m.
     MotorRmsTorque,
+    /// `stop.time`: from the stop to rest, s.
+    StopTime,
+    /// `stop.distance`: the belt's travel from the stop to rest, m.
+    StopDistance,
+    /// `stop.reverse_distance`: how far the belt ran back after the stop, m.
+    StopReverseDistance,
 }
 
 impl StandardValue {
@@ -871,6 +877,9 @@ impl StandardValue {
             StandardValue::SagRatio { .. } => ("sag", "SEGMENT"),
             StandardValue::TakeUpTravel => ("take_up", "travel"),
             StandardValue::MotorRmsTorque => ("motor", "rms_torque"),
+            StandardValue::StopTime => ("stop", "time"),
+            StandardValue::StopDistance => ("stop", "distance"),
+            StandardValue::StopReverseDistance => ("stop", "reverse_distance"),
         }
     }
 

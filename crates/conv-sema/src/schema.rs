@@ -1441,9 +1441,27 @@ pub const STANDARD_VALUES: &[(&str, &str, &str, &str)] = &[
         "N*m",
         "rms torque of the head drive's motor from 0 to end_of_start",
     ),
+    (
+        "stop",
+        "time",
+        "s",
+        "stopping time: from the stop to the belt at rest (a run with a `stop`; not applicable while the belt is not at rest)",
+    ),
+    (
+        "stop",
+        "distance",
+        "m",
+        "the belt's mean travel from the stop to rest (or to the end of the run)",
+    ),
+    (
+        "stop",
+        "reverse_distance",
+        "m",
+        "how far the belt ran back after the stop, below the furthest position it reached",
+    ),
 ];
 /// The owners of [`STANDARD_VALUES`], in order, once each.
-pub const STANDARD_OWNERS: &[&str] = &["safety_factor", "sag", "take_up", "motor"];
+pub const STANDARD_OWNERS: &[&str] = &["safety_factor", "sag", "take_up", "motor", "stop"];
 /// Quantities of a drive.
 pub const DRIVE_QUANTITIES: &[(&str, &str)] = &[
     ("slip_margin", "1"),

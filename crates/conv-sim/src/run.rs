@@ -297,7 +297,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     let model = solver.into_system();
     stats.wall_time_s = started.elapsed().as_secs_f64();
     let stored_change = model.stored_energy(&y_end) - stored_start;
-    let (trace, summary) = recorder.finish(
+    let (trace, mut summary) = recorder.finish(
         scenario,
         &model,
         t_end,
@@ -306,6 +306,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         event_energy,
         stats,
     );
+    summary.stop = stop_recorder.finish(at_rest);
     let standard_values =
         |value| crate::standard::standard_value(value, scenario, &model, &trace, &summary);
     let mut verdicts = verdict::evaluate_with(scenario, &trace, &standard_values);
@@ -320,8 +321,6 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         scenario, &model, &trace, &summary,
     ));
     verdict::fill_units(&mut verdicts, &trace);
-    let mut summary = summary;
-    summary.stop = stop_recorder.finish(at_rest);
     verdicts.extend(crate::stop::verdicts(&model, summary.stop.as_ref()));
     summary.verdicts = verdicts.clone();
     Ok(SimResult {

@@ -736,6 +736,26 @@ pub fn standard_value(
             let drive = &trace.drives.first()?.name;
             Some((rms, until, format!("motor.rms_torque at {drive}")))
         }
+        // A run without a stop, or (for the stopping time) one whose belt is
+        // not at rest by the end, has no such value: the expectation is not
+        // applicable, and the stop's own verdict fails the latter.
+        StandardValue::StopTime => {
+            let stop = summary.stop.as_ref()?;
+            Some((stop.stopping_time?, stop.rest_time?, "stop.time".into()))
+        }
+        StandardValue::StopDistance => {
+            let stop = summary.stop.as_ref()?;
+            let time = stop.rest_time.unwrap_or(summary.end_time);
+            Some((stop.stopping_distance, time, "stop.distance".into()))
+        }
+        StandardValue::StopReverseDistance => {
+            let stop = summary.stop.as_ref()?;
+            Some((
+                stop.reverse_distance,
+                summary.end_time,
+                "stop.reverse_distance".into(),
+            ))
+        }
     }
 }
 

@@ -21,6 +21,7 @@ const SIMULATED: &[&str] = &[
     "examples/two-drives/head-tail.conv",
     "examples/two-drives/head-tail-amt.conv",
     "examples/variants/winch-take-up.conv",
+    "examples/stops/coast-stop.conv",
 ];
 
 fn without_solver_text(text: &str) -> String {

@@ -19,6 +19,8 @@ pub(super) struct StandardContext<'a> {
     pub belt: Option<&'a Belt>,
     /// The take-up's type (`gravity`, `fixed`), when there is one.
     pub take_up_type: Option<&'static str>,
+    /// Whether the programme has a stop (for `stop.*`).
+    pub has_stop: bool,
 }
 
 impl Cx<'_> {
@@ -117,6 +119,21 @@ impl Cx<'_> {
                     return None;
                 }
                 StandardValue::TakeUpTravel
+            }
+            ("stop", which) => {
+                if !cx.has_stop {
+                    self.not_given(
+                        span,
+                        format!("`stop.{which}` is a value of the stop after the start, and the programme has none"),
+                        "add a stop after the start: `stop coast { at = end_of_start + 10 s }`",
+                    );
+                    return None;
+                }
+                match which {
+                    "time" => StandardValue::StopTime,
+                    "distance" => StandardValue::StopDistance,
+                    _ => StandardValue::StopReverseDistance,
+                }
             }
             _ => StandardValue::MotorRmsTorque,
         };
