@@ -28,6 +28,7 @@ pub mod report;
 pub mod run;
 pub mod slack;
 pub mod standard_plot;
+pub mod stop;
 pub mod table;
 pub mod text;
 

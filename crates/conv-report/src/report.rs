@@ -272,6 +272,9 @@ pub struct Report {
     pub slack: Vec<crate::slack::SlackRow>,
     /// The gravity take-up's end stops (`slack.rs`).
     pub take_up_stops: Option<crate::slack::StopRow>,
+    /// The stop after the start (`stop.rs`); absent without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stop: Option<crate::stop::StopRow>,
     pub energy: Option<EnergyRow>,
     pub envelope: Vec<EnvelopeRow>,
     pub solver: Option<SolverRow>,
@@ -607,6 +610,7 @@ pub fn build(run: &Run, scenario: Option<&Path>) -> Report {
         }),
         slack: crate::slack::slack_rows(summary),
         take_up_stops: crate::slack::stop_row(summary),
+        stop: crate::stop::stop_row(summary),
         energy: summary.energy.as_ref().map(|e| EnergyRow {
             motor_work: round_opt(e.motor_work),
             stored_change: round_opt(e.stored_change),

@@ -355,6 +355,8 @@ pub struct Summary {
     pub envelope: Vec<ElementEnvelope>,
     pub slip: Option<SlipSummary>,
     pub take_up: Option<TakeUpSummary>,
+    /// The stop after the start; absent without one.
+    pub stop: Option<crate::stop::StopSummary>,
     pub slack: Vec<crate::slack::ElementSlack>,
     pub energy: Option<EnergyBalance>,
     pub stats: Option<SolverStats>,

@@ -461,6 +461,9 @@ pub fn sections(r: &Report) -> Vec<Section> {
         out.push(slip);
     }
     out.push(crate::slack::section(&r.slack, r.take_up_stops.as_ref()));
+    if let Some(stop) = &r.stop {
+        out.push(crate::stop::section(stop));
+    }
     if let Some(t) = energy_table(r) {
         let mut s = Section {
             id: "energy",
