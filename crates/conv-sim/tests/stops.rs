@@ -35,7 +35,6 @@ fn a_rigid_level_belt_coasts_to_rest_in_the_hand_time() {
     let hand = moving_mass / resistance * (speed - v_s * (2f64.ln() + 1f64.sinh().ln()));
     let stop = r.summary.stop.as_ref().expect("a stop summary");
     let measured = stop.stopping_time.expect("the belt came to rest");
-    eprintln!("stopping time {measured} s, by hand {hand} s; distance {} m; {stop:?}", stop.stopping_distance);
     assert!(
         (measured - hand).abs() <= 0.02 * hand,
         "stopping time {measured} s, by hand {hand} s (M = {moving_mass} kg)"
@@ -66,4 +65,71 @@ fn a_rigid_level_belt_coasts_to_rest_in_the_hand_time() {
     for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
         assert!(v.passed, "{v:?}");
     }
+}
+
+/// The time of the steepest fall of `tension` after `from` and before `to`:
+/// the centre of a falling tension front as it passes.
+fn steepest_fall(time: &[f64], tension: &[f64], from: f64, to: f64) -> f64 {
+    let mut best = (f64::INFINITY, f64::NAN);
+    for i in 1..time.len() {
+        if time[i - 1] < from || time[i] > to {
+            continue;
+        }
+        let rate = (tension[i] - tension[i - 1]) / (time[i] - time[i - 1]);
+        if rate < best.0 {
+            best = (rate, 0.5 * (time[i] + time[i - 1]));
+        }
+    }
+    best.1
+}
+
+#[test]
+fn the_stopping_wave_reaches_the_tail_after_l_over_c() {
+    let s = common::load_scenario("tests/scenarios/stopping-wave.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    // The inputs of tests/scenarios/stopping-wave.conv: EA = 30 MN, the
+    // belt's 30 kg/m alone moving, c = sqrt(EA / m').
+    let c = (30e6_f64 / 30.0).sqrt();
+    // The probes' tensions are the elements before them: head to
+    // carry.unit[1] (centre a quarter of a 20 m unit from the head) and
+    // carry.unit[100] to the tail pulley (a quarter unit before the tail,
+    // 2000 m out), so the front travels 2000 m - 2 x 5 m between them.
+    let distance = 2000.0 - 10.0;
+    let hand = distance / c;
+    let stop_at = r.summary.stop.as_ref().expect("a stop").at;
+    let series = |name: &str| {
+        &r.trace
+            .probes
+            .iter()
+            .find(|p| p.name == name)
+            .expect("the probe")
+            .tension
+    };
+    let (head, tail) = (series("head_end"), series("tail_end"));
+    // The power-off drops the tight side's tension at the head at once (a
+    // 25 kN front); the front reaches the tail before its reflection could
+    // come back (2 L / c after the stop).
+    let at_head = steepest_fall(&r.trace.time, head, stop_at, stop_at + 2.0 * hand);
+    let at_tail = steepest_fall(&r.trace.time, tail, stop_at, stop_at + 2.0 * hand);
+    let step_head = head[r.trace.time.iter().position(|&t| t >= stop_at).unwrap()]
+        - head[r.trace.time.iter().position(|&t| t >= at_head + 0.2).unwrap()];
+    assert!(step_head > 20e3, "the head's tension fell by {step_head} N");
+    let measured = at_tail - at_head;
+    assert!(
+        (measured - hand).abs() <= 0.05 * hand,
+        "the front took {measured} s from head to tail, L / c = {hand} s"
+    );
+    let balance = &r.summary.energy;
+    assert!(
+        balance.relative_residual.abs() < 1e-3,
+        "energy balance {balance:?}"
+    );
+    // Not at rest by the end: the run does not pass silently.
+    let at_rest = r
+        .verdicts
+        .iter()
+        .find(|v| v.series == "stop.at_rest")
+        .expect("the rest verdict");
+    assert!(!at_rest.passed);
+    assert!(r.summary.stop.as_ref().unwrap().stopping_time.is_none());
 }
