@@ -10,7 +10,7 @@
 //! the output shaft's speed). A belt displacement at the drive pulley rim is
 //! `r_d / i_r` metres per radian of the output shaft.
 
-use conv_sema::scenario::{self, Clutch, Drive, Motor};
+use conv_sema::scenario::{self, Clutch, Drive, FlywheelShaft, Motor};
 
 /// Everything the simulator needs to know about one drive.
 #[derive(Clone, Debug, PartialEq)]
@@ -374,7 +374,7 @@ impl DriveParams {
                     breakdown_torque: m.breakdown_torque.si,
                     critical_slip: m.critical_slip.si,
                 }),
-                m.rotor_inertia.si,
+                drive.motor_shaft_inertia(),
             ),
             Motor::Vfd(m) => (
                 MotorModel::Vfd(Vfd {
@@ -384,7 +384,7 @@ impl DriveParams {
                     integral_time: m.integral_time.si,
                     droop: m.droop.si,
                 }),
-                m.rotor_inertia.si,
+                drive.motor_shaft_inertia(),
             ),
         };
         if let MotorModel::Kloss(k) = &motor {
@@ -427,7 +427,7 @@ impl DriveParams {
         if motor_inertia < 0.0 {
             return Err(fail("the rotor inertia must not be negative".into()));
         }
-        let gearbox = match &drive.gearbox {
+        let mut gearbox = match &drive.gearbox {
             Some(g) => gearbox_params(g),
             None => GearboxParams {
                 present: false,
@@ -439,6 +439,9 @@ impl DriveParams {
                 efficiency: 1.0,
             },
         };
+        // A flywheel on the reducer's input shaft turns with the gearbox's
+        // output (J_t); without a gearbox that shaft is the output side's.
+        gearbox.output_inertia += drive.flywheel_inertia(FlywheelShaft::ReducerInput);
         if gearbox.ratios.is_empty() || gearbox.ratios.iter().any(|&r| r <= 0.0) {
             return Err(fail("the gearbox needs at least one positive ratio".into()));
         }

@@ -125,18 +125,19 @@ pub fn drive_reflected_mass(d: &Drive) -> f64 {
         return 0.0;
     }
     let i_r = d.reducer.ratio.si;
-    let rotor = match &d.motor {
-        conv_sema::scenario::Motor::Induction(m) => m.rotor_inertia.si,
-        conv_sema::scenario::Motor::Vfd(m) => m.rotor_inertia.si,
+    let rotor = if d.clutch.is_none() {
+        d.motor_shaft_inertia()
+    } else {
+        0.0
     };
-    let rotor = if d.clutch.is_none() { rotor } else { 0.0 };
+    let reducer_input = d.flywheel_inertia(conv_sema::scenario::FlywheelShaft::ReducerInput);
     // Inertia at the gearbox output shaft: J_t plus the input side through gear 1.
     let at_gear_output = match &d.gearbox {
         Some(g) => {
             let i_g = g.gears.first().map_or(1.0, |v| v.si);
-            g.output_inertia.si + i_g * i_g * (g.input_inertia.si + rotor)
+            g.output_inertia.si + reducer_input + i_g * i_g * (g.input_inertia.si + rotor)
         }
-        None => rotor,
+        None => rotor + reducer_input,
     };
     let at_pulley = d.pulley.inertia.si + d.reducer.inertia.si + i_r * i_r * at_gear_output;
     at_pulley / (r * r)

@@ -514,6 +514,7 @@ impl Cx<'_> {
         let mut clutch = None;
         let mut gearbox = None;
         let mut reducer = None;
+        let mut flywheels = Vec::new();
         let mut pulley = None;
         let mut ok = true;
         for (cspec, cb) in &children {
@@ -601,6 +602,18 @@ impl Cx<'_> {
                     }
                 }
                 ("gearbox", _) => gearbox = self.gearbox(cspec, cb, &cf, &path),
+                ("flywheel", shaft) => match cf.num("inertia") {
+                    Some(inertia) => flywheels.push(Flywheel {
+                        span: cb.header_span,
+                        shaft: if shaft == Some("motor") {
+                            FlywheelShaft::Motor
+                        } else {
+                            FlywheelShaft::ReducerInput
+                        },
+                        inertia,
+                    }),
+                    None => ok = false,
+                },
                 ("reducer", _) => {
                     reducer = (|| {
                         Some(Reducer {
@@ -716,6 +729,7 @@ impl Cx<'_> {
             span: b.header_span,
             start_delay: start_delay?,
             follows,
+            flywheels,
             at: at?,
             motor: motor?,
             clutch,

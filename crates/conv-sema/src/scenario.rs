@@ -101,6 +101,50 @@ pub struct Drive {
     /// VFD master-follower load sharing: this drive's torque command is
     /// `torque_ratio` times its master's (`follows`, `torque_ratio`).
     pub follows: Option<Follows>,
+    /// Flywheels on the drive's shafts (`flywheel motor`, `flywheel
+    /// reducer_input`), as written.
+    pub flywheels: Vec<Flywheel>,
+}
+
+/// A flywheel: extra inertia on one shaft of a drive, a common way to
+/// lengthen a coast-down (docs/model.md, "Flywheels").
+#[derive(Clone, Debug, PartialEq)]
+pub struct Flywheel {
+    pub span: Span,
+    pub shaft: FlywheelShaft,
+    /// kg*m^2, about its shaft.
+    pub inertia: Val,
+}
+
+/// The shaft a flywheel sits on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FlywheelShaft {
+    /// The motor shaft: it turns with the rotor (`J_m`).
+    Motor,
+    /// The reducer's input shaft, the gearbox's output (`J_t`); without a
+    /// gearbox the shaft between motor and reducer.
+    ReducerInput,
+}
+
+impl Drive {
+    /// The inertia on the motor shaft, kg*m^2: the rotor's and every
+    /// flywheel's there. The one sum the model and the design checks read.
+    pub fn motor_shaft_inertia(&self) -> f64 {
+        let rotor = match &self.motor {
+            Motor::Induction(m) => m.rotor_inertia.si,
+            Motor::Vfd(m) => m.rotor_inertia.si,
+        };
+        rotor + self.flywheel_inertia(FlywheelShaft::Motor)
+    }
+
+    /// The flywheels' inertia on `shaft`, kg*m^2.
+    pub fn flywheel_inertia(&self, shaft: FlywheelShaft) -> f64 {
+        self.flywheels
+            .iter()
+            .filter(|f| f.shaft == shaft)
+            .map(|f| f.inertia.si)
+            .sum()
+    }
 }
 
 /// `follows = MASTER` with `torque_ratio`: a follower VFD has no speed loop

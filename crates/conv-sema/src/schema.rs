@@ -604,6 +604,32 @@ pub static DRIVE_PULLEY: BlockSpec = required(block(
     "The drive pulley.",
 ));
 
+const FLYWHEEL_INERTIA: FieldSpec = field(
+    "inertia",
+    q(&["kg*m^2"]),
+    Required,
+    Range::POSITIVE,
+    "The flywheel's moment of inertia about its shaft.",
+);
+
+pub static FLYWHEEL_MOTOR: BlockSpec = repeated(block(
+    "flywheel",
+    Some("motor"),
+    LabelRule::Type,
+    &[FLYWHEEL_INERTIA],
+    &[],
+    "A flywheel on the motor shaft: its inertia adds to the rotor's (J_m), turning with the motor at motor speed.",
+));
+
+pub static FLYWHEEL_REDUCER_INPUT: BlockSpec = repeated(block(
+    "flywheel",
+    Some("reducer_input"),
+    LabelRule::Type,
+    &[FLYWHEEL_INERTIA],
+    &[],
+    "A flywheel on the reducer's input shaft (the gearbox output; without a gearbox, the shaft into the reducer): its inertia adds to J_t, behind the clutch.",
+));
+
 pub static DRIVE: BlockSpec = required(repeated(block(
     "drive",
     None,
@@ -647,6 +673,8 @@ pub static DRIVE: BlockSpec = required(repeated(block(
         &GEARBOX_AMT,
         &REDUCER,
         &DRIVE_PULLEY,
+        &FLYWHEEL_MOTOR,
+        &FLYWHEEL_REDUCER_INPUT,
     ],
     "A drive chain in power-flow order: motor, clutch, gearbox, reducer, pulley.",
 )));

@@ -133,3 +133,51 @@ fn the_stopping_wave_reaches_the_tail_after_l_over_c() {
     assert!(!at_rest.passed);
     assert!(r.summary.stop.as_ref().unwrap().stopping_time.is_none());
 }
+
+/// `relative` (a scenario of this crate) with `from` replaced by `to`,
+/// through the real front end.
+fn scenario_edited(relative: &str, from: &str, to: &str) -> conv_sema::scenario::Scenario {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(dir.join(relative)).expect("readable");
+    assert!(text.contains(from), "{relative} has no `{from}`");
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(relative.replace('/', "_"))
+        .with_extension("edited.conv");
+    std::fs::write(&path, text.replace(from, to)).expect("writable");
+    let checked = conv_sema::check_file(&path).expect("readable");
+    checked
+        .scenario
+        .unwrap_or_else(|| panic!("does not lower: {:#?}", checked.diagnostics))
+}
+
+#[test]
+fn flywheels_lengthen_the_coast_down_by_their_reflected_inertia() {
+    let plain = common::load_scenario("tests/scenarios/coast-rigid-level.conv");
+    let pulley = "    pulley  { radius = 0.5 m   friction = 0.35   inertia = 50 kg*m^2 }";
+    let with_flywheels = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        pulley,
+        &format!(
+            "{pulley}\n    flywheel motor {{ inertia = 1 kg*m^2 }}\n    flywheel reducer_input {{ inertia = 0.5 kg*m^2 }}"
+        ),
+    );
+    let time = |s: &conv_sema::scenario::Scenario| {
+        let r = conv_sim::simulate(s, &mut |_| {}).expect("runs");
+        assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+        r.summary.stop.unwrap().stopping_time.expect("at rest")
+    };
+    let (without, with) = (time(&plain), time(&with_flywheels));
+    // Without a gearbox both shafts turn at motor speed, i_r / r_d rad per
+    // metre of belt: 1.5 kg*m^2 adds 1.5 (i_r / r_d)^2 kg to the moving mass
+    // of the first test, and the stopping time grows in proportion.
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let per_metre = reducer_ratio / radius;
+    let moving_mass = 6000.0 + 300.0 + 10.0 + 2.0 * per_metre * per_metre + 70.0 / (radius * radius);
+    let added = 1.5 * per_metre * per_metre;
+    let hand = without * (moving_mass + added) / moving_mass;
+    assert!(
+        (with - hand).abs() <= 0.02 * hand,
+        "with flywheels {with} s, by hand {hand} s (without {without} s)"
+    );
+}

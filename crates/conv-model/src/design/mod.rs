@@ -70,12 +70,10 @@ pub fn motor_span(d: &Drive) -> Span {
     }
 }
 
-/// The motor rotor's inertia, kg*m^2.
+/// The inertia on the motor shaft, kg*m^2: the rotor's and its flywheels'
+/// (`Drive::motor_shaft_inertia`).
 pub fn rotor_inertia(d: &Drive) -> f64 {
-    match &d.motor {
-        Motor::Induction(m) => m.rotor_inertia.si,
-        Motor::Vfd(m) => m.rotor_inertia.si,
-    }
+    d.motor_shaft_inertia()
 }
 
 /// The gear a curve start runs drive `d` in (`programme::curve_gear`, the

@@ -89,6 +89,7 @@ pub fn drive(
         },
         start_delay: v(0.0),
         follows: None,
+        flywheels: Vec::new(),
     }
 }
 
