@@ -23,6 +23,9 @@ pub struct DriveParams {
     pub gearbox: GearboxParams,
     pub reducer: ReducerParams,
     pub pulley: PulleyParams,
+    /// A holdback on the pulley shaft (`Some`, with its rated torque at the
+    /// pulley shaft if given, N*m), or none.
+    pub holdback: Option<Option<f64>>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -478,6 +481,10 @@ impl DriveParams {
             gearbox,
             reducer,
             pulley,
+            holdback: drive
+                .holdback
+                .as_ref()
+                .map(|h| h.capacity.as_ref().map(|c| c.si)),
         })
     }
 

@@ -515,6 +515,7 @@ impl Cx<'_> {
         let mut gearbox = None;
         let mut reducer = None;
         let mut flywheels = Vec::new();
+        let mut holdback = None;
         let mut pulley = None;
         let mut ok = true;
         for (cspec, cb) in &children {
@@ -602,6 +603,12 @@ impl Cx<'_> {
                     }
                 }
                 ("gearbox", _) => gearbox = self.gearbox(cspec, cb, &cf, &path),
+                ("holdback", _) => {
+                    holdback = Some(Holdback {
+                        span: cb.header_span,
+                        capacity: cf.num("capacity"),
+                    })
+                }
                 ("flywheel", shaft) => match cf.num("inertia") {
                     Some(inertia) => flywheels.push(Flywheel {
                         span: cb.header_span,
@@ -730,6 +737,7 @@ impl Cx<'_> {
             start_delay: start_delay?,
             follows,
             flywheels,
+            holdback,
             at: at?,
             motor: motor?,
             clutch,

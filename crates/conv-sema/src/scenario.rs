@@ -104,6 +104,19 @@ pub struct Drive {
     /// Flywheels on the drive's shafts (`flywheel motor`, `flywheel
     /// reducer_input`), as written.
     pub flywheels: Vec<Flywheel>,
+    /// A holdback (backstop) on the drive's pulley shaft, if it has one.
+    pub holdback: Option<Holdback>,
+}
+
+/// A holdback (backstop): a one-way clutch on the drive pulley's shaft that
+/// lets it turn forward and locks it against turning back (docs/model.md,
+/// "Holdback").
+#[derive(Clone, Debug, PartialEq)]
+pub struct Holdback {
+    pub span: Span,
+    /// The torque it is rated to hold at the pulley shaft, N*m, if given
+    /// (a verdict then judges the torque it held).
+    pub capacity: Option<Val>,
 }
 
 /// A flywheel: extra inertia on one shaft of a drive, a common way to

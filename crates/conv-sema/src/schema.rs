@@ -630,6 +630,21 @@ pub static FLYWHEEL_REDUCER_INPUT: BlockSpec = repeated(block(
     "A flywheel on the reducer's input shaft (the gearbox output; without a gearbox, the shaft into the reducer): its inertia adds to J_t, behind the clutch.",
 ));
 
+pub static HOLDBACK: BlockSpec = block(
+    "holdback",
+    None,
+    LabelRule::None,
+    &[field(
+        "capacity",
+        q(&["N*m"]),
+        Optional,
+        Range::POSITIVE,
+        "The torque the holdback is rated to hold at the pulley shaft; when given, a verdict judges the torque it held against it.",
+    )],
+    &[],
+    "A holdback (backstop) on the drive pulley's shaft: it lets the pulley turn forward and locks it as soon as it would turn back, holding the torque the belt's weight puts on it; it lets go when the belt pulls forward again.",
+);
+
 pub static DRIVE: BlockSpec = required(repeated(block(
     "drive",
     None,
@@ -675,6 +690,7 @@ pub static DRIVE: BlockSpec = required(repeated(block(
         &DRIVE_PULLEY,
         &FLYWHEEL_MOTOR,
         &FLYWHEEL_REDUCER_INPUT,
+        &HOLDBACK,
     ],
     "A drive chain in power-flow order: motor, clutch, gearbox, reducer, pulley.",
 )));

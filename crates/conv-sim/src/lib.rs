@@ -7,6 +7,7 @@
 
 pub mod codes;
 mod dual;
+pub mod holdback;
 pub mod element_law;
 pub mod layout;
 pub mod model;

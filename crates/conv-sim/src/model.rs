@@ -75,6 +75,9 @@ pub struct Mode {
     /// speed moves during the hold): set at the hold's entry when a slip
     /// remains to be closed.
     pub closing_feedback: Option<SlipClosing>,
+    /// The drive's holdback is locked: its pulley (and every shaft geared to
+    /// it) is held at rest (`Chain::drive_eval`, `holdback.rs`).
+    pub holdback_locked: bool,
 }
 
 /// The TCU's slip-closing law for a motor with rotor inertia
@@ -142,6 +145,10 @@ pub struct DriveEval {
     /// Motor speed, rad/s: the state, or for a motor without inertia behind
     /// a slipping clutch the speed its curve gives for the clutch torque.
     pub motor_speed: f64,
+    /// The torque a locked holdback holds at the pulley shaft, N*m (positive
+    /// against reverse rotation; 0 while it is free). Its value is what the
+    /// holdback's release root watches.
+    pub holdback_torque: D,
 }
 
 /// Observed quantities at one output time (`Model::observe`). The element
@@ -545,6 +552,7 @@ impl Model {
             accel_scale: 1.0,
             closing_accel: 0.0,
             closing_feedback: None,
+            holdback_locked: false,
         };
         // The linear slopes until the first evaluation; `pattern` reads only
         // the columns.
@@ -597,6 +605,7 @@ impl Model {
                             accel_scale: 1.0,
                             closing_accel: 0.0,
                             closing_feedback: None,
+                            holdback_locked: false,
                         }
                     };
                     FurtherDrive {
@@ -795,6 +804,34 @@ impl Model {
     /// falling to the rest speed in a stop phase (`stop::at_rest`).
     pub fn rest_root(&self) -> usize {
         ROOTS + ROOTS_PER_DRIVE * self.further.len() + self.drive_count()
+    }
+
+    /// Where drive `k`'s holdback root is: after the rest root.
+    pub fn holdback_root(&self, k: usize) -> usize {
+        self.rest_root() + 1 + k
+    }
+
+    /// The output-shaft speed below which drive `k`'s free holdback locks,
+    /// rad/s (as a negative speed): a thousandth of the rest speed at the
+    /// rim. The root `w_o + w_lock` is then positive at rest and in forward
+    /// motion, and falls through zero only when the shaft turns back.
+    pub fn holdback_lock_speed(&self, k: usize) -> f64 {
+        1e-3 * self.rest_speed() / self.drive_rho(k)
+    }
+
+    /// Drive `k`'s holdback root: 1 without a holdback; free, the output
+    /// shaft's speed plus its lock speed (falling through zero as it turns
+    /// back); locked, the torque it holds (falling through zero when the
+    /// belt pulls forward again).
+    fn holdback_root_value(&self, k: usize, t: f64, y: &[f64]) -> f64 {
+        if self.drive_params(k).holdback.is_none() {
+            return 1.0;
+        }
+        if self.mode_of(k).holdback_locked {
+            self.drive_now_of(k, t, y).holdback_torque.v
+        } else {
+            y[self.layout.drives[k].output_speed] + self.holdback_lock_speed(k)
+        }
     }
 
     /// The belt's mean speed, m/s: the momentum of its units over their
@@ -1315,6 +1352,54 @@ impl Chain<'_> {
     /// Evaluates the drive chain. `force` is the tension difference
     /// `F_1 - F_2` at the drive pulley.
     pub fn drive_eval(&self, t: f64, y: &[f64], force: f64) -> DriveEval {
+        let free = self.drive_eval_free(t, y, force);
+        if self.mode.holdback_locked {
+            self.held(free)
+        } else {
+            free
+        }
+    }
+
+    /// The chain held by its locked holdback (docs/model.md, "Holdback"):
+    /// the output shaft is at rest (`w_o = 0`, `w_o_dot = 0`), with it the
+    /// input shaft in gear and the motor while the clutch is locked. The
+    /// holdback's torque is what the free chain's output equation lacks to
+    /// keep it at rest: `T_hb = -J_eff w_o_dot,free` at the output shaft,
+    /// `J_eff = J_out + i_g^2 J_coupled` (`J_coupled` the input shaft, with
+    /// the rotor while locked; the efficiency factors are 1 at rest), and
+    /// `i_r` times that at the pulley shaft. It is linear in the free
+    /// acceleration, so its derivatives (the Jacobian's) follow from it.
+    fn held(&self, mut d: DriveEval) -> DriveEval {
+        let p = &self.drive;
+        let in_gear = self.mode.gear.is_some();
+        let coupled = if self.mode.locked {
+            p.gearbox.input_inertia + p.motor_inertia
+        } else {
+            p.gearbox.input_inertia
+        };
+        let g = self.mode.ratio;
+        let effective = if in_gear {
+            p.output_side_inertia() + g * g * coupled
+        } else {
+            p.output_side_inertia()
+        };
+        d.holdback_torque = d.output_dot * (-effective * p.reducer.ratio);
+        let zero = D::c(0.0);
+        d.output_dot = zero;
+        if in_gear {
+            d.input_dot = zero;
+            if self.mode.locked {
+                d.motor_dot = zero;
+                // The locked clutch passes the motor's torque, the rotor
+                // no longer accelerating.
+                d.clutch_torque = d.motor_torque;
+            }
+        }
+        d
+    }
+
+    /// [`drive_eval`](Self::drive_eval) without the holdback's lock.
+    fn drive_eval_free(&self, t: f64, y: &[f64], force: f64) -> DriveEval {
         let l = self.block;
         let p = &self.drive;
         let t = D::var(t, I_T);
@@ -1432,6 +1517,7 @@ impl Chain<'_> {
                 speed_loop_dot,
                 commanded_output_accel,
                 motor_speed: wm.v,
+                holdback_torque: D::c(0.0),
             };
         }
 
@@ -1513,6 +1599,7 @@ impl Chain<'_> {
             speed_loop_dot,
             commanded_output_accel,
             motor_speed,
+            holdback_torque: D::c(0.0),
         }
     }
 
@@ -2279,7 +2366,7 @@ impl OdeSystem for Model {
     }
 
     fn num_roots(&self) -> usize {
-        self.rest_root() + 1
+        self.holdback_root(0) + self.drive_count()
     }
 
     /// Per drive: the clutch's lock-up (the slip reaching zero in its
@@ -2332,6 +2419,9 @@ impl OdeSystem for Model {
         } else {
             1.0
         };
+        for k in 0..self.drive_count() {
+            g[self.holdback_root(k)] = self.holdback_root_value(k, t, y);
+        }
         Ok(())
     }
 }

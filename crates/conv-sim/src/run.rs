@@ -104,6 +104,8 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     // When a stopping belt came to rest and stays there (`stop::at_rest`):
     // the run ends then, not at `simulate.until`.
     let mut at_rest: Option<f64> = None;
+    // When a holdback last locked, while it stays locked.
+    let mut holdback_locked_at: Option<f64> = None;
     'phases: for (index, phase) in phases.iter().enumerate() {
         let fail = |source| SimError::Solver {
             t: phase.start,
@@ -212,6 +214,23 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         at_rest = Some(t);
                         break 'phases;
                     }
+                    // A holdback locking as its shaft turns back, or letting
+                    // go as the belt pulls forward (`holdback.rs`).
+                    let mut holdback_changed = false;
+                    for k in 0..model.drive_count() {
+                        if roots[model.holdback_root(k)] >= 0 {
+                            continue;
+                        }
+                        if model.mode_of(k).holdback_locked {
+                            crate::holdback::release(model, k);
+                            holdback_locked_at = None;
+                        } else {
+                            let energy = crate::holdback::lock(model, k, &mut y);
+                            add_event_energy(&mut event_energy, energy, model, &y, t)?;
+                            holdback_locked_at = Some(t);
+                        }
+                        holdback_changed = true;
+                    }
                     // The take-up's carriage reaching an end stop, or let go
                     // by it (`take_up.rs`).
                     let mut take_up_changed = false;
@@ -284,7 +303,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     // its start-up check set such a root function aside
                     // until it leaves zero (the generator's seed 7110,
                     // tests/generated). Each restarts the solver at t.
-                    if changed || take_up_changed || rising || pulley_root_at_zero {
+                    if changed || take_up_changed || holdback_changed || rising || pulley_root_at_zero {
                         restart(&mut solver, &mut stats, t, &y, phase.end).map_err(fail)?;
                     }
                 }
@@ -295,6 +314,15 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     let y_end = solver.y().to_vec();
     let t_end = solver.t();
     let model = solver.into_system();
+    // A belt a holdback has caught is at rest once its mean speed is within
+    // the rest speed at the end (the run goes on to `until` to let the
+    // holdback's torque settle): at rest since the holdback locked.
+    if at_rest.is_none()
+        && model.mode.phase.is_stop()
+        && model.mean_belt_speed(&y_end).abs() <= model.rest_speed()
+    {
+        at_rest = holdback_locked_at;
+    }
     stats.wall_time_s = started.elapsed().as_secs_f64();
     let stored_change = model.stored_energy(&y_end) - stored_start;
     let (trace, mut summary) = recorder.finish(

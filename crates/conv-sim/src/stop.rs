@@ -64,6 +64,24 @@ pub struct StopSummary {
     /// The take-up carriage's least and largest position during the stop,
     /// m from its position at rest (a gravity or winch take-up only).
     pub take_up: Option<TakeUpStop>,
+    /// Every drive's holdback during the stop.
+    pub holdbacks: Vec<HoldbackStop>,
+}
+
+/// One holdback during the stop.
+#[derive(Clone, Debug, Serialize)]
+pub struct HoldbackStop {
+    /// The drive whose pulley shaft it is on.
+    pub drive: String,
+    /// Its rated torque, N*m, if given.
+    pub capacity: Option<f64>,
+    /// The largest torque it held at the pulley shaft, N*m (0 if it never
+    /// locked).
+    pub peak_torque: Peak,
+    /// The torque it holds at the end of the run, N*m (0 when free).
+    pub final_torque: f64,
+    /// Whether it is locked at the end of the run.
+    pub locked_at_end: bool,
 }
 
 /// One segment's tensions during the stop.
@@ -145,6 +163,18 @@ impl StopRecorder {
                     min_position: peak(c),
                     max_position: peak(c),
                 }),
+                holdbacks: (0..model.drive_count())
+                    .filter_map(|k| {
+                        let capacity = model.drive_params(k).holdback?;
+                        Some(HoldbackStop {
+                            drive: model.drive_params(k).name.clone(),
+                            capacity,
+                            peak_torque: peak(0.0),
+                            final_torque: 0.0,
+                            locked_at_end: false,
+                        })
+                    })
+                    .collect(),
             }
         }))
     }
@@ -209,6 +239,19 @@ impl StopRecorder {
             if c > take_up.max_position.value {
                 take_up.max_position = Peak { value: c, time: t };
             }
+        }
+        let with_holdback =
+            (0..model.drive_count()).filter(|&k| model.drive_params(k).holdback.is_some());
+        for (holdback, k) in summary.holdbacks.iter_mut().zip(with_holdback) {
+            let torque = model.drive_now_of(k, t, y).holdback_torque.v;
+            if torque > holdback.peak_torque.value {
+                holdback.peak_torque = Peak {
+                    value: torque,
+                    time: t,
+                };
+            }
+            holdback.final_torque = torque;
+            holdback.locked_at_end = model.mode_of(k).holdback_locked;
         }
         self.furthest = self.furthest.max(position);
         summary.reverse_distance = summary.reverse_distance.max(self.furthest - position);
@@ -281,5 +324,22 @@ pub fn verdicts(model: &Model, summary: Option<&StopSummary>) -> Vec<Verdict> {
     );
     reverse.unit = "m/s";
     out.push(reverse);
+    for holdback in &stop.holdbacks {
+        if let Some(capacity) = holdback.capacity {
+            let mut v = Verdict::at_most(
+                format!(
+                    "the holdback of `{}` holds within its capacity (torque <= {})",
+                    holdback.drive,
+                    conv_sema::fields::show(capacity, "N*m")
+                ),
+                format!("{}.holdback_torque", holdback.drive),
+                holdback.peak_torque.value,
+                holdback.peak_torque.time,
+                capacity,
+            );
+            v.unit = "N*m";
+            out.push(v);
+        }
+    }
     out
 }

@@ -181,3 +181,58 @@ fn flywheels_lengthen_the_coast_down_by_their_reflected_inertia() {
         "with flywheels {with} s, by hand {hand} s (without {without} s)"
     );
 }
+
+#[test]
+fn a_holdback_holds_an_inclined_loaded_belt_with_the_torque_statics_gives() {
+    let s = common::load_scenario("tests/scenarios/incline-holdback.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    // The inputs of tests/scenarios/incline-holdback.conv: 100 kg/m of
+    // load over 100 m lifted 10 m; the belt's own weight goes up one strand
+    // and down the other. At rest the regularised resistance is zero, so
+    // each unit's equilibrium T_(i-1) - T_i = G_i summed round the loop puts
+    // the whole net weight on the drive pulley, F_1 - F_2 = m_load g H / L
+    // times L, and the holdback holds (F_1 - F_2) r_d at the pulley shaft.
+    let g = 9.80665;
+    let net_weight = 100.0 * 100.0 * g * 10.0 / 100.0;
+    let resistance = 0.02 * g * 100.0 * (2.0 * 30.0 + 100.0);
+    assert!(net_weight > resistance, "without a holdback the belt runs back");
+    let hand = net_weight * 0.5;
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    let holdback = stop.holdbacks.first().expect("the head's holdback");
+    assert!(holdback.locked_at_end, "{holdback:?}");
+    // The belt held on the locked pulley creeps back on the lagging at a
+    // small speed, at which the resistance takes a fraction of a per cent.
+    assert!(
+        (holdback.final_torque - hand).abs() <= 0.01 * hand,
+        "holdback torque {} N*m, statics {hand} N*m",
+        holdback.final_torque
+    );
+    assert!(stop.rest_time.is_some(), "{stop:?}");
+    assert!(stop.reverse_distance < 0.01, "{stop:?}");
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+    assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+}
+
+#[test]
+fn without_a_holdback_the_inclined_belt_runs_back_and_fails_its_verdict() {
+    let s = scenario_edited(
+        "tests/scenarios/incline-holdback.conv",
+        "    holdback { capacity = 6 kN*m }\n",
+        "",
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    // The net weight beyond the resistance accelerates it backwards: it has
+    // run back metres by the end, and is not at rest.
+    assert!(stop.reverse_distance > 1.0, "{stop:?}");
+    assert!(stop.rest_time.is_none());
+    let reverse = r
+        .verdicts
+        .iter()
+        .find(|v| v.series == "stop.reverse_speed")
+        .expect("the reverse-run verdict");
+    assert!(!reverse.passed, "{reverse:?}");
+    assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+}

@@ -149,6 +149,7 @@ pub fn paper(damping: f64, mu: f64) -> Fixture {
         start_delay: sp.val("start_delay", 0.0),
         follows: None,
         flywheels: Vec::new(),
+        holdback: None,
     };
     let segment = |sp: &mut Spanner, name: &str, mass: f64, load: f64| Segment {
         name: name.to_string(),

@@ -90,6 +90,7 @@ pub fn drive(
         start_delay: v(0.0),
         follows: None,
         flywheels: Vec::new(),
+        holdback: None,
     }
 }
 
