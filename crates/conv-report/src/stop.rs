@@ -23,6 +23,17 @@ pub struct StopSummary {
     pub least_speed: Peak,
     pub strands: Vec<StrandStop>,
     pub take_up: Option<TakeUpStop>,
+    pub holdbacks: Vec<HoldbackStop>,
+}
+
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct HoldbackStop {
+    pub drive: String,
+    pub capacity: Option<f64>,
+    pub peak_torque: Peak,
+    pub final_torque: Option<f64>,
+    pub locked_at_end: bool,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
@@ -52,6 +63,16 @@ pub struct StopRow {
     pub least_speed: At,
     pub strands: Vec<StrandRow>,
     pub take_up: Option<(At, At)>,
+    pub holdbacks: Vec<HoldbackRow>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HoldbackRow {
+    pub drive: String,
+    pub capacity: Option<f64>,
+    pub peak_torque: At,
+    pub final_torque: Option<f64>,
+    pub locked_at_end: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -95,6 +116,17 @@ pub fn stop_row(summary: &Summary) -> Option<StopRow> {
         take_up: s
             .take_up
             .map(|t| (peak(t.min_position), peak(t.max_position))),
+        holdbacks: s
+            .holdbacks
+            .iter()
+            .map(|h| HoldbackRow {
+                drive: h.drive.clone(),
+                capacity: rounded(h.capacity),
+                peak_torque: peak(h.peak_torque),
+                final_torque: rounded(h.final_torque),
+                locked_at_end: h.locked_at_end,
+            })
+            .collect(),
     })
 }
 
@@ -137,6 +169,19 @@ pub fn section(stop: &StopRow) -> Section {
             "take-up carriage during the stop: min {} (m @ s), max {} (m @ s)",
             at(lo, 1.0),
             at(hi, 1.0)
+        ));
+    }
+    for h in &stop.holdbacks {
+        s.lines.push(format!(
+            "holdback of `{}`: peak torque {} (N*m @ s), {} N*m at the end ({}){}",
+            h.drive,
+            at(h.peak_torque, 1.0),
+            num(h.final_torque),
+            if h.locked_at_end { "locked" } else { "free" },
+            match h.capacity {
+                Some(c) => format!(", capacity {} N*m", num(Some(c))),
+                None => String::new(),
+            }
         ));
     }
     let mut t = crate::table::Table::new(&[

@@ -23,6 +23,7 @@ pub mod a_max_mismatch;
 pub mod acceleration_limit;
 pub mod belt_waves;
 pub mod breakdown_torque;
+pub mod holdback;
 pub mod clutch_capacity;
 pub mod horizon;
 pub mod implausible_drag;
@@ -50,6 +51,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     out.extend(clutch_capacity::check(s));
     out.extend(implausible_drag::check(s));
     out.extend(motor_nameplate::check(s));
+    out.extend(holdback::check(s));
     out.extend(belt_waves::check(s));
     out
 }
