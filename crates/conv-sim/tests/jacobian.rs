@@ -313,3 +313,39 @@ fn winch_take_up() {
     model.mode.gear = Some(0);
     check(&mut model, "winch ramp");
 }
+
+#[test]
+fn holdback_locked() {
+    // A locked holdback zeroes the rows of the shafts it holds (`Chain::held`)
+    // and its torque is a linear function of the free chain's acceleration;
+    // the Jacobian must follow it in a coast after the start (the motor off)
+    // and while the drive runs, with the clutch locked and slipping.
+    let mut s = common::small_scenario(20.0);
+    if let Motor::Induction(m) = &mut s.drives[0].motor {
+        m.rotor_inertia = common::v(4.5);
+    }
+    s.drives[0].holdback = Some(Holdback {
+        span: conv_syntax::Span::default(),
+        capacity: None,
+    });
+    // The small scenario's start ends at 14.9 s.
+    s.stop = Some(Stop {
+        span: conv_syntax::Span::default(),
+        kind: StopKind::Coast,
+        kind_span: conv_syntax::Span::default(),
+        at: common::v(16.0),
+    });
+    let mut model = Model::new(&s).unwrap();
+    for (kind, locked) in [
+        (PhaseKind::Coast, true),
+        (PhaseKind::Run, true),
+        (PhaseKind::Run, false),
+    ] {
+        enter(&mut model, kind, Some(1), locked);
+        model.mode.holdback_locked = true;
+        check(
+            &mut model,
+            &format!("{kind:?}, holdback locked, clutch locked={locked}"),
+        );
+    }
+}
