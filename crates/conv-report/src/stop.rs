@@ -158,11 +158,11 @@ pub fn section(stop: &StopRow) -> Section {
     });
     s.lines.push(match stop.reverse_distance {
         Some(d) if d > 0.0 => format!(
-            "the belt ran back {} m (least mean speed {} m/s @ s)",
+            "the belt on a drive pulley ran back {} m (least speed there {} (m/s @ s))",
             num(Some(d)),
             at(stop.least_speed, 1.0)
         ),
-        _ => "the belt did not run back".into(),
+        _ => "the belt on the drive pulleys did not run back".into(),
     });
     if let Some((lo, hi)) = stop.take_up {
         s.lines.push(format!(

@@ -1489,7 +1489,7 @@ pub const STANDARD_VALUES: &[(&str, &str, &str, &str)] = &[
         "stop",
         "time",
         "s",
-        "stopping time: from the stop to the belt at rest (a run with a `stop`; not applicable while the belt is not at rest)",
+        "stopping time: from the stop to the belt at rest (a run with a `stop`; NaN, failing every comparison, while the belt is not at rest)",
     ),
     (
         "stop",
@@ -1501,7 +1501,7 @@ pub const STANDARD_VALUES: &[(&str, &str, &str, &str)] = &[
         "stop",
         "reverse_distance",
         "m",
-        "how far the belt ran back after the stop, below the furthest position it reached",
+        "how far the belt on a drive pulley ran back after the stop, below the furthest position it reached there",
     ),
 ];
 /// The owners of [`STANDARD_VALUES`], in order, once each.

@@ -736,9 +736,10 @@ pub fn standard_value(
             let drive = &trace.drives.first()?.name;
             Some((rms, until, format!("motor.rms_torque at {drive}")))
         }
-        // A run without a stop, or (for the stopping time) one whose belt is
-        // not at rest by the end, has no such value: the expectation is not
-        // applicable, and the stop's own verdict fails the latter.
+        // A run without a stop (which the checker refuses), or for the
+        // stopping time one whose belt is not at rest by the end, has no such
+        // value: the expectation fails with NaN, as the stop's own verdict
+        // does, rather than compare a time the belt never stopped in.
         StandardValue::StopTime => {
             let stop = summary.stop.as_ref()?;
             Some((stop.stopping_time?, stop.rest_time?, "stop.time".into()))

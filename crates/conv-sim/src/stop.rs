@@ -52,11 +52,14 @@ pub struct StopSummary {
     /// How far the belt (its mean position) travelled from the stop to rest,
     /// or to the end of the run without rest, m.
     pub stopping_distance: f64,
-    /// The largest distance the belt ran back after the stop (below the
-    /// furthest position it had reached), m; 0 when it never ran back.
+    /// The largest distance the belt on a drive pulley ran back after the
+    /// stop, below the furthest position it had reached there, m; 0 when it
+    /// never ran back. On the pulleys, not the belt's mean: once a holdback
+    /// has caught the pulley, a long belt still springs back elastically by
+    /// centimetres as its stretch relaxes, which is no run back.
     pub reverse_distance: f64,
-    /// The belt's least mean speed after the stop, m/s (negative when it ran
-    /// back).
+    /// The least speed of the belt on any drive pulley after the stop, m/s
+    /// (negative when it ran back).
     pub least_speed: Peak,
     /// Per belt segment, the peak and least tension of its elements during
     /// the stop, N.
@@ -108,8 +111,8 @@ pub struct StopRecorder {
     segment_names: Vec<String>,
     summary: Option<StopSummary>,
     start_position: f64,
-    furthest: f64,
-    last_position: f64,
+    /// Per drive, the furthest the belt on its pulley has travelled.
+    furthest: Vec<f64>,
 }
 
 impl StopRecorder {
@@ -127,8 +130,7 @@ impl StopRecorder {
                 .collect(),
             summary: None,
             start_position: 0.0,
-            furthest: f64::NEG_INFINITY,
-            last_position: 0.0,
+            furthest: Vec::new(),
         }
     }
 
@@ -139,19 +141,21 @@ impl StopRecorder {
         let position = mean_belt_position(model, y);
         self.start(t, y, model);
         self.start_position = position;
-        self.furthest = position;
+        self.furthest = (0..model.drive_count())
+            .map(|k| belt_on_pulley(model, k, y).0)
+            .collect();
     }
 
     fn start(&mut self, t: f64, y: &[f64], model: &Model) -> Option<&mut StopSummary> {
         let stop = model.programme.stop?;
-        let speed = model.mean_belt_speed(y);
+        let speed = least_pulley_speed(model, y);
         let carriage = model.layout.carriage.map(|(cy, _)| y[cy]);
         Some(self.summary.get_or_insert_with(|| {
             let peak = |value| Peak { value, time: t };
             StopSummary {
                 kind: stop.kind.name(),
                 at: stop.at,
-                speed_at_stop: speed,
+                speed_at_stop: model.mean_belt_speed(y),
                 rest_speed: model.rest_speed(),
                 rest_time: None,
                 stopping_time: None,
@@ -187,7 +191,7 @@ impl StopRecorder {
         if self.summary.is_none() {
             self.begin(t, y, model);
         }
-        let speed = model.mean_belt_speed(y);
+        let speed = least_pulley_speed(model, y);
         let position = mean_belt_position(model, y);
         let tensions = model.tensions();
         let carriage = model.layout.carriage.map(|(cy, _)| y[cy]);
@@ -253,9 +257,11 @@ impl StopRecorder {
             holdback.final_torque = torque;
             holdback.locked_at_end = model.mode_of(k).holdback_locked;
         }
-        self.furthest = self.furthest.max(position);
-        summary.reverse_distance = summary.reverse_distance.max(self.furthest - position);
-        self.last_position = position;
+        for (k, furthest) in self.furthest.iter_mut().enumerate() {
+            let at = belt_on_pulley(model, k, y).0;
+            *furthest = furthest.max(at);
+            summary.reverse_distance = summary.reverse_distance.max(*furthest - at);
+        }
         summary.stopping_distance = position - self.start_position;
     }
 
@@ -269,6 +275,24 @@ impl StopRecorder {
         }
         self.summary
     }
+}
+
+/// The belt on drive `k`'s pulley: its travel (the rim's less the slip
+/// distance), m, and its speed (the rim's less the slip speed), m/s.
+fn belt_on_pulley(model: &Model, k: usize, y: &[f64]) -> (f64, f64) {
+    let b = model.layout.drives[k];
+    let rho = model.drive_rho(k);
+    (
+        rho * y[b.output_angle] - y[b.pulley_slip_distance],
+        rho * y[b.output_speed] - y[b.pulley_slip_speed],
+    )
+}
+
+/// The least speed of the belt on any drive pulley, m/s.
+fn least_pulley_speed(model: &Model, y: &[f64]) -> f64 {
+    (0..model.drive_count())
+        .map(|k| belt_on_pulley(model, k, y).1)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The belt's mean position, m: its units' displacements weighted by their
@@ -290,8 +314,8 @@ fn mean_belt_position(model: &Model, y: &[f64]) -> f64 {
 }
 
 /// The verdicts of a run with a stop: the belt comes to rest before the run
-/// ends, and it does not run back (its least mean speed after the stop no
-/// lower than minus the rest speed). A run that ended before its stop has
+/// ends, and it does not run back (the least speed of the belt on any drive
+/// pulley after the stop no lower than minus the rest speed). A run that ended before its stop has
 /// none (the lowering refuses a stop at or after `simulate.until`).
 pub fn verdicts(model: &Model, summary: Option<&StopSummary>) -> Vec<Verdict> {
     let Some(stop) = summary else {
@@ -316,7 +340,7 @@ pub fn verdicts(model: &Model, summary: Option<&StopSummary>) -> Vec<Verdict> {
     at_rest.unit = "1";
     out.push(at_rest);
     let mut reverse = Verdict::at_most(
-        "the belt does not run back after the stop (reverse speed <= the rest speed)".into(),
+        "the belt does not run back after the stop (reverse speed on the drive pulleys <= the rest speed)".into(),
         "stop.reverse_speed".into(),
         -stop.least_speed.value,
         stop.least_speed.time,

@@ -124,6 +124,17 @@ fn end_of_start_in_the_text_is_the_programmes_end() {
             after
         };
         let edited = format!("{}until = end_of_start{}", &text[..at], &text[cut..]);
+        // A stop after the start would now be at or after the run's end,
+        // which the timeline refuses (`stop_beyond_run`): it goes too, with
+        // the expectations on it.
+        let edited: String = edited
+            .lines()
+            .filter(|l| {
+                let l = l.trim_start();
+                !l.starts_with("stop ") && !l.starts_with("stop.")
+            })
+            .map(|l| format!("{l}\n"))
+            .collect();
         let checked = conv_sema::check_source(
             conv_syntax::SourceFile::new(path.display().to_string(), Some(path.clone()), edited),
             &conv_sema::RealFs,

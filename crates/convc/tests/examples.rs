@@ -82,6 +82,8 @@ fn the_other_examples_are_clean() {
         "examples/two-drives/head-tail.conv",
         "examples/two-drives/head-tail-amt.conv",
         "examples/stops/coast-stop.conv",
+        "examples/stops/incline-holdback.conv",
+        "examples/stops/incline-runback.conv",
     ] {
         let (errors, warnings) = codes(rel);
         assert!(
