@@ -8,8 +8,8 @@
 //! classical curve. After the start a `Run` phase lasts to `simulate.until`.
 
 use conv_sema::scenario::{CurveKind, Drive, Scenario, Start};
-use conv_sema::timeline::Timeline;
 pub use conv_sema::timeline::TimedStop;
+use conv_sema::timeline::Timeline;
 pub use conv_sema::timeline::{PhaseKind, SHIFT_SEQUENCE};
 
 use crate::curves::{self, SegmentedCurve, TrapezoidSegment};
@@ -136,11 +136,11 @@ impl Programme {
         let timeline = Timeline::plan(&s.start, Some(drive))
             .and_then(|t| t.with_stop(s.stop.as_ref()))
             .map_err(|problems| {
-            ProgrammeError::Invalid(problems.first().map_or_else(
-                || "the start cannot be planned".into(),
-                |d| d.message.clone(),
-            ))
-        })?;
+                ProgrammeError::Invalid(problems.first().map_or_else(
+                    || "the start cannot be planned".into(),
+                    |d| d.message.clone(),
+                ))
+            })?;
         let until = s.simulate.until.si;
         let mut steps: Vec<StepPlan> = Vec::new();
         let command = match &s.start {

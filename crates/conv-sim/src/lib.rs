@@ -7,8 +7,8 @@
 
 pub mod codes;
 mod dual;
-pub mod holdback;
 pub mod element_law;
+pub mod holdback;
 pub mod layout;
 pub mod model;
 mod output;

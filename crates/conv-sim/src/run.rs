@@ -303,7 +303,12 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     // its start-up check set such a root function aside
                     // until it leaves zero (the generator's seed 7110,
                     // tests/generated). Each restarts the solver at t.
-                    if changed || take_up_changed || holdback_changed || rising || pulley_root_at_zero {
+                    if changed
+                        || take_up_changed
+                        || holdback_changed
+                        || rising
+                        || pulley_root_at_zero
+                    {
                         restart(&mut solver, &mut stats, t, &y, phase.end).map_err(fail)?;
                     }
                 }

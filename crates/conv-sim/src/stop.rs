@@ -234,7 +234,10 @@ impl StopRecorder {
             }
         }
         if speed < summary.least_speed.value {
-            summary.least_speed = Peak { value: speed, time: t };
+            summary.least_speed = Peak {
+                value: speed,
+                time: t,
+            };
         }
         if let (Some(take_up), Some(c)) = (&mut summary.take_up, carriage) {
             if c < take_up.min_position.value {

@@ -112,7 +112,12 @@ fn the_stopping_wave_reaches_the_tail_after_l_over_c() {
     let at_head = steepest_fall(&r.trace.time, head, stop_at, stop_at + 2.0 * hand);
     let at_tail = steepest_fall(&r.trace.time, tail, stop_at, stop_at + 2.0 * hand);
     let step_head = head[r.trace.time.iter().position(|&t| t >= stop_at).unwrap()]
-        - head[r.trace.time.iter().position(|&t| t >= at_head + 0.2).unwrap()];
+        - head[r
+            .trace
+            .time
+            .iter()
+            .position(|&t| t >= at_head + 0.2)
+            .unwrap()];
     assert!(step_head > 20e3, "the head's tension fell by {step_head} N");
     let measured = at_tail - at_head;
     assert!(
@@ -173,7 +178,8 @@ fn flywheels_lengthen_the_coast_down_by_their_reflected_inertia() {
     let (speed, radius) = (4.0, 0.5);
     let reducer_ratio = RATED_SPEED * radius / speed;
     let per_metre = reducer_ratio / radius;
-    let moving_mass = 6000.0 + 300.0 + 10.0 + 2.0 * per_metre * per_metre + 70.0 / (radius * radius);
+    let moving_mass =
+        6000.0 + 300.0 + 10.0 + 2.0 * per_metre * per_metre + 70.0 / (radius * radius);
     let added = 1.5 * per_metre * per_metre;
     let hand = without * (moving_mass + added) / moving_mass;
     assert!(
@@ -195,7 +201,10 @@ fn a_holdback_holds_an_inclined_loaded_belt_with_the_torque_statics_gives() {
     let g = 9.80665;
     let net_weight = 100.0 * 100.0 * g * 10.0 / 100.0;
     let resistance = 0.02 * g * 100.0 * (2.0 * 30.0 + 100.0);
-    assert!(net_weight > resistance, "without a holdback the belt runs back");
+    assert!(
+        net_weight > resistance,
+        "without a holdback the belt runs back"
+    );
     let hand = net_weight * 0.5;
     let stop = r.summary.stop.as_ref().expect("a stop");
     let holdback = stop.holdbacks.first().expect("the head's holdback");
