@@ -119,6 +119,19 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
             add_event_energy(&mut event_energy, energy, solver.system(), &y, phase.start)?;
             if phase.kind.is_stop() {
                 stop_recorder.begin(phase.start, &y, solver.system());
+                // A belt already at or below the rest speed when the stop
+                // begins gives the rest root no crossing to find: it is at
+                // rest now, if the resistance holds it, and the run ends
+                // here (its last output is the run phase's).
+                let model = solver.system();
+                if model.mean_belt_speed(&y) <= model.rest_speed()
+                    && crate::stop::stays_at_rest(model)
+                {
+                    at_rest = Some(phase.start);
+                    stats.add(solver.stats());
+                    solver.reinit(phase.start, &y).map_err(fail)?;
+                    break 'phases;
+                }
             }
             stats.add(solver.stats());
             stats.reinits += 1;

@@ -139,16 +139,19 @@ fn the_stopping_wave_reaches_the_tail_after_l_over_c() {
     assert!(r.summary.stop.as_ref().unwrap().stopping_time.is_none());
 }
 
-/// `relative` (a scenario of this crate) with `from` replaced by `to`,
+/// `relative` (a scenario of this crate) with each `(from, to)` replaced,
 /// through the real front end.
-fn scenario_edited(relative: &str, from: &str, to: &str) -> conv_sema::scenario::Scenario {
+fn scenario_edited(relative: &str, edits: &[(&str, &str)]) -> conv_sema::scenario::Scenario {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(dir.join(relative)).expect("readable");
-    assert!(text.contains(from), "{relative} has no `{from}`");
+    let mut text = std::fs::read_to_string(dir.join(relative)).expect("readable");
+    for (from, to) in edits {
+        assert!(text.contains(from), "{relative} has no `{from}`");
+        text = text.replace(from, to);
+    }
     let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join(relative.replace('/', "_"))
         .with_extension("edited.conv");
-    std::fs::write(&path, text.replace(from, to)).expect("writable");
+    std::fs::write(&path, text).expect("writable");
     let checked = conv_sema::check_file(&path).expect("readable");
     checked
         .scenario
@@ -159,12 +162,12 @@ fn scenario_edited(relative: &str, from: &str, to: &str) -> conv_sema::scenario:
 fn flywheels_lengthen_the_coast_down_by_their_reflected_inertia() {
     let plain = common::load_scenario("tests/scenarios/coast-rigid-level.conv");
     let pulley = "    pulley  { radius = 0.5 m   friction = 0.35   inertia = 50 kg*m^2 }";
+    let flywheels = format!(
+        "{pulley}\n    flywheel motor {{ inertia = 1 kg*m^2 }}\n    flywheel reducer_input {{ inertia = 0.5 kg*m^2 }}"
+    );
     let with_flywheels = scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
-        pulley,
-        &format!(
-            "{pulley}\n    flywheel motor {{ inertia = 1 kg*m^2 }}\n    flywheel reducer_input {{ inertia = 0.5 kg*m^2 }}"
-        ),
+        &[(pulley, &flywheels)],
     );
     let time = |s: &conv_sema::scenario::Scenario| {
         let r = conv_sim::simulate(s, &mut |_| {}).expect("runs");
@@ -228,8 +231,7 @@ fn a_holdback_holds_an_inclined_loaded_belt_with_the_torque_statics_gives() {
 fn without_a_holdback_the_inclined_belt_runs_back_and_fails_its_verdict() {
     let s = scenario_edited(
         "tests/scenarios/incline-holdback.conv",
-        "    holdback { capacity = 6 kN*m }\n",
-        "",
+        &[("    holdback { capacity = 6 kN*m }\n", "")],
     );
     let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
     let stop = r.summary.stop.as_ref().expect("a stop");
@@ -244,4 +246,31 @@ fn without_a_holdback_the_inclined_belt_runs_back_and_fails_its_verdict() {
         .expect("the reverse-run verdict");
     assert!(!reverse.passed, "{reverse:?}");
     assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+}
+
+#[test]
+fn a_belt_already_at_rest_when_the_stop_begins_is_at_rest_then() {
+    // A start to 5 mm/s leaves the belt below the rest speed v_s = 10 mm/s:
+    // the rest root has no crossing to find, and the belt is at rest at
+    // the stop's time (before, the run went on to `until` and failed the
+    // verdict of a belt that had never moved).
+    // The drive's designed speed and the start's target, both 5 mm/s.
+    let s = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[
+            (
+                "reducer { ratio = 1500 rpm * 0.5 m / (4 m/s)",
+                "reducer { ratio = 1500 rpm * 0.5 m / (5 mm/s)",
+            ),
+            ("target = 4 m/s", "target = 5 mm/s"),
+        ],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    assert_eq!(stop.rest_time, Some(stop.at), "{stop:?}");
+    assert_eq!(stop.stopping_time, Some(0.0));
+    assert!((r.summary.end_time - stop.at).abs() < 1e-9);
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
 }
