@@ -8,9 +8,9 @@
 //! classical curve. After the start a `Run` phase lasts to `simulate.until`.
 
 use conv_sema::scenario::{CurveKind, Drive, Scenario, Start};
-pub use conv_sema::timeline::TimedStop;
 use conv_sema::timeline::Timeline;
 pub use conv_sema::timeline::{PhaseKind, SHIFT_SEQUENCE};
+pub use conv_sema::timeline::{TimedBrake, TimedStop};
 
 use crate::curves::{self, SegmentedCurve, TrapezoidSegment};
 use crate::drive::{DriveError, DriveParams};

@@ -24,6 +24,8 @@ pub struct StopSummary {
     pub strands: Vec<StrandStop>,
     pub take_up: Option<TakeUpStop>,
     pub holdbacks: Vec<HoldbackStop>,
+    pub brake_heat: Option<f64>,
+    pub peak_brake_power: Peak,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
@@ -64,6 +66,11 @@ pub struct StopRow {
     pub strands: Vec<StrandRow>,
     pub take_up: Option<(At, At)>,
     pub holdbacks: Vec<HoldbackRow>,
+    /// A `stop brake`'s brake heat, J (absent for a coast).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub brake_heat: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_brake_power: Option<At>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -127,6 +134,8 @@ pub fn stop_row(summary: &Summary) -> Option<StopRow> {
                 locked_at_end: h.locked_at_end,
             })
             .collect(),
+        brake_heat: rounded(s.brake_heat),
+        peak_brake_power: s.brake_heat.map(|_| peak(s.peak_brake_power)),
     })
 }
 
@@ -169,6 +178,13 @@ pub fn section(stop: &StopRow) -> Section {
             "take-up carriage during the stop: min {} (m @ s), max {} (m @ s)",
             at(lo, 1.0),
             at(hi, 1.0)
+        ));
+    }
+    if let (Some(heat), Some(power)) = (stop.brake_heat, stop.peak_brake_power) {
+        s.lines.push(format!(
+            "brake heat {} kJ, peak heat rate {} (kW @ s)",
+            num(Some(heat * 1e-3)),
+            at(power, 1e-3)
         ));
     }
     for h in &stop.holdbacks {

@@ -1401,13 +1401,23 @@ impl Cx<'_> {
     fn stop(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Stop> {
         let f = self.read(spec, b, "stop");
         let kind_span = b.labels.first().map(|l| l.span).unwrap_or(b.header_span);
-        // `coast` is the one stop type of the schema (`schema::STOP_COAST`).
-        let kind = StopKind::Coast;
+        let (kind, brake) = match spec.type_name {
+            Some("brake") => (
+                StopKind::Brake,
+                Some(Brake {
+                    torque: f.num("torque")?,
+                    delay: f.num("delay")?,
+                    ramp: f.num("ramp")?,
+                }),
+            ),
+            _ => (StopKind::Coast, None),
+        };
         Some(Stop {
             span: b.header_span,
             kind,
             kind_span,
             at: f.num("at")?,
+            brake,
         })
     }
 

@@ -793,6 +793,19 @@ pub struct Stop {
     pub kind_span: Span,
     /// When the stop begins, s from the run's start (t = 0).
     pub at: Val,
+    /// The brake of a `stop brake`; `None` for a coast.
+    pub brake: Option<Brake>,
+}
+
+/// The brake of a `stop brake` on the programme drive's pulley shaft.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Brake {
+    /// Its full torque at the pulley shaft, N*m.
+    pub torque: Val,
+    /// From the power-off to the brake's first torque, s.
+    pub delay: Val,
+    /// The torque rises linearly to full over this time, s (0: at once).
+    pub ramp: Val,
 }
 
 /// How the belt is stopped.
@@ -801,12 +814,16 @@ pub enum StopKind {
     /// Power off: every drive's motor torque falls to zero at `at`, and the
     /// belt, pulleys and drive trains run down against the resistance.
     Coast,
+    /// Power off at `at`, and a brake on the programme drive's pulley shaft
+    /// after a delay, its torque rising over a ramp.
+    Brake,
 }
 
 impl StopKind {
     pub fn name(self) -> &'static str {
         match self {
             StopKind::Coast => "coast",
+            StopKind::Brake => "brake",
         }
     }
 }

@@ -1238,6 +1238,44 @@ pub static STOP_COAST: BlockSpec = block(
     "A coast stop after the start: at `at` every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
 );
 
+pub static STOP_BRAKE: BlockSpec = block(
+    "stop",
+    Some("brake"),
+    LabelRule::Type,
+    &[
+        field(
+            "at",
+            q(&["s"]),
+            Required,
+            Range::ANY,
+            "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. At or after `end_of_start`.",
+        ),
+        field(
+            "torque",
+            q(&["N*m"]),
+            Required,
+            Range::POSITIVE,
+            "The brake's full torque at the programme drive's pulley shaft.",
+        ),
+        field(
+            "delay",
+            q(&["s"]),
+            Value(0.0, "0 s"),
+            Range::NON_NEGATIVE,
+            "From the power-off to the brake's first torque (the belt coasts meanwhile).",
+        ),
+        field(
+            "ramp",
+            q(&["s"]),
+            Value(0.0, "0 s"),
+            Range::NON_NEGATIVE,
+            "The brake torque rises linearly from zero to full over this time; 0 s: at once.",
+        ),
+    ],
+    &[],
+    "A braked stop after the start (an emergency stop): at `at` every drive's motor torque falls to zero, and after `delay` a brake on the programme drive's pulley shaft applies its torque, rising over `ramp`; the brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
+);
+
 pub static SIMULATE: BlockSpec = required(block(
     "simulate",
     None,
@@ -1404,6 +1442,7 @@ pub static TOP_LEVEL: &[&BlockSpec] = &[
     &START_TRAPEZOID,
     &START_PARABOLIC,
     &STOP_COAST,
+    &STOP_BRAKE,
     &SIMULATE,
     &LIMITS,
     &EXPECT,

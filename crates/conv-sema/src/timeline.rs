@@ -48,8 +48,12 @@ pub enum PhaseKind {
     Touch,
     /// After the start: the drive runs on.
     Run,
-    /// After a `stop coast`: the power is off and the belt runs down.
+    /// After a `stop coast` (and a `stop brake` before its brake acts): the
+    /// power is off and the belt runs down.
     Coast,
+    /// A `stop brake` once its brake acts: the power is off and the brake
+    /// holds the programme drive's pulley shaft back.
+    Brake,
 }
 
 impl PhaseKind {
@@ -68,11 +72,12 @@ impl PhaseKind {
             PhaseKind::Touch => "touch",
             PhaseKind::Run => "run",
             PhaseKind::Coast => "coast",
+            PhaseKind::Brake => "brake",
         }
     }
 
     /// Every phase kind, in the order a start runs them.
-    pub const ALL: [PhaseKind; 11] = [
+    pub const ALL: [PhaseKind; 12] = [
         PhaseKind::Ramp,
         PhaseKind::Hold,
         PhaseKind::Release,
@@ -84,6 +89,7 @@ impl PhaseKind {
         PhaseKind::Touch,
         PhaseKind::Run,
         PhaseKind::Coast,
+        PhaseKind::Brake,
     ];
 
     /// The phase kind [`name`](Self::name) gives `name`, if any (traces name
@@ -96,13 +102,17 @@ impl PhaseKind {
     pub fn is_shift(self) -> bool {
         !matches!(
             self,
-            PhaseKind::Ramp | PhaseKind::Hold | PhaseKind::Run | PhaseKind::Coast
+            PhaseKind::Ramp
+                | PhaseKind::Hold
+                | PhaseKind::Run
+                | PhaseKind::Coast
+                | PhaseKind::Brake
         )
     }
 
     /// True for the phases of a stop, when the power is off.
     pub fn is_stop(self) -> bool {
-        matches!(self, PhaseKind::Coast)
+        matches!(self, PhaseKind::Coast | PhaseKind::Brake)
     }
 
     /// True while the gear lever is out of gear: from `Neutral` to the end of
@@ -206,6 +216,33 @@ pub struct TimedStop {
     pub kind: StopKind,
     /// s, at or after `end_of_start`.
     pub at: f64,
+    /// A braked stop's brake.
+    pub brake: Option<TimedBrake>,
+}
+
+/// A `stop brake`'s brake on the timeline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimedBrake {
+    /// Full torque at the programme drive's pulley shaft, N*m.
+    pub torque: f64,
+    /// When it begins to act (`at + delay`), s.
+    pub start: f64,
+    /// How long its torque takes to rise to full, s.
+    pub ramp: f64,
+}
+
+impl TimedBrake {
+    /// The fraction of its full torque the brake applies at `t`, and its
+    /// rate, 1/s: 0 before `start`, rising linearly over `ramp`, 1 after.
+    pub fn share(&self, t: f64) -> (f64, f64) {
+        if t < self.start {
+            (0.0, 0.0)
+        } else if self.ramp > 0.0 && t < self.start + self.ramp {
+            ((t - self.start) / self.ramp, 1.0 / self.ramp)
+        } else {
+            (1.0, 0.0)
+        }
+    }
 }
 
 impl Timeline {
@@ -230,6 +267,11 @@ impl Timeline {
         self.stop = Some(TimedStop {
             kind: stop.kind,
             at: stop.at.si,
+            brake: stop.brake.as_ref().map(|b| TimedBrake {
+                torque: b.torque.si,
+                start: stop.at.si + b.delay.si.max(0.0),
+                ramp: b.ramp.si.max(0.0),
+            }),
         });
         Ok(self)
     }
@@ -331,12 +373,22 @@ impl Timeline {
             });
         }
         if let Some(stop) = self.stop {
-            if until > stop.at {
+            // The power goes off at the stop; a brake acts from its start
+            // (after its delay): the phases are the coast up to there and
+            // the brake after it.
+            let brake_start = stop.brake.map_or(f64::INFINITY, |b| b.start);
+            if until > stop.at && brake_start > stop.at {
                 phases.push(TimedPhase {
-                    kind: match stop.kind {
-                        StopKind::Coast => PhaseKind::Coast,
-                    },
+                    kind: PhaseKind::Coast,
                     start: stop.at,
+                    end: until.min(brake_start),
+                    step: last_step,
+                });
+            }
+            if until > brake_start {
+                phases.push(TimedPhase {
+                    kind: PhaseKind::Brake,
+                    start: brake_start,
                     end: until,
                     step: last_step,
                 });

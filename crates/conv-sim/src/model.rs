@@ -149,6 +149,8 @@ pub struct DriveEval {
     /// against reverse rotation; 0 while it is free). Its value is what the
     /// holdback's release root watches.
     pub holdback_torque: D,
+    /// The heat rate of a `stop brake`'s brake, W: `T_b,o w_o >= 0`.
+    pub brake_loss: f64,
 }
 
 /// Observed quantities at one output time (`Model::observe`). The element
@@ -250,6 +252,9 @@ pub struct Chain<'a> {
     /// The fraction of the belt's mass and resistance this drive's TCU law
     /// drives (`FurtherDrive::share`, `Model::share`).
     pub share: f64,
+    /// A `stop brake`'s brake on this drive's pulley shaft (the programme
+    /// drive's only).
+    pub brake: Option<conv_model::programme::TimedBrake>,
 }
 
 impl std::ops::Deref for Chain<'_> {
@@ -755,6 +760,7 @@ impl Model {
                 start_delay: 0.0,
                 follows: None,
                 share: self.share,
+                brake: self.programme.stop.and_then(|s| s.brake),
             },
             Some(f) => Chain {
                 model: self,
@@ -769,6 +775,7 @@ impl Model {
                     .torque_ratio
                     .map(|ratio| (ratio, master.unwrap_or(D::c(0.0)))),
                 share: f.share,
+                brake: None,
             },
         }
     }
@@ -1141,6 +1148,23 @@ impl Chain<'_> {
         (direction * eta.ln()).exp()
     }
 
+    /// The brake's torque at the output shaft in a brake phase, as a dual in
+    /// time and output speed: `T_b(t) tanh(w_o r_d / (i_r v_s)) / i_r`, its
+    /// full torque at the pulley shaft `T_b` scaled by its ramp
+    /// (`TimedBrake::share`) and smoothed through rest with the
+    /// resistance's `v_s` at the rim, so that it opposes the rotation and its
+    /// heat `T_b,o w_o` is never negative (docs/model.md, "Stops").
+    fn brake_torque(&self, t: D, wo: D) -> D {
+        match self.brake {
+            Some(b) if self.mode.phase == PhaseKind::Brake => {
+                let (share, rate) = b.share(t.v);
+                let ramp = t.map(share, rate) * (b.torque / self.drive.reducer.ratio);
+                (wo * (self.rho / self.smoothing)).tanh() * ramp
+            }
+            _ => D::c(0.0),
+        }
+    }
+
     /// Belt load torque at the AMT output shaft for the tension difference
     /// `force = F_1 - F_2`: `L = force r_d / (i_r f_r)`, `f_r` the reducer's
     /// efficiency factor (`directed_efficiency`).
@@ -1409,7 +1433,11 @@ impl Chain<'_> {
         let xa = D::var(l.actuator.map_or(0.0, |i| y[i]), I_XA);
         let z = D::var(l.speed_loop.map_or(0.0, |i| y[i]), I_Z);
         let force = D::var(force, I_L);
-        let load = self.reducer_load(force, wo);
+        // A brake on the pulley shaft loads the output shaft as the belt
+        // does (through a rigid reducer: it acts on the pulley's side).
+        let brake = self.brake_torque(t, wo);
+        let brake_loss = brake.v * wo.v;
+        let load = self.reducer_load(force, wo) + brake;
         // The reducer passes L w_o in and (F_1 - F_2) v_rim out; written as
         // a product whose sign is exact (see `directed_efficiency`).
         let reducer_loss = {
@@ -1518,6 +1546,7 @@ impl Chain<'_> {
                 commanded_output_accel,
                 motor_speed: wm.v,
                 holdback_torque: D::c(0.0),
+                brake_loss,
             };
         }
 
@@ -1600,6 +1629,7 @@ impl Chain<'_> {
             commanded_output_accel,
             motor_speed,
             holdback_torque: D::c(0.0),
+            brake_loss,
         }
     }
 
@@ -1774,7 +1804,8 @@ impl Model {
                     + p.gearbox.output_damping * wo * wo
                     + d.mesh_loss
                     + d.reducer_loss
-                    + d.synchroniser_loss,
+                    + d.synchroniser_loss
+                    + d.brake_loss,
                 PulleyGrip::heat(&grip, y[b.pulley_slip_speed]),
             ];
             for (total, power) in totals.iter_mut().zip(powers) {

@@ -69,6 +69,13 @@ pub struct StopSummary {
     pub take_up: Option<TakeUpStop>,
     /// Every drive's holdback during the stop.
     pub holdbacks: Vec<HoldbackStop>,
+    /// A `stop brake`'s brake heat from the stop to the end of the run, J:
+    /// its heat rate `T_b,o w_o` integrated over the outputs by the
+    /// trapezoid rule (the energy balance's `drive_losses` carries it
+    /// exactly, as a quadrature); `None` for a coast.
+    pub brake_heat: Option<f64>,
+    /// The brake's largest heat rate, W (0 for a coast).
+    pub peak_brake_power: Peak,
 }
 
 /// One holdback during the stop.
@@ -113,6 +120,8 @@ pub struct StopRecorder {
     start_position: f64,
     /// Per drive, the furthest the belt on its pulley has travelled.
     furthest: Vec<f64>,
+    /// The last output's time and brake heat rate, for the trapezoid rule.
+    last_brake: Option<(f64, f64)>,
 }
 
 impl StopRecorder {
@@ -131,6 +140,7 @@ impl StopRecorder {
             summary: None,
             start_position: 0.0,
             furthest: Vec::new(),
+            last_brake: None,
         }
     }
 
@@ -138,6 +148,15 @@ impl StopRecorder {
     /// then, from which the stopping distance counts. The tensions wait for
     /// the first output (the model's last observation may be older).
     pub fn begin(&mut self, t: f64, y: &[f64], model: &Model) {
+        if self.summary.is_some() {
+            // A later phase of the same stop (the brake after its delay):
+            // the heat so far at the rate of the phase that ended, and the
+            // rate from here on.
+            self.add_brake_heat(t, None);
+            self.last_brake = Some((t, brake_power(model, t, y)));
+            return;
+        }
+        self.last_brake = Some((t, brake_power(model, t, y)));
         let position = mean_belt_position(model, y);
         self.start(t, y, model);
         self.start_position = position;
@@ -179,8 +198,26 @@ impl StopRecorder {
                         })
                     })
                     .collect(),
+                brake_heat: stop.brake.map(|_| 0.0),
+                peak_brake_power: peak(0.0),
             }
         }))
+    }
+
+    /// Adds the brake heat from the last output to `t`, the rate at `t`
+    /// being `power` (`None`: the last rate, for a phase that ends at `t`).
+    fn add_brake_heat(&mut self, t: f64, power: Option<f64>) {
+        let (Some(summary), Some((last_t, last_p))) = (self.summary.as_mut(), self.last_brake)
+        else {
+            return;
+        };
+        let p = power.unwrap_or(last_p);
+        if let Some(heat) = &mut summary.brake_heat {
+            *heat += 0.5 * (last_p + p) * (t - last_t);
+        }
+        if p > summary.peak_brake_power.value {
+            summary.peak_brake_power = Peak { value: p, time: t };
+        }
     }
 
     /// One output at `t` (state `y`); only the outputs of a stop phase count.
@@ -191,6 +228,9 @@ impl StopRecorder {
         if self.summary.is_none() {
             self.begin(t, y, model);
         }
+        let power = brake_power(model, t, y);
+        self.add_brake_heat(t, Some(power));
+        self.last_brake = Some((t, power));
         let speed = least_pulley_speed(model, y);
         let position = mean_belt_position(model, y);
         let tensions = model.tensions();
@@ -289,6 +329,11 @@ fn belt_on_pulley(model: &Model, k: usize, y: &[f64]) -> (f64, f64) {
         rho * y[b.output_angle] - y[b.pulley_slip_distance],
         rho * y[b.output_speed] - y[b.pulley_slip_speed],
     )
+}
+
+/// The programme drive's brake heat rate at `t`, W (0 without a brake).
+fn brake_power(model: &Model, t: f64, y: &[f64]) -> f64 {
+    model.drive_now_of(0, t, y).brake_loss
 }
 
 /// The least speed of the belt on any drive pulley, m/s.

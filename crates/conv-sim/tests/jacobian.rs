@@ -334,6 +334,7 @@ fn holdback_locked() {
         kind: StopKind::Coast,
         kind_span: conv_syntax::Span::default(),
         at: common::v(16.0),
+        brake: None,
     });
     let mut model = Model::new(&s).unwrap();
     for (kind, locked) in [
@@ -347,5 +348,28 @@ fn holdback_locked() {
             &mut model,
             &format!("{kind:?}, holdback locked, clutch locked={locked}"),
         );
+    }
+}
+
+#[test]
+fn brake() {
+    // A `stop brake`'s torque, ramped in time and smoothed through rest in
+    // the output speed, loads the output shaft (`Chain::brake_torque`).
+    let mut s = common::small_scenario(20.0);
+    s.stop = Some(Stop {
+        span: conv_syntax::Span::default(),
+        kind: StopKind::Brake,
+        kind_span: conv_syntax::Span::default(),
+        at: common::v(15.0),
+        brake: Some(Brake {
+            torque: common::v(5000.0),
+            delay: common::v(0.5),
+            ramp: common::v(10.0),
+        }),
+    });
+    let mut model = Model::new(&s).unwrap();
+    for locked in [true, false] {
+        enter(&mut model, PhaseKind::Brake, Some(1), locked);
+        check(&mut model, &format!("brake, clutch locked={locked}"));
     }
 }

@@ -148,9 +148,12 @@ fn scenario_edited(relative: &str, edits: &[(&str, &str)]) -> conv_sema::scenari
         assert!(text.contains(from), "{relative} has no `{from}`");
         text = text.replace(from, to);
     }
+    // One file per edit: the tests run in parallel.
+    static EDITS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let edit = EDITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join(relative.replace('/', "_"))
-        .with_extension("edited.conv");
+        .with_extension(format!("edited-{edit}.conv"));
     std::fs::write(&path, text).expect("writable");
     let checked = conv_sema::check_file(&path).expect("readable");
     checked
@@ -273,4 +276,51 @@ fn a_belt_already_at_rest_when_the_stop_begins_is_at_rest_then() {
     for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
         assert!(v.passed, "{v:?}");
     }
+}
+
+#[test]
+fn a_brake_after_a_delay_stops_the_belt_in_the_hand_time_and_its_heat_is_the_hand_share() {
+    let s = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[(
+            "stop coast { at = end_of_start + 2 s }",
+            "stop brake { at = end_of_start + 2 s   torque = 2 kN*m   delay = 1 s }",
+        )],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    // The moving mass of the coast-down test, M = 9674.25 kg, and its
+    // resistance, 2000 N. For the 1 s delay the belt coasts: v_1 = v_0 -
+    // F_f / M; then the brake's 2 kN*m at the 0.5 m pulley adds 4000 N, and
+    // under both (smoothed over the same v_s) the belt stops in
+    // (M / F)(v_1 - v_s (ln 2 + ln sinh 1)).
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let per_metre = reducer_ratio / radius;
+    let moving_mass =
+        6000.0 + 300.0 + 10.0 + 2.0 * per_metre * per_metre + 70.0 / (radius * radius);
+    let (resistance, brake) = (2000.0, 2000.0 / radius);
+    let v_s: f64 = 0.01;
+    let v_1 = speed - resistance * 1.0 / moving_mass;
+    let force = resistance + brake;
+    let hand = 1.0 + moving_mass / force * (v_1 - v_s * (2f64.ln() + 1f64.sinh().ln()));
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    let measured = stop.stopping_time.expect("at rest");
+    assert!(
+        (measured - hand).abs() <= 0.02 * hand,
+        "braked stop {measured} s, by hand {hand} s"
+    );
+    // The kinetic energy at the brake's start, 1/2 M v_1^2, goes to the
+    // resistance and the brake in proportion to their forces.
+    let heat = 0.5 * moving_mass * v_1 * v_1 * brake / force;
+    let measured_heat = stop.brake_heat.expect("a brake");
+    assert!(
+        (measured_heat - heat).abs() <= 0.02 * heat,
+        "brake heat {measured_heat} J, by hand {heat} J"
+    );
+    let balance = &r.summary.energy;
+    assert!(balance.relative_residual.abs() < 1e-3, "{balance:?}");
+    assert!(r
+        .trace
+        .phase
+        .contains(&conv_model::programme::PhaseKind::Brake));
 }
