@@ -82,6 +82,7 @@ fn the_other_examples_are_clean() {
         "examples/two-drives/head-tail.conv",
         "examples/two-drives/head-tail-amt.conv",
         "examples/stops/coast-stop.conv",
+        "examples/stops/emergency-stop.conv",
         "examples/stops/incline-holdback.conv",
         "examples/stops/incline-runback.conv",
     ] {

@@ -22,6 +22,7 @@ const SIMULATED: &[&str] = &[
     "examples/two-drives/head-tail-amt.conv",
     "examples/variants/winch-take-up.conv",
     "examples/stops/coast-stop.conv",
+    "examples/stops/emergency-stop.conv",
     "examples/stops/incline-holdback.conv",
     "examples/stops/incline-runback.conv",
 ];
