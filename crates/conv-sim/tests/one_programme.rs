@@ -127,14 +127,23 @@ fn end_of_start_in_the_text_is_the_programmes_end() {
         // A stop after the start would now be at or after the run's end,
         // which the timeline refuses (`stop_beyond_run`): it goes too, with
         // the expectations on it.
-        let edited: String = edited
-            .lines()
-            .filter(|l| {
-                let l = l.trim_start();
-                !l.starts_with("stop ") && !l.starts_with("stop.")
-            })
-            .map(|l| format!("{l}\n"))
-            .collect();
+        let mut kept = String::new();
+        let mut in_stop = false;
+        for line in edited.lines() {
+            let l = line.trim_start();
+            if l.starts_with("stop ") {
+                in_stop = true;
+            }
+            let skip = in_stop || l.starts_with("stop.");
+            if in_stop && l.contains('}') {
+                in_stop = false;
+            }
+            if !skip {
+                kept.push_str(line);
+                kept.push('\n');
+            }
+        }
+        let edited = kept;
         let checked = conv_sema::check_source(
             conv_syntax::SourceFile::new(path.display().to_string(), Some(path.clone()), edited),
             &conv_sema::RealFs,
