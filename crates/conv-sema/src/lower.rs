@@ -349,12 +349,32 @@ impl Cx<'_> {
             }
             _ => None,
         };
+        // The stop may be written relative to the start's end
+        // (`at = end_of_start + 30 s`), so it is read once that is known;
+        // the timeline then judges it (`Timeline::with_stop`) with the start.
+        let stop = of(matched, "stop").next().map(|(spec, b)| {
+            self.ev.in_simulate = true;
+            let stop = self.stop(spec, b);
+            self.ev.in_simulate = false;
+            stop
+        });
+        if let (Some(Some(stop)), Some(start), Some(lowered)) = (&stop, &start, &lowered_drives) {
+            if let Ok(timeline) = Timeline::plan(start, programme_drive(lowered).map(|(_, d)| d)) {
+                if let Err(problems) = timeline.with_stop(Some(stop)) {
+                    self.diags.extend(problems);
+                }
+            }
+        }
         let simulate = of(matched, "simulate").next().and_then(|(spec, b)| {
             self.ev.in_simulate = true;
             let simulate = self.simulate(spec, b);
             self.ev.in_simulate = false;
             simulate
         });
+        if let (Some(Some(stop)), Some(simulate)) = (&stop, &simulate) {
+            self.diags
+                .extend(crate::timeline::stop_beyond_run(stop, &simulate.until));
+        }
         let limits = match of(matched, "limits").next() {
             Some((spec, b)) => self.limits(spec, b),
             None => self.limits_default(),
@@ -383,6 +403,7 @@ impl Cx<'_> {
             take_up_type: of(matched, "take_up")
                 .next()
                 .and_then(|(spec, _)| spec.type_name),
+            has_stop: of(matched, "stop").next().is_some(),
         };
         let expectations = self.expectations(
             of(matched, "expect").map(|(_, b)| b).collect(),
@@ -406,6 +427,12 @@ impl Cx<'_> {
             belt: belt?,
             take_up: take_up?,
             start: start?,
+            // No stop block is no stop; one that failed to lower is none of
+            // the scenario's (its problem was reported).
+            stop: match stop {
+                None => None,
+                Some(stop) => Some(stop?),
+            },
             simulate: simulate?,
             limits: limits?,
             probes: probes?,
@@ -489,6 +516,8 @@ impl Cx<'_> {
         let mut clutch = None;
         let mut gearbox = None;
         let mut reducer = None;
+        let mut flywheels = Vec::new();
+        let mut holdback = None;
         let mut pulley = None;
         let mut ok = true;
         for (cspec, cb) in &children {
@@ -576,6 +605,24 @@ impl Cx<'_> {
                     }
                 }
                 ("gearbox", _) => gearbox = self.gearbox(cspec, cb, &cf, &path),
+                ("holdback", _) => {
+                    holdback = Some(Holdback {
+                        span: cb.header_span,
+                        capacity: cf.num("capacity"),
+                    })
+                }
+                ("flywheel", shaft) => match cf.num("inertia") {
+                    Some(inertia) => flywheels.push(Flywheel {
+                        span: cb.header_span,
+                        shaft: if shaft == Some("motor") {
+                            FlywheelShaft::Motor
+                        } else {
+                            FlywheelShaft::ReducerInput
+                        },
+                        inertia,
+                    }),
+                    None => ok = false,
+                },
                 ("reducer", _) => {
                     reducer = (|| {
                         Some(Reducer {
@@ -691,6 +738,8 @@ impl Cx<'_> {
             span: b.header_span,
             start_delay: start_delay?,
             follows,
+            flywheels,
+            holdback,
             at: at?,
             motor: motor?,
             clutch,
@@ -1351,6 +1400,29 @@ impl Cx<'_> {
         }))
     }
 
+    fn stop(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Stop> {
+        let f = self.read(spec, b, "stop");
+        let kind_span = b.labels.first().map(|l| l.span).unwrap_or(b.header_span);
+        let (kind, brake) = match spec.type_name {
+            Some("brake") => (
+                StopKind::Brake,
+                Some(Brake {
+                    torque: f.num("torque")?,
+                    delay: f.num("delay")?,
+                    ramp: f.num("ramp")?,
+                }),
+            ),
+            _ => (StopKind::Coast, None),
+        };
+        Some(Stop {
+            span: b.header_span,
+            kind,
+            kind_span,
+            at: f.num("at")?,
+            brake,
+        })
+    }
+
     fn simulate(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Simulate> {
         let f = self.read(spec, b, "simulate");
         Some(Simulate {
@@ -1708,6 +1780,7 @@ impl Cx<'_> {
         let context = standard_expect::StandardContext {
             belt: owners.belt,
             take_up_type: owners.take_up_type,
+            has_stop: owners.has_stop,
         };
         let (value, unit) = self.standard_value(owner, name, a.lhs.span, series_owner, &context)?;
         let name = format!("{}.{}", owner.name, name.name);
@@ -1819,6 +1892,8 @@ struct SignalOwners<'a> {
     segments: Vec<(String, usize)>,
     /// The take-up's type (`gravity`, `fixed`), when there is one.
     take_up_type: Option<&'static str>,
+    /// Whether the programme has a stop (for the `stop.*` values).
+    has_stop: bool,
 }
 
 fn probe_quantity(name: &str) -> ProbeQuantity {

@@ -44,6 +44,10 @@ pub struct Scenario {
     pub belt: Belt,
     pub take_up: TakeUp,
     pub start: Start,
+    /// What follows the start on the programme's one timeline: a stop at a
+    /// time (`stop coast { at = 60 s }`), or none (the drive runs on to
+    /// `simulate.until`).
+    pub stop: Option<Stop>,
     pub simulate: Simulate,
     pub limits: Limits,
     pub probes: Vec<Probe>,
@@ -97,6 +101,63 @@ pub struct Drive {
     /// VFD master-follower load sharing: this drive's torque command is
     /// `torque_ratio` times its master's (`follows`, `torque_ratio`).
     pub follows: Option<Follows>,
+    /// Flywheels on the drive's shafts (`flywheel motor`, `flywheel
+    /// reducer_input`), as written.
+    pub flywheels: Vec<Flywheel>,
+    /// A holdback (backstop) on the drive's pulley shaft, if it has one.
+    pub holdback: Option<Holdback>,
+}
+
+/// A holdback (backstop): a one-way clutch on the drive pulley's shaft that
+/// lets it turn forward and locks it against turning back (docs/model.md,
+/// "Holdback").
+#[derive(Clone, Debug, PartialEq)]
+pub struct Holdback {
+    pub span: Span,
+    /// The torque it is rated to hold at the pulley shaft, N*m, if given
+    /// (a verdict then judges the torque it held).
+    pub capacity: Option<Val>,
+}
+
+/// A flywheel: extra inertia on one shaft of a drive, a common way to
+/// lengthen a coast-down (docs/model.md, "Flywheels").
+#[derive(Clone, Debug, PartialEq)]
+pub struct Flywheel {
+    pub span: Span,
+    pub shaft: FlywheelShaft,
+    /// kg*m^2, about its shaft.
+    pub inertia: Val,
+}
+
+/// The shaft a flywheel sits on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FlywheelShaft {
+    /// The motor shaft: it turns with the rotor (`J_m`).
+    Motor,
+    /// The reducer's input shaft, the gearbox's output (`J_t`); without a
+    /// gearbox the shaft between motor and reducer.
+    ReducerInput,
+}
+
+impl Drive {
+    /// The inertia on the motor shaft, kg*m^2: the rotor's and every
+    /// flywheel's there. The one sum the model and the design checks read.
+    pub fn motor_shaft_inertia(&self) -> f64 {
+        let rotor = match &self.motor {
+            Motor::Induction(m) => m.rotor_inertia.si,
+            Motor::Vfd(m) => m.rotor_inertia.si,
+        };
+        rotor + self.flywheel_inertia(FlywheelShaft::Motor)
+    }
+
+    /// The flywheels' inertia on `shaft`, kg*m^2.
+    pub fn flywheel_inertia(&self, shaft: FlywheelShaft) -> f64 {
+        self.flywheels
+            .iter()
+            .filter(|f| f.shaft == shaft)
+            .map(|f| f.inertia.si)
+            .sum()
+    }
 }
 
 /// `follows = MASTER` with `torque_ratio`: a follower VFD has no speed loop
@@ -721,6 +782,52 @@ pub struct CurveStart {
     pub time: Val,
 }
 
+/// A stop after the start (`stop coast { at = 60 s }`): the timeline's last
+/// event (`conv_sema::timeline`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stop {
+    /// The block's header.
+    pub span: Span,
+    pub kind: StopKind,
+    /// The span of the stop's type label (`coast`).
+    pub kind_span: Span,
+    /// When the stop begins, s from the run's start (t = 0).
+    pub at: Val,
+    /// The brake of a `stop brake`; `None` for a coast.
+    pub brake: Option<Brake>,
+}
+
+/// The brake of a `stop brake` on the programme drive's pulley shaft.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Brake {
+    /// Its full torque at the pulley shaft, N*m.
+    pub torque: Val,
+    /// From the power-off to the brake's first torque, s.
+    pub delay: Val,
+    /// The torque rises linearly to full over this time, s (0: at once).
+    pub ramp: Val,
+}
+
+/// How the belt is stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopKind {
+    /// Power off: every drive's motor torque falls to zero at `at`, and the
+    /// belt, pulleys and drive trains run down against the resistance.
+    Coast,
+    /// Power off at `at`, and a brake on the programme drive's pulley shaft
+    /// after a delay, its torque rising over a ramp.
+    Brake,
+}
+
+impl StopKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            StopKind::Coast => "coast",
+            StopKind::Brake => "brake",
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Simulate {
     pub span: Span,
@@ -826,6 +933,12 @@ pub enum StandardValue {
     /// `motor.rms_torque`: the head drive's rms motor torque from 0 to
     /// `end_of_start`, N*m.
     MotorRmsTorque,
+    /// `stop.time`: from the stop to rest, s.
+    StopTime,
+    /// `stop.distance`: the belt's travel from the stop to rest, m.
+    StopDistance,
+    /// `stop.reverse_distance`: how far the belt ran back after the stop, m.
+    StopReverseDistance,
 }
 
 impl StandardValue {
@@ -838,6 +951,9 @@ impl StandardValue {
             StandardValue::SagRatio { .. } => ("sag", "SEGMENT"),
             StandardValue::TakeUpTravel => ("take_up", "travel"),
             StandardValue::MotorRmsTorque => ("motor", "rms_torque"),
+            StandardValue::StopTime => ("stop", "time"),
+            StandardValue::StopDistance => ("stop", "distance"),
+            StandardValue::StopReverseDistance => ("stop", "reverse_distance"),
         }
     }
 

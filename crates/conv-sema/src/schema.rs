@@ -606,6 +606,47 @@ pub static DRIVE_PULLEY: BlockSpec = required(block(
     "The drive pulley.",
 ));
 
+const FLYWHEEL_INERTIA: FieldSpec = field(
+    "inertia",
+    q(&["kg*m^2"]),
+    Required,
+    Range::POSITIVE,
+    "The flywheel's moment of inertia about its shaft.",
+);
+
+pub static FLYWHEEL_MOTOR: BlockSpec = repeated(block(
+    "flywheel",
+    Some("motor"),
+    LabelRule::Type,
+    &[FLYWHEEL_INERTIA],
+    &[],
+    "A flywheel on the motor shaft: its inertia adds to the rotor's (J_m), turning with the motor at motor speed.",
+));
+
+pub static FLYWHEEL_REDUCER_INPUT: BlockSpec = repeated(block(
+    "flywheel",
+    Some("reducer_input"),
+    LabelRule::Type,
+    &[FLYWHEEL_INERTIA],
+    &[],
+    "A flywheel on the reducer's input shaft (the gearbox output; without a gearbox, the shaft into the reducer): its inertia adds to J_t, behind the clutch.",
+));
+
+pub static HOLDBACK: BlockSpec = block(
+    "holdback",
+    None,
+    LabelRule::None,
+    &[field(
+        "capacity",
+        q(&["N*m"]),
+        Optional,
+        Range::POSITIVE,
+        "The torque the holdback is rated to hold at the pulley shaft; when given, a verdict judges the torque it held against it.",
+    )],
+    &[],
+    "A holdback (backstop) on the drive pulley's shaft: it lets the pulley turn forward and locks it as soon as it would turn back, holding the torque the belt's weight puts on it; it lets go when the belt pulls forward again.",
+);
+
 pub static DRIVE: BlockSpec = required(repeated(block(
     "drive",
     None,
@@ -649,6 +690,9 @@ pub static DRIVE: BlockSpec = required(repeated(block(
         &GEARBOX_AMT,
         &REDUCER,
         &DRIVE_PULLEY,
+        &FLYWHEEL_MOTOR,
+        &FLYWHEEL_REDUCER_INPUT,
+        &HOLDBACK,
     ],
     "A drive chain in power-flow order: motor, clutch, gearbox, reducer, pulley.",
 )));
@@ -1181,6 +1225,59 @@ pub static START_TRAPEZOID: BlockSpec = required(block(
     "Song's trapezoidal curve (eq. 3).",
 ));
 
+pub static STOP_COAST: BlockSpec = block(
+    "stop",
+    Some("coast"),
+    LabelRule::Type,
+    &[field(
+        "at",
+        q(&["s"]),
+        Required,
+        Range::ANY,
+        "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. At or after `end_of_start`.",
+    )],
+    &[],
+    "A coast stop after the start: at `at` every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
+);
+
+pub static STOP_BRAKE: BlockSpec = block(
+    "stop",
+    Some("brake"),
+    LabelRule::Type,
+    &[
+        field(
+            "at",
+            q(&["s"]),
+            Required,
+            Range::ANY,
+            "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. At or after `end_of_start`.",
+        ),
+        field(
+            "torque",
+            q(&["N*m"]),
+            Required,
+            Range::POSITIVE,
+            "The brake's full torque at the programme drive's pulley shaft.",
+        ),
+        field(
+            "delay",
+            q(&["s"]),
+            Value(0.0, "0 s"),
+            Range::NON_NEGATIVE,
+            "From the power-off to the brake's first torque (the belt coasts meanwhile).",
+        ),
+        field(
+            "ramp",
+            q(&["s"]),
+            Value(0.0, "0 s"),
+            Range::NON_NEGATIVE,
+            "The brake torque rises linearly from zero to full over this time; 0 s: at once.",
+        ),
+    ],
+    &[],
+    "A braked stop after the start (an emergency stop): at `at` every drive's motor torque falls to zero, and after `delay` a brake on the programme drive's pulley shaft applies its torque, rising over `ramp`; the brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
+);
+
 pub static SIMULATE: BlockSpec = required(block(
     "simulate",
     None,
@@ -1346,6 +1443,8 @@ pub static TOP_LEVEL: &[&BlockSpec] = &[
     &START_TRIANGULAR,
     &START_TRAPEZOID,
     &START_PARABOLIC,
+    &STOP_COAST,
+    &STOP_BRAKE,
     &SIMULATE,
     &LIMITS,
     &EXPECT,
@@ -1427,9 +1526,27 @@ pub const STANDARD_VALUES: &[(&str, &str, &str, &str)] = &[
         "N*m",
         "rms torque of the head drive's motor from 0 to end_of_start",
     ),
+    (
+        "stop",
+        "time",
+        "s",
+        "stopping time: from the stop to the belt at rest (a run with a `stop`; NaN, failing every comparison, while the belt is not at rest)",
+    ),
+    (
+        "stop",
+        "distance",
+        "m",
+        "the belt's mean travel from the stop to rest (or to the end of the run)",
+    ),
+    (
+        "stop",
+        "reverse_distance",
+        "m",
+        "how far the belt on a drive pulley ran back after the stop, below the furthest position it reached there",
+    ),
 ];
 /// The owners of [`STANDARD_VALUES`], in order, once each.
-pub const STANDARD_OWNERS: &[&str] = &["safety_factor", "sag", "take_up", "motor"];
+pub const STANDARD_OWNERS: &[&str] = &["safety_factor", "sag", "take_up", "motor", "stop"];
 /// Quantities of a drive.
 pub const DRIVE_QUANTITIES: &[(&str, &str)] = &[
     ("slip_margin", "1"),

@@ -8,6 +8,7 @@
 pub mod codes;
 mod dual;
 pub mod element_law;
+pub mod holdback;
 pub mod layout;
 pub mod model;
 mod output;
@@ -17,6 +18,7 @@ pub mod run_dir;
 pub mod second_law;
 pub mod slack;
 pub mod standard;
+pub mod stop;
 pub mod summary;
 pub mod synchroniser;
 pub mod take_up;

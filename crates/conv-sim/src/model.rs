@@ -75,6 +75,9 @@ pub struct Mode {
     /// speed moves during the hold): set at the hold's entry when a slip
     /// remains to be closed.
     pub closing_feedback: Option<SlipClosing>,
+    /// The drive's holdback is locked: its pulley (and every shaft geared to
+    /// it) is held at rest (`Chain::drive_eval`, `holdback.rs`).
+    pub holdback_locked: bool,
 }
 
 /// The TCU's slip-closing law for a motor with rotor inertia
@@ -142,6 +145,12 @@ pub struct DriveEval {
     /// Motor speed, rad/s: the state, or for a motor without inertia behind
     /// a slipping clutch the speed its curve gives for the clutch torque.
     pub motor_speed: f64,
+    /// The torque a locked holdback holds at the pulley shaft, N*m (positive
+    /// against reverse rotation; 0 while it is free). Its value is what the
+    /// holdback's release root watches.
+    pub holdback_torque: D,
+    /// The heat rate of a `stop brake`'s brake, W: `T_b,o w_o >= 0`.
+    pub brake_loss: f64,
 }
 
 /// One drive at the state `eval_rhs` last saw: its chain's evaluation and
@@ -269,6 +278,9 @@ pub struct Chain<'a> {
     /// The fraction of the belt's mass and resistance this drive's TCU law
     /// drives (`FurtherDrive::share`, `Model::share`).
     pub share: f64,
+    /// A `stop brake`'s brake on this drive's pulley shaft (the programme
+    /// drive's only).
+    pub brake: Option<conv_model::programme::TimedBrake>,
 }
 
 impl std::ops::Deref for Chain<'_> {
@@ -573,6 +585,7 @@ impl Model {
             accel_scale: 1.0,
             closing_accel: 0.0,
             closing_feedback: None,
+            holdback_locked: false,
         };
         // The linear slopes until the first evaluation; `pattern` reads only
         // the columns.
@@ -625,6 +638,7 @@ impl Model {
                             accel_scale: 1.0,
                             closing_accel: 0.0,
                             closing_feedback: None,
+                            holdback_locked: false,
                         }
                     };
                     FurtherDrive {
@@ -774,6 +788,7 @@ impl Model {
                 start_delay: 0.0,
                 follows: None,
                 share: self.share,
+                brake: self.programme.stop.and_then(|s| s.brake),
             },
             Some(f) => Chain {
                 model: self,
@@ -788,6 +803,7 @@ impl Model {
                     .torque_ratio
                     .map(|ratio| (ratio, master.unwrap_or(D::c(0.0)))),
                 share: f.share,
+                brake: None,
             },
         }
     }
@@ -816,6 +832,69 @@ impl Model {
                 }
             }
         }
+    }
+
+    /// Where the rest root is: after every drive's roots, so that the
+    /// indices of the others do not move. It watches the belt's mean speed
+    /// falling to the rest speed in a stop phase (`stop::at_rest`).
+    pub fn rest_root(&self) -> usize {
+        ROOTS + ROOTS_PER_DRIVE * self.further.len() + self.drive_count()
+    }
+
+    /// Where drive `k`'s holdback root is: after the rest root.
+    pub fn holdback_root(&self, k: usize) -> usize {
+        self.rest_root() + 1 + k
+    }
+
+    /// The output-shaft speed below which drive `k`'s free holdback locks,
+    /// rad/s (as a negative speed): a thousandth of the rest speed at the
+    /// rim. The root `w_o + w_lock` is then positive at rest and in forward
+    /// motion, and falls through zero only when the shaft turns back.
+    pub fn holdback_lock_speed(&self, k: usize) -> f64 {
+        1e-3 * self.rest_speed() / self.drive_rho(k)
+    }
+
+    /// Drive `k`'s holdback root: 1 without a holdback; free, the output
+    /// shaft's speed plus its lock speed (falling through zero as it turns
+    /// back); locked, the torque it holds (falling through zero when the
+    /// belt pulls forward again).
+    fn holdback_root_value(&self, k: usize, t: f64, y: &[f64]) -> f64 {
+        if self.drive_params(k).holdback.is_none() {
+            return 1.0;
+        }
+        if self.mode_of(k).holdback_locked {
+            self.drive_now_of(k, t, y).holdback_torque.v
+        } else {
+            y[self.layout.drives[k].output_speed] + self.holdback_lock_speed(k)
+        }
+    }
+
+    /// The belt's mean speed, m/s: the momentum of its units over their
+    /// mass (the drive pulleys' belt is left out, its mass is the pulley's).
+    /// A long elastic belt's units oscillate about it as the stopping wave
+    /// travels, so it is the speed at which the belt as a whole moves.
+    pub fn mean_belt_speed(&self, y: &[f64]) -> f64 {
+        let (mut momentum, mut mass) = (0.0, 0.0);
+        for i in 0..self.layout.nodes {
+            if self.layout.is_belt_node(i) {
+                momentum += self.mass[i] * y[self.layout.node_v[i]];
+                mass += self.mass[i];
+            }
+        }
+        if mass > 0.0 {
+            momentum / mass
+        } else {
+            0.0
+        }
+    }
+
+    /// The belt speed below which a stopping belt is at rest, m/s: the
+    /// resistance law's smoothing speed `v_s`. Below it the regularised
+    /// Coulomb law `F_r tanh(v / v_s)` is a viscous drag `F_r v / v_s` that
+    /// would let the belt creep towards rest for ever (exponentially, with
+    /// the time constant `m v_s / F_r`), where real friction has stopped it.
+    pub fn rest_speed(&self) -> f64 {
+        self.smoothing
     }
 
     /// Model drive `k`'s discrete state (the programme drive's is `mode`).
@@ -1097,6 +1176,23 @@ impl Chain<'_> {
         (direction * eta.ln()).exp()
     }
 
+    /// The brake's torque at the output shaft in a brake phase, as a dual in
+    /// time and output speed: `T_b(t) tanh(w_o r_d / (i_r v_s)) / i_r`, its
+    /// full torque at the pulley shaft `T_b` scaled by its ramp
+    /// (`TimedBrake::share`) and smoothed through rest with the
+    /// resistance's `v_s` at the rim, so that it opposes the rotation and its
+    /// heat `T_b,o w_o` is never negative (docs/model.md, "Stops").
+    fn brake_torque(&self, t: D, wo: D) -> D {
+        match self.brake {
+            Some(b) if self.mode.phase == PhaseKind::Brake => {
+                let (share, rate) = b.share(t.v);
+                let ramp = t.map(share, rate) * (b.torque / self.drive.reducer.ratio);
+                (wo * (self.rho / self.smoothing)).tanh() * ramp
+            }
+            _ => D::c(0.0),
+        }
+    }
+
     /// Belt load torque at the AMT output shaft for the tension difference
     /// `force = F_1 - F_2`: `L = force r_d / (i_r f_r)`, `f_r` the reducer's
     /// efficiency factor (`directed_efficiency`).
@@ -1116,7 +1212,10 @@ impl Chain<'_> {
     /// `T = K_p (w_ref - c T - w) + z` is solved for `T` (docs/model.md,
     /// "Load sharing"); `d = 0` is the plain PI loop.
     fn motor_torque(&self, t: D, wm: D, z: D) -> (D, D) {
-        if t.v < self.start_delay {
+        // After a stop the power is off at every drive (the programme
+        // drive's phase is the one timeline's): no torque, and a VFD's loop
+        // integral frozen, since its converter no longer runs.
+        if t.v < self.start_delay || self.model.mode.phase.is_stop() {
             return (D::c(0.0), D::c(0.0));
         }
         if let Some((ratio, master)) = self.follows {
@@ -1305,6 +1404,54 @@ impl Chain<'_> {
     /// Evaluates the drive chain. `force` is the tension difference
     /// `F_1 - F_2` at the drive pulley.
     pub fn drive_eval(&self, t: f64, y: &[f64], force: f64) -> DriveEval {
+        let free = self.drive_eval_free(t, y, force);
+        if self.mode.holdback_locked {
+            self.held(free)
+        } else {
+            free
+        }
+    }
+
+    /// The chain held by its locked holdback (docs/model.md, "Holdback"):
+    /// the output shaft is at rest (`w_o = 0`, `w_o_dot = 0`), with it the
+    /// input shaft in gear and the motor while the clutch is locked. The
+    /// holdback's torque is what the free chain's output equation lacks to
+    /// keep it at rest: `T_hb = -J_eff w_o_dot,free` at the output shaft,
+    /// `J_eff = J_out + i_g^2 J_coupled` (`J_coupled` the input shaft, with
+    /// the rotor while locked; the efficiency factors are 1 at rest), and
+    /// `i_r` times that at the pulley shaft. It is linear in the free
+    /// acceleration, so its derivatives (the Jacobian's) follow from it.
+    fn held(&self, mut d: DriveEval) -> DriveEval {
+        let p = &self.drive;
+        let in_gear = self.mode.gear.is_some();
+        let coupled = if self.mode.locked {
+            p.gearbox.input_inertia + p.motor_inertia
+        } else {
+            p.gearbox.input_inertia
+        };
+        let g = self.mode.ratio;
+        let effective = if in_gear {
+            p.output_side_inertia() + g * g * coupled
+        } else {
+            p.output_side_inertia()
+        };
+        d.holdback_torque = d.output_dot * (-effective * p.reducer.ratio);
+        let zero = D::c(0.0);
+        d.output_dot = zero;
+        if in_gear {
+            d.input_dot = zero;
+            if self.mode.locked {
+                d.motor_dot = zero;
+                // The locked clutch passes the motor's torque, the rotor
+                // no longer accelerating.
+                d.clutch_torque = d.motor_torque;
+            }
+        }
+        d
+    }
+
+    /// [`drive_eval`](Self::drive_eval) without the holdback's lock.
+    fn drive_eval_free(&self, t: f64, y: &[f64], force: f64) -> DriveEval {
         let l = self.block;
         let p = &self.drive;
         let t = D::var(t, I_T);
@@ -1314,7 +1461,11 @@ impl Chain<'_> {
         let xa = D::var(l.actuator.map_or(0.0, |i| y[i]), I_XA);
         let z = D::var(l.speed_loop.map_or(0.0, |i| y[i]), I_Z);
         let force = D::var(force, I_L);
-        let load = self.reducer_load(force, wo);
+        // A brake on the pulley shaft loads the output shaft as the belt
+        // does (through a rigid reducer: it acts on the pulley's side).
+        let brake = self.brake_torque(t, wo);
+        let brake_loss = brake.v * wo.v;
+        let load = self.reducer_load(force, wo) + brake;
         // The reducer passes L w_o in and (F_1 - F_2) v_rim out; written as
         // a product whose sign is exact (see `directed_efficiency`).
         let reducer_loss = {
@@ -1422,6 +1573,8 @@ impl Chain<'_> {
                 speed_loop_dot,
                 commanded_output_accel,
                 motor_speed: wm.v,
+                holdback_torque: D::c(0.0),
+                brake_loss,
             };
         }
 
@@ -1503,6 +1656,8 @@ impl Chain<'_> {
             speed_loop_dot,
             commanded_output_accel,
             motor_speed,
+            holdback_torque: D::c(0.0),
+            brake_loss,
         }
     }
 
@@ -1677,7 +1832,8 @@ impl Model {
                     + p.gearbox.output_damping * wo * wo
                     + d.mesh_loss
                     + d.reducer_loss
-                    + d.synchroniser_loss,
+                    + d.synchroniser_loss
+                    + d.brake_loss,
                 PulleyGrip::heat(&grip, y[b.pulley_slip_speed]),
             ];
             for (total, power) in totals.iter_mut().zip(powers) {
@@ -2291,7 +2447,7 @@ impl OdeSystem for Model {
     }
 
     fn num_roots(&self) -> usize {
-        ROOTS + ROOTS_PER_DRIVE * self.further.len() + self.drive_count()
+        self.holdback_root(0) + self.drive_count()
     }
 
     /// Per drive: the clutch's lock-up (the slip reaching zero in its
@@ -2351,6 +2507,14 @@ impl OdeSystem for Model {
             }
         }
         g[ROOT_TAKE_UP] = crate::take_up::root(self, y);
+        g[self.rest_root()] = if self.mode.phase.is_stop() {
+            self.mean_belt_speed(y) - self.rest_speed()
+        } else {
+            1.0
+        };
+        for k in 0..self.drive_count() {
+            g[self.holdback_root(k)] = self.holdback_root_value(k, t, y);
+        }
         Ok(())
     }
 }

@@ -48,6 +48,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     let energy = enter_phase(&mut model, &phases[0], &mut y);
     add_event_energy(&mut event_energy, energy, &model, &y, 0.0)?;
     let mut recorder = Recorder::new(scenario, &model);
+    let mut stop_recorder = crate::stop::StopRecorder::new(scenario, &model);
     model.record_only(&recorder.recorded_nodes());
 
     let (upper, lower) = (model.upper, model.lower);
@@ -100,7 +101,12 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         .collect();
     switch_ons.sort_by(f64::total_cmp);
 
-    for (index, phase) in phases.iter().enumerate() {
+    // When a stopping belt came to rest and stays there (`stop::at_rest`):
+    // the run ends then, not at `simulate.until`.
+    let mut at_rest: Option<f64> = None;
+    // When a holdback last locked, while it stays locked.
+    let mut holdback_locked_at: Option<f64> = None;
+    'phases: for (index, phase) in phases.iter().enumerate() {
         let fail = |source| SimError::Solver {
             t: phase.start,
             phase: phase.kind.name(),
@@ -111,6 +117,22 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
             let mut y = solver.y().to_vec();
             let energy = enter_phase(solver.system_mut(), phase, &mut y);
             add_event_energy(&mut event_energy, energy, solver.system(), &y, phase.start)?;
+            if phase.kind.is_stop() {
+                stop_recorder.begin(phase.start, &y, solver.system());
+                // A belt already at or below the rest speed when the stop
+                // begins gives the rest root no crossing to find: it is at
+                // rest now, if the resistance holds it, and the run ends
+                // here (its last output is the run phase's).
+                let model = solver.system();
+                if model.mean_belt_speed(&y) <= model.rest_speed()
+                    && crate::stop::stays_at_rest(model)
+                {
+                    at_rest = Some(phase.start);
+                    stats.add(solver.stats());
+                    solver.reinit(phase.start, &y).map_err(fail)?;
+                    break 'phases;
+                }
+            }
             stats.add(solver.stats());
             stats.reinits += 1;
             solver.reinit(phase.start, &y).map_err(fail)?;
@@ -155,6 +177,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     if is_output && close(t, target) {
                         let y = solver.y().to_vec();
                         recorder.record(t, &y, solver.system_mut())?;
+                        stop_recorder.record(t, &y, solver.system());
                         next_output += 1;
                         progress(t);
                     }
@@ -192,6 +215,35 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                                 g[r.pulley_slip] == 0.0 || g[r.belt_slip] == 0.0
                             })
                     };
+                    // The stopping belt's mean speed reaching the rest
+                    // speed: if the resistance can hold it there, the belt
+                    // is at rest and the run ends (`stop.rs`); if not (an
+                    // incline's weight beyond it) it runs back, and the run
+                    // goes on to show it.
+                    if roots[model.rest_root()] < 0 && crate::stop::stays_at_rest(model) {
+                        recorder.record(t, &y, model)?;
+                        stop_recorder.record(t, &y, model);
+                        progress(t);
+                        at_rest = Some(t);
+                        break 'phases;
+                    }
+                    // A holdback locking as its shaft turns back, or letting
+                    // go as the belt pulls forward (`holdback.rs`).
+                    let mut holdback_changed = false;
+                    for k in 0..model.drive_count() {
+                        if roots[model.holdback_root(k)] >= 0 {
+                            continue;
+                        }
+                        if model.mode_of(k).holdback_locked {
+                            crate::holdback::release(model, k);
+                            holdback_locked_at = None;
+                        } else {
+                            let energy = crate::holdback::lock(model, k, &mut y);
+                            add_event_energy(&mut event_energy, energy, model, &y, t)?;
+                            holdback_locked_at = Some(t);
+                        }
+                        holdback_changed = true;
+                    }
                     // The take-up's carriage reaching an end stop, or let go
                     // by it (`take_up.rs`).
                     let mut take_up_changed = false;
@@ -264,7 +316,12 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     // its start-up check set such a root function aside
                     // until it leaves zero (the generator's seed 7110,
                     // tests/generated). Each restarts the solver at t.
-                    if changed || take_up_changed || rising || pulley_root_at_zero {
+                    if changed
+                        || take_up_changed
+                        || holdback_changed
+                        || rising
+                        || pulley_root_at_zero
+                    {
                         restart(&mut solver, &mut stats, t, &y, phase.end).map_err(fail)?;
                     }
                 }
@@ -275,9 +332,18 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     let y_end = solver.y().to_vec();
     let t_end = solver.t();
     let model = solver.into_system();
+    // A belt a holdback has caught is at rest once its mean speed is within
+    // the rest speed at the end (the run goes on to `until` to let the
+    // holdback's torque settle): at rest since the holdback locked.
+    if at_rest.is_none()
+        && model.mode.phase.is_stop()
+        && model.mean_belt_speed(&y_end).abs() <= model.rest_speed()
+    {
+        at_rest = holdback_locked_at;
+    }
     stats.wall_time_s = started.elapsed().as_secs_f64();
     let stored_change = model.stored_energy(&y_end) - stored_start;
-    let (trace, summary) = recorder.finish(
+    let (trace, mut summary) = recorder.finish(
         scenario,
         &model,
         t_end,
@@ -286,6 +352,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         event_energy,
         stats,
     );
+    summary.stop = stop_recorder.finish(at_rest);
     let standard_values =
         |value| crate::standard::standard_value(value, scenario, &model, &trace, &summary);
     let mut verdicts = verdict::evaluate_with(scenario, &trace, &standard_values);
@@ -300,7 +367,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         scenario, &model, &trace, &summary,
     ));
     verdict::fill_units(&mut verdicts, &trace);
-    let mut summary = summary;
+    verdicts.extend(crate::stop::verdicts(&model, summary.stop.as_ref()));
     summary.verdicts = verdicts.clone();
     Ok(SimResult {
         trace,

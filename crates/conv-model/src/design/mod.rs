@@ -24,6 +24,7 @@ pub mod acceleration_limit;
 pub mod belt_waves;
 pub mod breakdown_torque;
 pub mod clutch_capacity;
+pub mod holdback;
 pub mod horizon;
 pub mod implausible_drag;
 pub mod motor_nameplate;
@@ -50,6 +51,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     out.extend(clutch_capacity::check(s));
     out.extend(implausible_drag::check(s));
     out.extend(motor_nameplate::check(s));
+    out.extend(holdback::check(s));
     out.extend(belt_waves::check(s));
     out
 }
@@ -70,12 +72,10 @@ pub fn motor_span(d: &Drive) -> Span {
     }
 }
 
-/// The motor rotor's inertia, kg*m^2.
+/// The inertia on the motor shaft, kg*m^2: the rotor's and its flywheels'
+/// (`Drive::motor_shaft_inertia`).
 pub fn rotor_inertia(d: &Drive) -> f64 {
-    match &d.motor {
-        Motor::Induction(m) => m.rotor_inertia.si,
-        Motor::Vfd(m) => m.rotor_inertia.si,
-    }
+    d.motor_shaft_inertia()
 }
 
 /// The gear a curve start runs drive `d` in (`programme::curve_gear`, the

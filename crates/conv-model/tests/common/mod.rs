@@ -148,6 +148,8 @@ pub fn paper(damping: f64, mu: f64) -> Fixture {
         },
         start_delay: sp.val("start_delay", 0.0),
         follows: None,
+        flywheels: Vec::new(),
+        holdback: None,
     };
     let segment = |sp: &mut Spanner, name: &str, mass: f64, load: f64| Segment {
         name: name.to_string(),
@@ -253,6 +255,7 @@ pub fn paper(damping: f64, mu: f64) -> Fixture {
             belt,
             take_up,
             start,
+            stop: None,
             simulate,
             limits,
             probes: Vec::new(),

@@ -89,6 +89,8 @@ pub fn drive(
         },
         start_delay: v(0.0),
         follows: None,
+        flywheels: Vec::new(),
+        holdback: None,
     }
 }
 
@@ -240,6 +242,7 @@ pub fn li2022_scenario() -> Scenario {
         belt: paper_belt(81_250.0, 10),
         take_up: gravity_take_up(66_540.0),
         start: paper_programme(),
+        stop: None,
         simulate: simulate_block(78.3 + 5.0, 0.01),
         limits: limits(),
         probes: vec![probe("front", 0, 1), probe("rear", 0, 10)],
@@ -311,6 +314,7 @@ pub fn small_scenario(until: f64) -> Scenario {
             ],
             feedback_gain: v(1.0),
         }),
+        stop: None,
         simulate: simulate_block(until, 0.01),
         limits: limits(),
         probes: vec![probe("front", 0, 1), probe("rear", 0, 3)],

@@ -1,0 +1,326 @@
+//! Stops after the start (`stop coast`): the coast-down of a nearly rigid
+//! belt against the hand value, the stopping wave's travel time, and the
+//! energy balance through the stop. Expected values are derived by hand
+//! here from the scenario files' inputs.
+
+mod common;
+
+/// 1500 rpm in rad/s.
+const RATED_SPEED: f64 = 1500.0 * std::f64::consts::PI / 30.0;
+
+#[test]
+fn a_rigid_level_belt_coasts_to_rest_in_the_hand_time() {
+    let s = common::load_scenario("tests/scenarios/coast-rigid-level.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    // The inputs of tests/scenarios/coast-rigid-level.conv.
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let (rotor, reducer, pulley) = (2.0, 20.0, 50.0);
+    let belt = 3000.0 + 3000.0;
+    let tail = 300.0;
+    // Without segment lengths the belt on the drive pulley is a hundredth
+    // of the unit that runs onto it (docs/model.md, "Wrap mass"): 1000 kg.
+    let wrap = 0.01 * 3000.0 / 3.0;
+    // Each shaft's inertia seen at the belt: J (omega / v)^2, the motor
+    // turning i_r / r_d per metre of belt, reducer and pulley 1 / r_d.
+    let reflected =
+        rotor * (reducer_ratio / radius).powi(2) + (reducer + pulley) / (radius * radius);
+    let moving_mass = belt + tail + wrap + reflected;
+    let resistance = 2000.0;
+    // The resistance law is F_r tanh(v / v_s) (docs/model.md, section 5),
+    // so M v' = -F_r tanh(v / v_s) takes the belt from v_0 to the rest
+    // speed v_s in (M v_s / F_r) (ln sinh(v_0 / v_s) - ln sinh 1), which for
+    // v_0 >> v_s is (M / F_r) (v_0 - v_s (ln 2 + ln sinh 1)).
+    let v_s: f64 = 0.01;
+    let hand = moving_mass / resistance * (speed - v_s * (2f64.ln() + 1f64.sinh().ln()));
+    let stop = r.summary.stop.as_ref().expect("a stop summary");
+    let measured = stop.stopping_time.expect("the belt came to rest");
+    assert!(
+        (measured - hand).abs() <= 0.02 * hand,
+        "stopping time {measured} s, by hand {hand} s (M = {moving_mass} kg)"
+    );
+    // The stopping distance of a uniform deceleration: v_0 t / 2.
+    let distance = speed * hand / 2.0;
+    assert!(
+        (stop.stopping_distance - distance).abs() <= 0.02 * distance,
+        "stopping distance {} m, by hand {distance} m",
+        stop.stopping_distance
+    );
+    // The run ends at rest, not at `until`.
+    assert!((r.summary.end_time - stop.rest_time.unwrap()).abs() < 1e-9);
+    assert!(r.summary.end_time < s.simulate.until.si);
+    assert!(stop.reverse_distance < 1e-3, "{stop:?}");
+    // The power is off: no motor torque after the stop.
+    let head = &r.trace.drives[0];
+    for (t, torque) in r.trace.time.iter().zip(&head.motor_torque) {
+        if *t > stop.at + 1e-9 {
+            assert_eq!(*torque, 0.0, "motor torque {torque} N*m at {t} s");
+        }
+    }
+    let balance = &r.summary.energy;
+    assert!(
+        balance.relative_residual.abs() < 1e-3,
+        "energy balance {balance:?}"
+    );
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}
+
+/// The time of the steepest fall of `tension` after `from` and before `to`:
+/// the centre of a falling tension front as it passes.
+fn steepest_fall(time: &[f64], tension: &[f64], from: f64, to: f64) -> f64 {
+    let mut best = (f64::INFINITY, f64::NAN);
+    for i in 1..time.len() {
+        if time[i - 1] < from || time[i] > to {
+            continue;
+        }
+        let rate = (tension[i] - tension[i - 1]) / (time[i] - time[i - 1]);
+        if rate < best.0 {
+            best = (rate, 0.5 * (time[i] + time[i - 1]));
+        }
+    }
+    best.1
+}
+
+#[test]
+fn the_stopping_wave_reaches_the_tail_after_l_over_c() {
+    let s = common::load_scenario("tests/scenarios/stopping-wave.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    // The inputs of tests/scenarios/stopping-wave.conv: EA = 30 MN, the
+    // belt's 30 kg/m alone moving, c = sqrt(EA / m').
+    let c = (30e6_f64 / 30.0).sqrt();
+    // The probes' tensions are the elements before them: head to
+    // carry.unit[1] (centre a quarter of a 20 m unit from the head) and
+    // carry.unit[100] to the tail pulley (a quarter unit before the tail,
+    // 2000 m out), so the front travels 2000 m - 2 x 5 m between them.
+    let distance = 2000.0 - 10.0;
+    let hand = distance / c;
+    let stop_at = r.summary.stop.as_ref().expect("a stop").at;
+    let series = |name: &str| {
+        &r.trace
+            .probes
+            .iter()
+            .find(|p| p.name == name)
+            .expect("the probe")
+            .tension
+    };
+    let (head, tail) = (series("head_end"), series("tail_end"));
+    // The power-off drops the tight side's tension at the head at once (a
+    // 25 kN front); the front reaches the tail before its reflection could
+    // come back (2 L / c after the stop).
+    let at_head = steepest_fall(&r.trace.time, head, stop_at, stop_at + 2.0 * hand);
+    let at_tail = steepest_fall(&r.trace.time, tail, stop_at, stop_at + 2.0 * hand);
+    let step_head = head[r.trace.time.iter().position(|&t| t >= stop_at).unwrap()]
+        - head[r
+            .trace
+            .time
+            .iter()
+            .position(|&t| t >= at_head + 0.2)
+            .unwrap()];
+    assert!(step_head > 20e3, "the head's tension fell by {step_head} N");
+    let measured = at_tail - at_head;
+    assert!(
+        (measured - hand).abs() <= 0.05 * hand,
+        "the front took {measured} s from head to tail, L / c = {hand} s"
+    );
+    let balance = &r.summary.energy;
+    assert!(
+        balance.relative_residual.abs() < 1e-3,
+        "energy balance {balance:?}"
+    );
+    // Not at rest by the end: the run does not pass silently.
+    let at_rest = r
+        .verdicts
+        .iter()
+        .find(|v| v.series == "stop.at_rest")
+        .expect("the rest verdict");
+    assert!(!at_rest.passed);
+    assert!(r.summary.stop.as_ref().unwrap().stopping_time.is_none());
+}
+
+/// `relative` (a scenario of this crate) with each `(from, to)` replaced,
+/// through the real front end.
+fn scenario_edited(relative: &str, edits: &[(&str, &str)]) -> conv_sema::scenario::Scenario {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut text = std::fs::read_to_string(dir.join(relative)).expect("readable");
+    for (from, to) in edits {
+        assert!(text.contains(from), "{relative} has no `{from}`");
+        text = text.replace(from, to);
+    }
+    // One file per edit: the tests run in parallel.
+    static EDITS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let edit = EDITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(relative.replace('/', "_"))
+        .with_extension(format!("edited-{edit}.conv"));
+    std::fs::write(&path, text).expect("writable");
+    let checked = conv_sema::check_file(&path).expect("readable");
+    checked
+        .scenario
+        .unwrap_or_else(|| panic!("does not lower: {:#?}", checked.diagnostics))
+}
+
+#[test]
+fn flywheels_lengthen_the_coast_down_by_their_reflected_inertia() {
+    let plain = common::load_scenario("tests/scenarios/coast-rigid-level.conv");
+    let pulley = "    pulley  { radius = 0.5 m   friction = 0.35   inertia = 50 kg*m^2 }";
+    let flywheels = format!(
+        "{pulley}\n    flywheel motor {{ inertia = 1 kg*m^2 }}\n    flywheel reducer_input {{ inertia = 0.5 kg*m^2 }}"
+    );
+    let with_flywheels = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[(pulley, &flywheels)],
+    );
+    let time = |s: &conv_sema::scenario::Scenario| {
+        let r = conv_sim::simulate(s, &mut |_| {}).expect("runs");
+        assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+        r.summary.stop.unwrap().stopping_time.expect("at rest")
+    };
+    let (without, with) = (time(&plain), time(&with_flywheels));
+    // Without a gearbox both shafts turn at motor speed, i_r / r_d rad per
+    // metre of belt: 1.5 kg*m^2 adds 1.5 (i_r / r_d)^2 kg to the moving mass
+    // of the first test, and the stopping time grows in proportion.
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let per_metre = reducer_ratio / radius;
+    let moving_mass =
+        6000.0 + 300.0 + 10.0 + 2.0 * per_metre * per_metre + 70.0 / (radius * radius);
+    let added = 1.5 * per_metre * per_metre;
+    let hand = without * (moving_mass + added) / moving_mass;
+    assert!(
+        (with - hand).abs() <= 0.02 * hand,
+        "with flywheels {with} s, by hand {hand} s (without {without} s)"
+    );
+}
+
+#[test]
+fn a_holdback_holds_an_inclined_loaded_belt_with_the_torque_statics_gives() {
+    let s = common::load_scenario("tests/scenarios/incline-holdback.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    // The inputs of tests/scenarios/incline-holdback.conv: 100 kg/m of
+    // load over 100 m lifted 10 m; the belt's own weight goes up one strand
+    // and down the other. At rest the regularised resistance is zero, so
+    // each unit's equilibrium T_(i-1) - T_i = G_i summed round the loop puts
+    // the whole net weight on the drive pulley, F_1 - F_2 = m_load g H / L
+    // times L, and the holdback holds (F_1 - F_2) r_d at the pulley shaft.
+    let g = 9.80665;
+    let net_weight = 100.0 * 100.0 * g * 10.0 / 100.0;
+    let resistance = 0.02 * g * 100.0 * (2.0 * 30.0 + 100.0);
+    assert!(
+        net_weight > resistance,
+        "without a holdback the belt runs back"
+    );
+    let hand = net_weight * 0.5;
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    let holdback = stop.holdbacks.first().expect("the head's holdback");
+    assert!(holdback.locked_at_end, "{holdback:?}");
+    // The belt held on the locked pulley creeps back on the lagging at a
+    // small speed, at which the resistance takes a fraction of a per cent.
+    assert!(
+        (holdback.final_torque - hand).abs() <= 0.01 * hand,
+        "holdback torque {} N*m, statics {hand} N*m",
+        holdback.final_torque
+    );
+    assert!(stop.rest_time.is_some(), "{stop:?}");
+    assert!(stop.reverse_distance < 0.01, "{stop:?}");
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+    assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+}
+
+#[test]
+fn without_a_holdback_the_inclined_belt_runs_back_and_fails_its_verdict() {
+    let s = scenario_edited(
+        "tests/scenarios/incline-holdback.conv",
+        &[("    holdback { capacity = 6 kN*m }\n", "")],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    // The net weight beyond the resistance accelerates it backwards: it has
+    // run back metres by the end, and is not at rest.
+    assert!(stop.reverse_distance > 1.0, "{stop:?}");
+    assert!(stop.rest_time.is_none());
+    let reverse = r
+        .verdicts
+        .iter()
+        .find(|v| v.series == "stop.reverse_speed")
+        .expect("the reverse-run verdict");
+    assert!(!reverse.passed, "{reverse:?}");
+    assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+}
+
+#[test]
+fn a_belt_already_at_rest_when_the_stop_begins_is_at_rest_then() {
+    // A start to 5 mm/s leaves the belt below the rest speed v_s = 10 mm/s:
+    // the rest root has no crossing to find, and the belt is at rest at
+    // the stop's time (before, the run went on to `until` and failed the
+    // verdict of a belt that had never moved).
+    // The drive's designed speed and the start's target, both 5 mm/s.
+    let s = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[
+            (
+                "reducer { ratio = 1500 rpm * 0.5 m / (4 m/s)",
+                "reducer { ratio = 1500 rpm * 0.5 m / (5 mm/s)",
+            ),
+            ("target = 4 m/s", "target = 5 mm/s"),
+        ],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    assert_eq!(stop.rest_time, Some(stop.at), "{stop:?}");
+    assert_eq!(stop.stopping_time, Some(0.0));
+    assert!((r.summary.end_time - stop.at).abs() < 1e-9);
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}
+
+#[test]
+fn a_brake_after_a_delay_stops_the_belt_in_the_hand_time_and_its_heat_is_the_hand_share() {
+    let s = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[(
+            "stop coast { at = end_of_start + 2 s }",
+            "stop brake { at = end_of_start + 2 s   torque = 2 kN*m   delay = 1 s }",
+        )],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    // The moving mass of the coast-down test, M = 9674.25 kg, and its
+    // resistance, 2000 N. For the 1 s delay the belt coasts: v_1 = v_0 -
+    // F_f / M; then the brake's 2 kN*m at the 0.5 m pulley adds 4000 N, and
+    // under both (smoothed over the same v_s) the belt stops in
+    // (M / F)(v_1 - v_s (ln 2 + ln sinh 1)).
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let per_metre = reducer_ratio / radius;
+    let moving_mass =
+        6000.0 + 300.0 + 10.0 + 2.0 * per_metre * per_metre + 70.0 / (radius * radius);
+    let (resistance, brake) = (2000.0, 2000.0 / radius);
+    let v_s: f64 = 0.01;
+    let v_1 = speed - resistance * 1.0 / moving_mass;
+    let force = resistance + brake;
+    let hand = 1.0 + moving_mass / force * (v_1 - v_s * (2f64.ln() + 1f64.sinh().ln()));
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    let measured = stop.stopping_time.expect("at rest");
+    assert!(
+        (measured - hand).abs() <= 0.02 * hand,
+        "braked stop {measured} s, by hand {hand} s"
+    );
+    // The kinetic energy at the brake's start, 1/2 M v_1^2, goes to the
+    // resistance and the brake in proportion to their forces.
+    let heat = 0.5 * moving_mass * v_1 * v_1 * brake / force;
+    let measured_heat = stop.brake_heat.expect("a brake");
+    assert!(
+        (measured_heat - heat).abs() <= 0.02 * heat,
+        "brake heat {measured_heat} J, by hand {heat} J"
+    );
+    let balance = &r.summary.energy;
+    assert!(balance.relative_residual.abs() < 1e-3, "{balance:?}");
+    assert!(r
+        .trace
+        .phase
+        .contains(&conv_model::programme::PhaseKind::Brake));
+}
