@@ -141,17 +141,34 @@ unsafe fn band_storage<'a>(a: sys::SUNMatrix, shape: &BandShape) -> Option<&'a m
     }
 }
 
+/// The solver's state and the band storage of `a`, for `setup` and `solve`.
+///
+/// # Safety
+/// `ls` must be a solver made by `new_linear_solver` whose state is alive and
+/// not otherwise referenced (CVODE calls one solver operation at a time), and
+/// `a` the band matrix attached with it, which CVODE does not touch during
+/// the operation.
+unsafe fn solver_and_matrix<'a>(
+    ls: sys::SUNLinearSolver,
+    a: sys::SUNMatrix,
+) -> Option<(&'a mut BandSolver, &'a mut [f64])> {
+    // SAFETY: guaranteed by the caller.
+    unsafe {
+        let state = ((*ls).content as *mut BandSolver).as_mut()?;
+        let shape = state.lu.shape();
+        let storage = band_storage(a, &shape)?;
+        Some((state, storage))
+    }
+}
+
 /// `SUNLinSolSetup`: factors `A` in place.
 unsafe extern "C" fn setup(ls: sys::SUNLinearSolver, a: sys::SUNMatrix) -> c_int {
     // Nothing here may unwind into C: the factorisation asserts its shapes.
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `ls` is ours (see `new_linear_solver`); CVODE calls one
-        // solver operation at a time, so this is the only reference to the
-        // state, and `a` is the band matrix attached with it.
+        // SAFETY: `ls` is ours and `a` the band matrix attached with it
+        // (see `solver_and_matrix`).
         unsafe {
-            let state = &mut *((*ls).content as *mut BandSolver);
-            let shape = state.lu.shape();
-            let Some(storage) = band_storage(a, &shape) else {
+            let Some((state, storage)) = solver_and_matrix(ls, a) else {
                 return -1;
             };
             match state.lu.factor(storage) {
@@ -184,11 +201,10 @@ unsafe extern "C" fn solve(
         // They may be the same vector, so the right-hand side is copied into
         // `x` through raw pointers before `x` is borrowed as a slice.
         unsafe {
-            let state = &mut *((*ls).content as *mut BandSolver);
-            let shape = state.lu.shape();
-            let Some(storage) = band_storage(a, &shape) else {
+            let Some((state, storage)) = solver_and_matrix(ls, a) else {
                 return -1;
             };
+            let shape = state.lu.shape();
             let (x_ptr, b_ptr) = (nv_data(x), nv_data(b));
             if x_ptr.is_null() || b_ptr.is_null() {
                 return -1;
