@@ -785,13 +785,17 @@ impl Recorder {
             self.slip.first_belt_slip_time.get_or_insert(t);
         }
         if let Some((cy, _)) = l.carriage {
-            tr.take_up_position.push(y[cy]);
+            // Held, the carriage is at its stop: the solver's interpolation
+            // of the constant state can put it an ulp past (seed 7041 of the
+            // generator failed the travel verdict by 8.7e-19 m).
+            let position = model.take_up_stop.unwrap_or(y[cy]);
+            tr.take_up_position.push(position);
             let stop_force = crate::take_up::stop_force(model, y);
             tr.take_up_stop_force.push(stop_force);
             self.stops.record(t, model.take_up_stop, stop_force);
             if let Some((lo, hi)) = &mut self.take_up {
-                smaller(lo, y[cy], t);
-                bigger(hi, y[cy], t);
+                smaller(lo, position, t);
+                bigger(hi, position, t);
             }
         }
         // One pass over the elements, with the stretches `observe` has

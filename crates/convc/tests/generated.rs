@@ -82,6 +82,25 @@ fn generated_scenarios_satisfy_every_invariant() {
         .filter(|(needle, _)| o.text.contains(needle))
         .map(|(_, tag)| *tag)
         .collect::<String>();
+        // And of the further AMT drive and the short take-up travel.
+        let tail_amt = if o.text.matches("gearbox amt").count() == 2 {
+            " [tail AMT]"
+        } else {
+            ""
+        };
+        let short_travel = match o.result.as_ref().and_then(|r| r.summary.take_up.as_ref()) {
+            Some(t) if o.text.contains("take_up gravity") && o.text.contains("   travel = ") => {
+                if t.stops.held_at_end.is_some() {
+                    " [short travel, held at end]"
+                } else if t.stops.hits > 0 {
+                    " [short travel, stop hit]"
+                } else {
+                    " [short travel, stop not reached]"
+                }
+            }
+            _ => "",
+        };
+        let features = format!("{features}{tail_amt}{short_travel}");
         println!(
             "seed {seed}: {} violation(s), {:.2} s, energy residual {residual:.2e} of the gross flow{features}",
             o.violations.len(),

@@ -95,9 +95,12 @@ pub enum StartSpec {
 
 #[derive(Clone, Debug)]
 pub enum TakeUpSpec {
+    /// `travel` (m either way), when drawn short enough to reach an end
+    /// stop in the start (issue 10).
     Gravity {
         force: f64,
         mass: f64,
+        travel: Option<f64>,
     },
     Fixed {
         pretension: f64,
@@ -156,6 +159,34 @@ impl TailDriveSpec {
     }
 }
 
+/// A further AMT drive at the tail (issue 8, docs/model.md "Several AMT
+/// drives"): a copy of the programme drive's chain scaled by `scale` in
+/// torque, with its own pulley radius and a gear table scaled by
+/// `gear_scale`, its reducer ratio derived so that every gear's designed
+/// belt speed `n_rated r_d / (i_g i_r)` is the programme drive's. Every
+/// torque, damping and inertia referred to the motor is `scale` times the
+/// head's (the chain from motor to rim has the head's ratio in every gear),
+/// so its rim capacity, and its share of the belt, is
+/// `scale / (1 + scale)` of the two (`clutch_drive_shares`).
+#[derive(Clone, Debug)]
+pub struct FurtherAmtSpec {
+    pub scale: f64,
+    pub gear_scale: f64,
+    pub motor: MotorSpec,
+    pub clutch: ClutchSpec,
+    pub gearbox: GearboxSpec,
+    pub reducer_ratio: f64,
+    pub reducer_inertia: f64,
+    pub pulley_radius: f64,
+    pub pulley_friction: f64,
+    pub pulley_wrap_deg: f64,
+    pub pulley_inertia: f64,
+    /// The gear (index) the refused twin puts 3 % off its designed speed,
+    /// and the factor it multiplies that gear's ratio by.
+    pub mistuned_gear: usize,
+    pub mistune: f64,
+}
+
 #[derive(Clone, Debug)]
 pub struct Conveyor {
     pub seed: u64,
@@ -195,6 +226,9 @@ pub struct Conveyor {
     pub engineering: Option<EngineeringForm>,
     /// A second drive at the tail (issue 8), when drawn.
     pub tail_drive: Option<TailDriveSpec>,
+    /// A further AMT drive at the tail under the programme's TCU (issue 8),
+    /// when drawn.
+    pub further_amt: Option<FurtherAmtSpec>,
 }
 
 /// How an engineering-form case writes its belt. Every input is an exact
@@ -275,7 +309,7 @@ impl Conveyor {
     /// The tail pulley's line in the belt: a driven pulley's inertia is its
     /// drive's, so it has no `mass` of its own.
     fn tail_pulley(&self) -> String {
-        if self.tail_drive.is_some() {
+        if self.tail_drive.is_some() || self.further_amt.is_some() {
             "pulley tail { }".to_string()
         } else {
             format!("pulley tail {{ mass = {} kg }}", num(self.tail_mass))
@@ -297,107 +331,20 @@ impl Conveyor {
             self.seed
         );
         let _ = writeln!(w, "drive head {{");
-        match &self.motor {
-            MotorSpec::Kloss {
-                synchronous,
-                rated,
-                breakdown,
-                critical_slip,
-                rotor_inertia,
-            } => {
-                let _ = writeln!(
-                    w,
-                    "    motor induction {{ synchronous_speed = {} rpm   rated_speed = {} rpm   breakdown_torque = {} N*m   critical_slip = {}   rotor_inertia = {} kg*m^2 }}",
-                    num(synchronous / RPM),
-                    num(rated / RPM),
-                    num(*breakdown),
-                    num(*critical_slip),
-                    num(*rotor_inertia)
-                );
-            }
-            MotorSpec::Vfd {
-                rated,
-                max_torque,
-                rotor_inertia,
-                speed_gain,
-            } => {
-                let gain = speed_gain
-                    .map(|g| format!("   speed_gain = {} N*m*s/rad", num(g)))
-                    .unwrap_or_default();
-                let droop = match &self.tail_drive {
-                    Some(TailDriveSpec {
-                        sharing: SharingSpec::Droop { head_droop, .. },
-                        ..
-                    }) if *head_droop > 0.0 => format!("   droop = {} %", num(head_droop * 100.0)),
-                    _ => String::new(),
-                };
-                let _ = writeln!(
-                    w,
-                    "    motor vfd {{ rated_speed = {} rpm   max_torque = {} N*m   rotor_inertia = {} kg*m^2{gain}{droop} }}",
-                    num(rated / RPM),
-                    num(*max_torque),
-                    num(*rotor_inertia)
-                );
-            }
-        }
-        match &self.clutch {
-            Some(ClutchSpec::TorqueControlled { capacity }) => {
-                let _ = writeln!(
-                    w,
-                    "    clutch torque_controlled {{ capacity = {} N*m }}",
-                    num(*capacity)
-                );
-            }
-            Some(ClutchSpec::Dry {
-                friction,
-                k1,
-                k2,
-                k3,
-                touch_point,
-                max_travel,
-                actuator_time,
-            }) => {
-                let _ = writeln!(
-                    w,
-                    "    clutch dry {{ facing_friction = {}   k1 = {} N   k2 = {} N/m   k3 = {} N/m^2   touch_point = {} mm   max_travel = {} mm   actuator_time = {} ms }}",
-                    num(*friction),
-                    num(*k1),
-                    num(*k2),
-                    num(*k3),
-                    num(touch_point * 1e3),
-                    num(max_travel * 1e3),
-                    num(actuator_time * 1e3)
-                );
-            }
-            None => {}
-        }
-        if let Some(g) = &self.gearbox {
-            let gears: Vec<String> = g.gears.iter().map(|x| num(*x)).collect();
-            let _ = writeln!(
-                w,
-                "    gearbox amt {{\n        input_inertia = {} kg*m^2   output_inertia = {} kg*m^2\n        input_damping = {} N*m*s/rad   output_damping = {} N*m*s/rad   efficiency = {} %\n        gears = [{}]",
-                num(g.input_inertia),
-                num(g.output_inertia),
-                num(g.input_damping),
-                num(g.output_damping),
-                num(g.efficiency * 100.0),
-                gears.join(", ")
-            );
-            if let Some(s) = &g.shift {
-                let _ = writeln!(
-                    w,
-                    "        shift {{ release = {} ms   open = {} ms   neutral = {} ms   select = {} ms   engage_gear = {} ms   close_gap = {} ms   touch = {} ms }}",
-                    num(s[0] * 1e3),
-                    num(s[1] * 1e3),
-                    num(s[2] * 1e3),
-                    num(s[3] * 1e3),
-                    num(s[4] * 1e3),
-                    num(s[5] * 1e3),
-                    num(s[6] * 1e3)
-                );
-            }
-            let _ = writeln!(w, "    }}");
-        }
+        let droop = match &self.tail_drive {
+            Some(TailDriveSpec {
+                sharing: SharingSpec::Droop { head_droop, .. },
+                ..
+            }) if *head_droop > 0.0 => format!("   droop = {} %", num(head_droop * 100.0)),
+            _ => String::new(),
+        };
+        write_motor_clutch_gearbox(
+            w,
+            &self.motor,
+            self.clutch.as_ref(),
+            self.gearbox.as_ref(),
+            &droop,
+        );
         self.write_reducer_and_pulley(
             w,
             self.pulley_wrap_deg,
@@ -445,6 +392,19 @@ impl Conveyor {
                 tail.pulley_wrap_deg,
                 tail.pulley_friction,
                 tail.pulley_inertia,
+            );
+            let _ = writeln!(w, "}}\n");
+        }
+        if let Some(f) = &self.further_amt {
+            let _ = writeln!(w, "drive tail_drive {{\n    at = tail");
+            write_motor_clutch_gearbox(w, &f.motor, Some(&f.clutch), Some(&f.gearbox), "");
+            self.write_own_reducer_and_pulley(
+                w,
+                (f.reducer_ratio, f.reducer_inertia),
+                f.pulley_radius,
+                f.pulley_wrap_deg,
+                f.pulley_friction,
+                f.pulley_inertia,
             );
             let _ = writeln!(w, "}}\n");
         }
@@ -510,10 +470,17 @@ impl Conveyor {
         let _ = writeln!(w, "    resistance = {} N\n}}\n", num(self.resistance));
         let last = &self.segments[self.segments.len() - 1].name;
         match &self.take_up {
-            TakeUpSpec::Gravity { force, mass } => {
+            TakeUpSpec::Gravity {
+                force,
+                mass,
+                travel,
+            } => {
+                let travel = travel
+                    .map(|y| format!("   travel = {} m", num(y)))
+                    .unwrap_or_default();
                 let _ = writeln!(
                     w,
-                    "take_up gravity {{ force = {} N   mass = {} kg   at = {last}.end }}\n",
+                    "take_up gravity {{ force = {} N   mass = {} kg{travel}   at = {last}.end }}\n",
                     num(*force),
                     num(*mass)
                 );
@@ -599,17 +566,38 @@ impl Conveyor {
     /// conveyor's reducer and pulley radius, and its own wrap, friction and
     /// pulley inertia.
     fn write_reducer_and_pulley(&self, w: &mut String, wrap_deg: f64, friction: f64, inertia: f64) {
+        self.write_own_reducer_and_pulley(
+            w,
+            (self.reducer_ratio, self.reducer_inertia),
+            self.pulley_radius,
+            wrap_deg,
+            friction,
+            inertia,
+        );
+    }
+
+    /// A drive's reducer (ratio, inertia) and pulley lines; every drive has
+    /// the conveyor's reducer efficiency.
+    fn write_own_reducer_and_pulley(
+        &self,
+        w: &mut String,
+        (ratio, reducer_inertia): (f64, f64),
+        radius: f64,
+        wrap_deg: f64,
+        friction: f64,
+        inertia: f64,
+    ) {
         let _ = writeln!(
             w,
             "    reducer {{ ratio = {}   inertia = {} kg*m^2   efficiency = {} % }}",
-            num(self.reducer_ratio),
-            num(self.reducer_inertia),
+            num(ratio),
+            num(reducer_inertia),
             num(self.reducer_efficiency * 100.0)
         );
         let _ = writeln!(
             w,
             "    pulley  {{ radius = {} m   wrap = {} deg   friction = {}   inertia = {} kg*m^2 }}",
-            num(self.pulley_radius),
+            num(radius),
             num(wrap_deg),
             num(friction),
             num(inertia)
@@ -672,6 +660,111 @@ impl Conveyor {
             num(s.length),
             s.units
         );
+    }
+}
+
+/// A drive's motor, clutch and gearbox lines (the programme drive's and a
+/// further AMT drive's alike); `droop` is the VFD's droop field, if any.
+fn write_motor_clutch_gearbox(
+    w: &mut String,
+    motor: &MotorSpec,
+    clutch: Option<&ClutchSpec>,
+    gearbox: Option<&GearboxSpec>,
+    droop: &str,
+) {
+    match motor {
+        MotorSpec::Kloss {
+            synchronous,
+            rated,
+            breakdown,
+            critical_slip,
+            rotor_inertia,
+        } => {
+            let _ = writeln!(
+                w,
+                "    motor induction {{ synchronous_speed = {} rpm   rated_speed = {} rpm   breakdown_torque = {} N*m   critical_slip = {}   rotor_inertia = {} kg*m^2 }}",
+                num(synchronous / RPM),
+                num(rated / RPM),
+                num(*breakdown),
+                num(*critical_slip),
+                num(*rotor_inertia)
+            );
+        }
+        MotorSpec::Vfd {
+            rated,
+            max_torque,
+            rotor_inertia,
+            speed_gain,
+        } => {
+            let gain = speed_gain
+                .map(|g| format!("   speed_gain = {} N*m*s/rad", num(g)))
+                .unwrap_or_default();
+            let _ = writeln!(
+                w,
+                "    motor vfd {{ rated_speed = {} rpm   max_torque = {} N*m   rotor_inertia = {} kg*m^2{gain}{droop} }}",
+                num(rated / RPM),
+                num(*max_torque),
+                num(*rotor_inertia)
+            );
+        }
+    }
+    match clutch {
+        Some(ClutchSpec::TorqueControlled { capacity }) => {
+            let _ = writeln!(
+                w,
+                "    clutch torque_controlled {{ capacity = {} N*m }}",
+                num(*capacity)
+            );
+        }
+        Some(ClutchSpec::Dry {
+            friction,
+            k1,
+            k2,
+            k3,
+            touch_point,
+            max_travel,
+            actuator_time,
+        }) => {
+            let _ = writeln!(
+                w,
+                "    clutch dry {{ facing_friction = {}   k1 = {} N   k2 = {} N/m   k3 = {} N/m^2   touch_point = {} mm   max_travel = {} mm   actuator_time = {} ms }}",
+                num(*friction),
+                num(*k1),
+                num(*k2),
+                num(*k3),
+                num(touch_point * 1e3),
+                num(max_travel * 1e3),
+                num(actuator_time * 1e3)
+            );
+        }
+        None => {}
+    }
+    if let Some(g) = gearbox {
+        let gears: Vec<String> = g.gears.iter().map(|x| num(*x)).collect();
+        let _ = writeln!(
+            w,
+            "    gearbox amt {{\n        input_inertia = {} kg*m^2   output_inertia = {} kg*m^2\n        input_damping = {} N*m*s/rad   output_damping = {} N*m*s/rad   efficiency = {} %\n        gears = [{}]",
+            num(g.input_inertia),
+            num(g.output_inertia),
+            num(g.input_damping),
+            num(g.output_damping),
+            num(g.efficiency * 100.0),
+            gears.join(", ")
+        );
+        if let Some(s) = &g.shift {
+            let _ = writeln!(
+                w,
+                "        shift {{ release = {} ms   open = {} ms   neutral = {} ms   select = {} ms   engage_gear = {} ms   close_gap = {} ms   touch = {} ms }}",
+                num(s[0] * 1e3),
+                num(s[1] * 1e3),
+                num(s[2] * 1e3),
+                num(s[3] * 1e3),
+                num(s[4] * 1e3),
+                num(s[5] * 1e3),
+                num(s[6] * 1e3)
+            );
+        }
+        let _ = writeln!(w, "    }}");
     }
 }
 
@@ -896,6 +989,7 @@ pub fn generate(seed: u64) -> Conveyor {
         idler_field: idler_field(),
         engineering: None,
         tail_drive: None,
+        further_amt: None,
     };
     let m_b = c.moving_mass();
     let lift_force = c.net_lift_force();
@@ -1170,6 +1264,25 @@ pub fn generate(seed: u64) -> Conveyor {
         }
     }
     let drive_force = start_force.max(synchroniser_force(&c));
+    // A further AMT drive at the tail (issue 8, "Several AMT drives"), from
+    // a stream of its own, so that every other parameter of a seed is what it
+    // was before: a copy of the programme drive's chain scaled by f in
+    // torque (so its share of the belt is f / (1 + f)), with its own pulley
+    // radius and a gear table scaled by c, and the reducer ratio that gives
+    // every gear the programme drive's designed belt speed.
+    let mut amt_stream = SplitMix64::new(seed ^ 0xa3d7_2d21_0000_0000);
+    if let (true, Some(_), Some(head_gearbox), Some(head_clutch)) =
+        (amt, c.tail_after, &c.gearbox, &c.clutch)
+    {
+        if amt_stream.chance(0.35) {
+            c.further_amt = Some(further_amt_drive(
+                &mut amt_stream,
+                &c,
+                head_gearbox,
+                head_clutch,
+            ));
+        }
+    }
     let margin = r.uniform(2.5, 4.0);
     let hang = c
         .segments
@@ -1188,11 +1301,20 @@ pub fn generate(seed: u64) -> Conveyor {
         let tail_force = tail.share() * drive_force;
         loose = loose.max(tail_force * (1.0 + margin / (tail_euler - 1.0)));
     }
+    // A further AMT drive takes its share f / (1 + f) of the start's force,
+    // and its own synchroniser pushes f times the head's jolt through its
+    // pulley (the chain scaled by f, referred to the motor, as the head's).
+    if let Some(f) = &c.further_amt {
+        let tail_euler = (f.pulley_friction * f.pulley_wrap_deg.to_radians()).exp();
+        let tail_force = (f.scale / (1.0 + f.scale) * start_force).max(f.scale * synchroniser_force(&c));
+        loose = loose.max(tail_force * (1.0 + margin / (tail_euler - 1.0)));
+    }
     c.take_up = if r.chance(0.7) {
         let force = 2.0 * loose;
         TakeUpSpec::Gravity {
             force,
             mass: force / G_N * r.uniform(0.3, 1.0),
+            travel: None,
         }
     } else {
         // A fixed take-up keeps the loop's length, so the loose side falls
@@ -1268,6 +1390,28 @@ pub fn generate(seed: u64) -> Conveyor {
             c.settle = c.settle.max(12.0 / bandwidth + closing);
         }
     }
+    // A gravity take-up with a short `travel` (issue 10), from a stream of
+    // its own: below the hand estimate of the settled excursion, so that the
+    // carriage reaches its end stop in the start. Running, the tension rises
+    // from the take-up round the loop by the resistance, on average by about
+    // F_f / 2 over the loop's compliance L / EA; the carriage takes up both
+    // strands, so it travels y ~ F_f L / (4 EA) (the lift is the same at rest
+    // and running, and moves nothing). Held at its stop, the loop's length is
+    // fixed and the loose side falls as a fixed take-up's does (finding 8 of
+    // issue 7): the counterweight is made heavier by the start's drive force
+    // on each strand, the fixed take-up's rule.
+    let mut travel_stream = SplitMix64::new(seed ^ 0x57a0_7b1e_0000_0000);
+    if let TakeUpSpec::Gravity { force, mass, .. } = c.take_up {
+        if travel_stream.chance(0.3) {
+            let excursion = c.resistance * loop_length / (4.0 * c.axial_rigidity);
+            let heavier = (force + 2.0 * drive_force) / force;
+            c.take_up = TakeUpSpec::Gravity {
+                force: force * heavier,
+                mass: mass * heavier,
+                travel: Some(excursion * travel_stream.uniform(0.2, 0.8)),
+            };
+        }
+    }
     // A third of the cases are written from engineering inputs (issue 10).
     // Their draws come from a stream of their own, so that every other
     // parameter of a seed is what it was before the engineering form
@@ -1339,4 +1483,113 @@ fn synchroniser_force(c: &Conveyor) -> f64 {
             new * coefficient * slip * c.reducer_ratio / c.pulley_radius
         })
         .fold(0.0, f64::max)
+}
+
+/// A further AMT drive for the conveyor `c` (see `FurtherAmtSpec`). With
+/// the head's rated speed `n`, the designed belt speed of gear k is
+/// `n r_d / (i_g,k i_r)`; the copy's gears are `c i_g,k` and its pulley
+/// radius `r_t`, so `i_r,t = i_r r_t / (r_d c)` makes `i_g,t,k i_r,t / r_t =
+/// i_g,k i_r / r_d` in every gear: the motor turns at the same speed for a
+/// belt speed, and each torque referred to the motor scales by f. An
+/// output-side quantity is referred to the motor through `1 / i_g^2`
+/// (gearbox output) or `1 / (i_g i_r)^2` (reducer), hence the factors c^2
+/// and (r_t / r_d)^2.
+fn further_amt_drive(
+    d: &mut SplitMix64,
+    c: &Conveyor,
+    head_gearbox: &GearboxSpec,
+    head_clutch: &ClutchSpec,
+) -> FurtherAmtSpec {
+    let f = d.uniform(0.3, 1.0);
+    let gear_scale = d.uniform(0.8, 1.25);
+    let pulley_radius = d.uniform(0.3, 0.7);
+    let radius_ratio = pulley_radius / c.pulley_radius;
+    let motor = match &c.motor {
+        MotorSpec::Kloss {
+            synchronous,
+            rated,
+            breakdown,
+            critical_slip,
+            rotor_inertia,
+        } => MotorSpec::Kloss {
+            synchronous: *synchronous,
+            rated: *rated,
+            breakdown: f * breakdown,
+            critical_slip: *critical_slip,
+            rotor_inertia: f * rotor_inertia,
+        },
+        MotorSpec::Vfd {
+            rated,
+            max_torque,
+            rotor_inertia,
+            speed_gain,
+        } => MotorSpec::Vfd {
+            rated: *rated,
+            max_torque: f * max_torque,
+            rotor_inertia: f * rotor_inertia,
+            speed_gain: speed_gain.map(|g| f * g),
+        },
+    };
+    let clutch = match head_clutch {
+        ClutchSpec::TorqueControlled { capacity } => ClutchSpec::TorqueControlled {
+            capacity: f * capacity,
+        },
+        ClutchSpec::Dry {
+            friction,
+            k1,
+            k2,
+            k3,
+            touch_point,
+            max_travel,
+            actuator_time,
+        } => ClutchSpec::Dry {
+            friction: *friction,
+            k1: f * k1,
+            k2: f * k2,
+            k3: f * k3,
+            touch_point: *touch_point,
+            max_travel: *max_travel,
+            actuator_time: *actuator_time,
+        },
+    };
+    let g = head_gearbox;
+    let gearbox = GearboxSpec {
+        input_inertia: f * g.input_inertia,
+        output_inertia: f * g.output_inertia * gear_scale * gear_scale,
+        input_damping: f * g.input_damping,
+        output_damping: f * g.output_damping * gear_scale * gear_scale,
+        efficiency: g.efficiency,
+        gears: g.gears.iter().map(|i| gear_scale * i).collect(),
+        shift: g.shift,
+    };
+    let n_gears = gearbox.gears.len();
+    FurtherAmtSpec {
+        scale: f,
+        gear_scale,
+        motor,
+        clutch,
+        gearbox,
+        reducer_ratio: c.reducer_ratio * radius_ratio / gear_scale,
+        reducer_inertia: f * c.reducer_inertia * radius_ratio * radius_ratio,
+        pulley_radius,
+        pulley_friction: d.uniform(0.3, 0.45),
+        pulley_wrap_deg: d.uniform(180.0, 200.0),
+        pulley_inertia: c.tail_mass * pulley_radius * pulley_radius,
+        mistuned_gear: d.int(0, n_gears - 1),
+        // 1 / 1.03 and 1 / 0.97 put the designed speed 2.9 % and 3.1 % off,
+        // three times `runnable`'s 1 % tolerance.
+        mistune: if d.chance(0.5) { 1.03 } else { 0.97 },
+    }
+}
+
+impl Conveyor {
+    /// The same conveyor with the further AMT drive's gear `mistuned_gear`
+    /// 3 % off the programme drive's designed speed: `runnable` must refuse
+    /// it (`conv::model::unsupported`) rather than simulate it.
+    pub fn mistuned(&self) -> Option<Conveyor> {
+        let mut c = self.clone();
+        let f = c.further_amt.as_mut()?;
+        f.gearbox.gears[f.mistuned_gear] *= f.mistune;
+        Some(c)
+    }
 }

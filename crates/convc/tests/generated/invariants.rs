@@ -134,12 +134,20 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
     settled_drive(s, r, &facts, &mut out);
     follower_torque(s, r, &mut out);
     settled_shares(s, r, &facts, &mut out);
+    clutch_shares(s, r, &facts, &mut out);
+    take_up_stops(s, r, &facts, &mut out);
     slack_is_reported(r, &mut out);
     // The standard verdicts (safety factor, sag, motor rating) judge the
     // generated design, which is drawn at random and may well overload its
     // motor; they are not invariants of a correct simulation.
     let overshoot = rigid_speed_loop_error(s);
     for v in r.verdicts.iter().filter(|v| !v.standard) {
+        // The stop verdict judges the design (a short travel is drawn to
+        // reach its stop); what the model owes is that it fails exactly when
+        // a stop force above its limit was recorded (`take_up_stops`).
+        if v.text.starts_with("the take-up carriage is not held at its end stops") {
+            continue;
+        }
         // A VFD's PI loop cannot follow the end of a start curve, where the
         // acceleration falls, without an error (a type-2 loop's error grows
         // with the curve's jerk); a drive that misses the start verdict's
@@ -229,7 +237,22 @@ fn second_law(r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
         }
     }
     let t = &r.trace;
-    let d = &t.drives[0];
+    // Each drive's own clutch (issue 8: several AMT drives, each clutch's
+    // heat its own quadrature).
+    for d in &t.drives {
+        clutch_second_law(t, d, f, scale, out);
+    }
+}
+
+/// One drive's clutch: its heat never steps back, its torque never acts
+/// against its slip. `scale` is the run's motor work (J, at least 1).
+fn clutch_second_law(
+    t: &conv_sim::trace::Trace,
+    d: &conv_sim::trace::DriveSeries,
+    f: &Facts,
+    scale: f64,
+    out: &mut Vec<Violation>,
+) {
     // The heat is a quadrature, integrated to the run's relative tolerance
     // (1e-6, the default every generated case uses): between two outputs it
     // may step back by that much of its value without any negative rate
@@ -244,7 +267,8 @@ fn second_law(r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
                 out,
                 "second law",
                 format!(
-                    "clutch heat falls from {:.6e} J to {:.6e} J at {:.3} s ({})",
+                    "drive `{}`: clutch heat falls from {:.6e} J to {:.6e} J at {:.3} s ({})",
+                    d.name,
                     d.clutch_heat[i - 1],
                     d.clutch_heat[i],
                     t.time[i],
@@ -264,7 +288,8 @@ fn second_law(r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
                 out,
                 "second law",
                 format!(
-                    "clutch torque {:.4e} N*m against its slip {:.4e} rad/s at {:.3} s ({}): {:.4e} W",
+                    "drive `{}`: clutch torque {:.4e} N*m against its slip {:.4e} rad/s at {:.3} s ({}): {:.4e} W",
+                    d.name,
                     d.clutch_torque[i],
                     d.clutch_slip[i],
                     t.time[i],
@@ -315,13 +340,28 @@ fn slack_is_reported(r: &SimResult, out: &mut Vec<Violation>) {
 /// The clutch follows the programme: open (no torque) when the shift
 /// sequence opens it, locked at the end of every hold long enough to close
 /// the slip.
+/// Every AMT drive's: the one TCU shifts them all at the programme's phase
+/// boundaries (docs/model.md, "Several AMT drives").
 fn clutch_programme(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
-    let Some(d) = s.drives.first() else { return };
+    for dr in &r.trace.drives {
+        if let Some(d) = s.drives.get(dr.index) {
+            clutch_programme_of(s, r, d, dr, f, out);
+        }
+    }
+}
+
+fn clutch_programme_of(
+    s: &Scenario,
+    r: &SimResult,
+    d: &conv_sema::scenario::Drive,
+    dr: &conv_sim::trace::DriveSeries,
+    f: &Facts,
+    out: &mut Vec<Violation>,
+) {
     let (Some(clutch), Start::Segmented(seg)) = (&d.clutch, &s.start) else {
         return;
     };
     let t = &r.trace;
-    let dr = &t.drives[0];
     let dry = matches!(clutch, Clutch::Dry(_));
     // An ideal clutch has no torque from the end of the release to the end
     // of the gap; a dry clutch's actuator lags, so it is judged in the
@@ -341,7 +381,8 @@ fn clutch_programme(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violat
                 out,
                 "clutch opens when commanded",
                 format!(
-                    "clutch torque {:.4e} N*m at {:.3} s in the {} phase (the programme has opened the clutch)",
+                    "drive `{}`: clutch torque {:.4e} N*m at {:.3} s in the {} phase (the programme has opened the clutch)",
+                    d.name,
                     dr.clutch_torque[i],
                     t.time[i],
                     t.phase[i].name()
@@ -369,7 +410,7 @@ fn clutch_programme(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violat
             push(
                 out,
                 "clutch locked after each hold",
-                format!("no output in gear {gear}'s hold"),
+                format!("drive `{}`: no output in gear {gear}'s hold", d.name),
             );
             continue;
         };
@@ -379,8 +420,8 @@ fn clutch_programme(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violat
                 out,
                 "clutch locked after each hold",
                 format!(
-                    "gear {gear}: clutch still slips {slip:.4e} rad/s at {:.3} s, the end of its {:.3} s hold",
-                    t.time[i], step.hold.si
+                    "drive `{}`, gear {gear}: clutch still slips {slip:.4e} rad/s at {:.3} s, the end of its {:.3} s hold",
+                    d.name, t.time[i], step.hold.si
                 ),
             );
         }
@@ -390,7 +431,10 @@ fn clutch_programme(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violat
         push(
             out,
             "clutch locked after each hold",
-            format!("the clutch still slips {slip:.4e} rad/s at the end of the run"),
+            format!(
+                "drive `{}`: the clutch still slips {slip:.4e} rad/s at the end of the run",
+                d.name
+            ),
         );
     }
 }
@@ -439,7 +483,9 @@ fn settled_statics(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violati
     let take_up_loose = s.take_up.at().element + 1 == s.belt.elements.len()
         && s.take_up.at().end == conv_sema::scenario::End::End;
     match &s.take_up {
-        TakeUp::Gravity { force, .. } if take_up_loose => {
+        // Held at its stop, the take-up no longer sets the tension
+        // (`take_up_stops` judges the loop's length instead).
+        TakeUp::Gravity { force, .. } if take_up_loose && !held_at_end(r) => {
             if (loose - force.si / 2.0).abs() > STATICS * scale {
                 push(
                     out,
@@ -707,7 +753,9 @@ fn settled_shares(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violatio
         .drives
         .iter()
         .any(|d| matches!(&d.motor, Motor::Vfd(v) if v.droop.si > 0.0));
-    if t.drives.len() < 2 || droops {
+    // AMT drives share by their motors once locked (`clutch_shares`).
+    let clutches = s.drives.iter().skip(1).any(|d| d.clutch.is_some());
+    if t.drives.len() < 2 || droops || clutches {
         return;
     }
     let Some(mut point) = conv_model::load_sharing::settled_point(s) else {
@@ -905,4 +953,217 @@ pub fn rigid_speed_loop_error(s: &Scenario) -> Option<f64> {
     }
     let reference = scale * programme.speed(end);
     Some((w - reference) / reference)
+}
+
+/// Whether the gravity carriage is held at an end stop when the run ends.
+fn held_at_end(r: &SimResult) -> bool {
+    r.summary
+        .take_up
+        .as_ref()
+        .is_some_and(|t| t.stops.held_at_end.is_some())
+}
+
+/// A further AMT drive's settled share (issue 8). Locked, each induction
+/// motor sits on its Kloss curve at the speed its gears give its rim
+/// (docs/model.md, "Locked, the shares are the motors'"). The generator's
+/// further AMT drive is the programme drive's chain scaled by f in every
+/// torque, damping and inertia referred to the motor, with the same ratio
+/// from motor to rim in every gear (`conveyor::FurtherAmtSpec`), so its
+/// pulley force at motor speed w is `F_t(w) = f F_h(w)`, `F_h` the head's
+/// chain statics (`settled_chain`) solved for the pulley force. With the
+/// share `s = f / (1 + f)` that `clutch_drive_shares` gives from the rim
+/// capacities, `F_t - s (F_h + F_t) = s (F_h(w_t) - F_h(w_h))`: the tail's
+/// share is `s` exactly where both motors turn at one speed, and off it only
+/// by what the head's curve gives for the two motors' difference of speed
+/// (each pulley's creep, at most about `v_c` of rim speed). That difference,
+/// evaluated at the run's own motor speeds, plus the statics tolerance, is
+/// the bound. VFD AMT drives hold their rated speeds with PI loops, which
+/// leave the split to their integrals' histories: not judged.
+fn clutch_shares(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
+    let t = &r.trace;
+    if t.drives.len() != 2 {
+        return;
+    }
+    let (Some(head), Some(tail)) = (s.drives.get(t.drives[0].index), s.drives.get(t.drives[1].index))
+    else {
+        return;
+    };
+    let (Motor::Induction(m), Some(_), Some(_)) = (&head.motor, &head.clutch, &tail.clutch) else {
+        return;
+    };
+    let (Ok(hp), Ok(tp)) = (
+        conv_model::drive::DriveParams::from_scenario(head),
+        conv_model::drive::DriveParams::from_scenario(tail),
+    ) else {
+        return;
+    };
+    let Some(shares) = conv_model::load_sharing::clutch_drive_shares(0, &[&hp, &tp]) else {
+        return;
+    };
+    let share = shares[1];
+    let hc = ChainFacts::of(head);
+    // The head's pulley force at motor speed w, locked in its top gear,
+    // power toward the belt (settled_chain's balance solved for F1 - F2).
+    let head_force = |w: f64| {
+        let n1 = m.synchronous_speed.si;
+        let slip = (n1 - w) / n1;
+        let (t_max, s_m) = (m.breakdown_torque.si, m.critical_slip.si);
+        let torque = 2.0 * t_max * slip * s_m / (slip * slip + s_m * s_m);
+        let w_o = w / hc.top_gear;
+        hc.reducer_efficiency / hc.rim
+            * (hc.gear_efficiency * hc.top_gear * (torque - hc.input_damping * w)
+                - hc.output_damping * w_o)
+    };
+    let (dh, dt) = (&t.drives[0], &t.drives[1]);
+    let pulled = |d: &conv_sim::trace::DriveSeries| last(&d.tight_tension) - last(&d.loose_tension);
+    let (f_h, f_t) = (pulled(dh), pulled(dt));
+    let (w_h, w_t) = (last(&dh.motor_speed), last(&dt.motor_speed));
+    let deviation = f_t - share * (f_h + f_t);
+    let explained = share * (head_force(w_t) - head_force(w_h)).abs();
+    let scale = f.resistance + f.lift.abs() + s.take_up.strand_tension();
+    if (deviation.abs() - explained).max(0.0) > STATICS * scale || !deviation.is_finite() {
+        push(
+            out,
+            "AMT clutch shares",
+            format!(
+                "drive `{}` pulls {f_t:.6e} N of {:.6e} N at the end, {:.4} of it; clutch_drive_shares gives {share:.4}; the motors' speeds ({w_h:.6e}, {w_t:.6e} rad/s) explain {explained:.4e} N of the {deviation:.4e} N off it",
+                tail.name,
+                f_h + f_t,
+                f_t / (f_h + f_t)
+            ),
+        );
+    }
+}
+
+/// A gravity take-up's end stops (docs/model.md, "Take-up stops"): the
+/// carriage never passes `travel`; the stop force is >= 0 at every output,
+/// and non-zero only with the carriage at a stop; the built-in stop verdict
+/// fails exactly when a stop force above its limit was recorded, and the
+/// take-up travel verdict (|y| <= travel) holds, the stop being the limit;
+/// the summary counts a hit whenever an output finds the carriage at a
+/// stop. Settled, the loop's length closes: the elements' stretch from rest
+/// is the path the carriage added, `sum (T_j - T_j,rest) / k_j = 2 y` (free
+/// or held; held, that fixes the take-up's tension, and the stop carries
+/// `sign(y) (F_t - 2 T_tu)`).
+fn take_up_stops(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
+    let TakeUp::Gravity { force, travel, .. } = &s.take_up else {
+        return;
+    };
+    let Some(summary) = &r.summary.take_up else {
+        return;
+    };
+    let t = &r.trace;
+    let (y, stop) = (&t.take_up_position, &t.take_up_stop_force);
+    let scale = f.resistance + f.lift.abs() + s.take_up.strand_tension();
+    let travel = travel.si;
+    if travel.is_finite() {
+        let at_stop = |x: f64| (x.abs() - travel).abs() <= 1e-9 * travel;
+        for i in 0..t.len() {
+            if y[i].abs() > travel * (1.0 + 1e-9) {
+                push(
+                    out,
+                    "take-up end stops",
+                    format!(
+                        "the carriage is at {:.6e} m at {:.3} s, past its travel {travel:.6e} m",
+                        y[i], t.time[i]
+                    ),
+                );
+                break;
+            }
+            if stop[i] < -1e-9 * scale || (stop[i] > 0.0 && !at_stop(y[i])) {
+                push(
+                    out,
+                    "take-up end stops",
+                    format!(
+                        "stop force {:.6e} N at {:.3} s with the carriage at {:.6e} m (travel {travel:.6e} m)",
+                        stop[i], t.time[i], y[i]
+                    ),
+                );
+                break;
+            }
+        }
+        let reached = y.iter().any(|&x| at_stop(x));
+        if reached && summary.stops.hits == 0 {
+            push(
+                out,
+                "take-up end stops",
+                "an output finds the carriage at its stop, the summary counts no hit".into(),
+            );
+        }
+        let limit = s.limits.max_take_up_stop_force.si;
+        let recorded = stop.iter().fold(0.0_f64, |m, &x| m.max(x)) > limit;
+        for v in r.verdicts.iter().filter(|v| {
+            v.text
+                .starts_with("the take-up carriage is not held at its end stops")
+        }) {
+            if v.passed == recorded {
+                push(
+                    out,
+                    "take-up end stops",
+                    format!(
+                        "`{}` {} with a largest stop force of {:.6e} N (limit {limit:.6e} N)",
+                        v.text,
+                        if v.passed { "passed" } else { "failed" },
+                        v.value
+                    ),
+                );
+            }
+        }
+        for v in r
+            .verdicts
+            .iter()
+            .filter(|v| v.text.starts_with("take-up travel within its limit") && !v.passed)
+        {
+            push(
+                out,
+                "take-up end stops",
+                format!("`{}` failed with {:.6e} m: the stop is the limit", v.text, v.value),
+            );
+        }
+    }
+    // The loop's length at the end: the same telescoping sum as a fixed
+    // take-up's, with the carriage's path 2 y.
+    let ring = conv_model::ring::discretise(s);
+    let n = ring.len();
+    let tu = ring.take_up_element.unwrap_or(n - 1);
+    let mut rest = vec![0.0; n];
+    rest[tu] = force.si / 2.0;
+    for j in tu + 1..n {
+        rest[j] = rest[j - 1] - ring.nodes[j].gravity_force;
+    }
+    for j in (0..tu).rev() {
+        rest[j] = rest[j + 1] + ring.nodes[j + 1].gravity_force;
+    }
+    let (mut stretch, mut compliance) = (0.0, 0.0);
+    for (j, env) in r.summary.envelope.iter().enumerate() {
+        let k = ring.elements[j].stiffness;
+        stretch += (env.final_value - rest[j]) / k;
+        compliance += 1.0 / k;
+    }
+    let y_end = last(y);
+    let mismatch = (stretch - 2.0 * y_end) / compliance;
+    if mismatch.abs() > STATICS * scale {
+        push(
+            out,
+            "take-up end stops",
+            format!(
+                "the loop's length does not close at the end: the tensions stretch it by {stretch:.6e} m, the carriage at {y_end:.6e} m adds 2 y (a mean tension of {mismatch:.4e} N unaccounted)"
+            ),
+        );
+    }
+    if let Some(at) = summary.stops.held_at_end {
+        let tension = r.summary.envelope[tu].final_value;
+        let expected = at.signum() * (force.si - 2.0 * tension);
+        let last_force = last(stop);
+        if (last_force - expected).abs() > STATICS * scale || expected < -STATICS * scale {
+            push(
+                out,
+                "take-up end stops",
+                format!(
+                    "held at {at:.6e} m at the end with a stop force of {last_force:.6e} N; F_t - 2 T_tu = {:.6e} N - 2 x {tension:.6e} N gives {expected:.6e} N",
+                    force.si
+                ),
+            );
+        }
+    }
 }

@@ -74,10 +74,49 @@ pub fn run_seed(seed: u64) -> Outcome {
             (v, Some(result))
         }
     };
+    let mut violations = violations;
+    if let Some(twin) = conveyor.mistuned() {
+        violations.extend(refused_as_mistuned(&twin));
+    }
     Outcome {
         seed,
         text,
         violations,
         result,
     }
+}
+
+/// A further AMT drive with one gear 3 % off the programme drive's
+/// designed belt speed must be refused by the checker (`conv_model::runnable`,
+/// `conv::model::unsupported`, "the two clutches cannot both lock"), never
+/// simulated: the belt has one speed, and at most one clutch could lock.
+pub fn refused_as_mistuned(twin: &conveyor::Conveyor) -> Vec<Violation> {
+    let text = twin.to_conv();
+    let report = convc::check_source(conv_syntax::SourceFile::new("mistuned.conv", None, &text));
+    let refused = report.diagnostics.iter().any(|d| {
+        d.is_error()
+            && d.code == conv_model::runnable::CODE_UNSUPPORTED
+            && d.message.contains("cannot both lock")
+    });
+    if refused {
+        return Vec::new();
+    }
+    let codes: Vec<String> = report
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| format!("{}: {}", d.code, d.message))
+        .collect();
+    vec![Violation {
+        invariant: "mistuned AMT drive refused",
+        detail: format!(
+            "the further AMT drive's gear {} is 3 % off the programme drive's designed speed, and the checker says {}",
+            twin.further_amt.as_ref().map_or(0, |f| f.mistuned_gear + 1),
+            if codes.is_empty() {
+                "ok".to_string()
+            } else {
+                codes.join("; ")
+            }
+        ),
+    }]
 }
