@@ -408,6 +408,35 @@ fn generated_fixtures_satisfy_every_invariant() {
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 
+/// Open findings of the generator: model bugs found and reported, not yet
+/// fixed, under tests/generated/open (each header gives the seed, what broke,
+/// the expectation and its source). Run with `-- --ignored`; when one is
+/// fixed, move its fixture up to tests/generated, where
+/// `generated_fixtures_satisfy_every_invariant` keeps it fixed.
+#[test]
+#[ignore = "open model findings (take-up stop roots), reported to the lead"]
+fn open_generated_findings_satisfy_every_invariant() {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(generated_fixtures_dir().join("open"))
+        .expect("tests/generated/open exists")
+        .map(|e| e.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "conv"))
+        .collect();
+    paths.sort();
+    let mut failures = Vec::new();
+    for path in &paths {
+        let text = std::fs::read_to_string(path).expect("readable fixture");
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let violations = match run_text(&name, &text) {
+            Err(v) => v,
+            Ok((s, r)) => invariants::check(&s, &r, None),
+        };
+        for v in violations {
+            failures.push(format!("{name}: [{}] {}", v.invariant, v.detail));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
 /// The CI set draws engineering-form cases (issue 10: a belt class and
 /// width, `incline`, `capacity` and `idlers`, a third of them with the
 /// class's `damping_ratio`), so the invariants above run over those inputs
