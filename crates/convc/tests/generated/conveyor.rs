@@ -1306,7 +1306,8 @@ pub fn generate(seed: u64) -> Conveyor {
     // pulley (the chain scaled by f, referred to the motor, as the head's).
     if let Some(f) = &c.further_amt {
         let tail_euler = (f.pulley_friction * f.pulley_wrap_deg.to_radians()).exp();
-        let tail_force = (f.scale / (1.0 + f.scale) * start_force).max(f.scale * synchroniser_force(&c));
+        let tail_force =
+            (f.scale / (1.0 + f.scale) * start_force).max(f.scale * synchroniser_force(&c));
         loose = loose.max(tail_force * (1.0 + margin / (tail_euler - 1.0)));
     }
     c.take_up = if r.chance(0.7) {

@@ -145,7 +145,9 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
         // The stop verdict judges the design (a short travel is drawn to
         // reach its stop); what the model owes is that it fails exactly when
         // a stop force above its limit was recorded (`take_up_stops`).
-        if v.text.starts_with("the take-up carriage is not held at its end stops") {
+        if v.text
+            .starts_with("the take-up carriage is not held at its end stops")
+        {
             continue;
         }
         // A VFD's PI loop cannot follow the end of a start curve, where the
@@ -984,8 +986,10 @@ fn clutch_shares(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation
     if t.drives.len() != 2 {
         return;
     }
-    let (Some(head), Some(tail)) = (s.drives.get(t.drives[0].index), s.drives.get(t.drives[1].index))
-    else {
+    let (Some(head), Some(tail)) = (
+        s.drives.get(t.drives[0].index),
+        s.drives.get(t.drives[1].index),
+    ) else {
         return;
     };
     let (Motor::Induction(m), Some(_), Some(_)) = (&head.motor, &head.clutch, &tail.clutch) else {
@@ -1117,7 +1121,10 @@ fn take_up_stops(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation
             push(
                 out,
                 "take-up end stops",
-                format!("`{}` failed with {:.6e} m: the stop is the limit", v.text, v.value),
+                format!(
+                    "`{}` failed with {:.6e} m: the stop is the limit",
+                    v.text, v.value
+                ),
             );
         }
     }
