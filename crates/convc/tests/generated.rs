@@ -484,3 +484,55 @@ fn generated_cases_cover_the_engineering_inputs() {
     let q_b = seg.mass.si / seg.length.expect("a length").si;
     assert!((q_b / loaded.segments[0].belt - 1.0).abs() < 1e-6, "{q_b}");
 }
+
+/// The CI set draws further AMT drives (issue 8), each with its mistuned
+/// twin, and short gravity take-up travels (issue 10), so the invariants of
+/// docs/validation.md ("AMT clutch shares", "mistuned AMT drive refused",
+/// "take-up end stops") run in every `cargo test`; a further drive's designed
+/// belt speed is the head's in every gear, `n r_t / (i_g,t i_r,t)` against
+/// `n r_d / (i_g i_r)` (the same rated speed n), to roundoff in the drawn
+/// values (the text's 7 digits then keep it within 1e-6, and every such run
+/// passing `runnable`'s 1 % shows it), and the twin's gear is 3 % off.
+#[test]
+fn generated_cases_cover_further_amt_drives_and_short_travels() {
+    let cases: Vec<conveyor::Conveyor> = (FIRST_SEED..FIRST_SEED + CI_CASES)
+        .map(conveyor::generate)
+        .collect();
+    let further: Vec<&conveyor::Conveyor> =
+        cases.iter().filter(|c| c.further_amt.is_some()).collect();
+    let short = cases
+        .iter()
+        .filter(|c| {
+            matches!(
+                c.take_up,
+                conveyor::TakeUpSpec::Gravity {
+                    travel: Some(_),
+                    ..
+                }
+            )
+        })
+        .count();
+    assert!(
+        further.len() >= 10 && short >= 8,
+        "{} further AMT drives, {short} short travels",
+        further.len()
+    );
+    for c in &further {
+        let f = c.further_amt.as_ref().unwrap();
+        let head = c.gearbox.as_ref().unwrap();
+        for (i_g, i_g_t) in head.gears.iter().zip(&f.gearbox.gears) {
+            let head_speed = c.pulley_radius / (i_g * c.reducer_ratio);
+            let tail_speed = f.pulley_radius / (i_g_t * f.reducer_ratio);
+            assert!(
+                (tail_speed / head_speed - 1.0).abs() < 1e-12,
+                "seed {}: {tail_speed} against {head_speed}",
+                c.seed
+            );
+        }
+        let twin = c.mistuned().expect("a twin");
+        let off = twin.further_amt.as_ref().unwrap();
+        let k = off.mistuned_gear;
+        let ratio = off.gearbox.gears[k] / f.gearbox.gears[k];
+        assert!((ratio - 1.03).abs() < 1e-12 || (ratio - 0.97).abs() < 1e-12);
+    }
+}
