@@ -82,6 +82,25 @@ fn generated_scenarios_satisfy_every_invariant() {
         .filter(|(needle, _)| o.text.contains(needle))
         .map(|(_, tag)| *tag)
         .collect::<String>();
+        // And of the further AMT drive and the short take-up travel.
+        let tail_amt = if o.text.matches("gearbox amt").count() == 2 {
+            " [tail AMT]"
+        } else {
+            ""
+        };
+        let short_travel = match o.result.as_ref().and_then(|r| r.summary.take_up.as_ref()) {
+            Some(t) if o.text.contains("take_up gravity") && o.text.contains("   travel = ") => {
+                if t.stops.held_at_end.is_some() {
+                    " [short travel, held at end]"
+                } else if t.stops.hits > 0 {
+                    " [short travel, stop hit]"
+                } else {
+                    " [short travel, stop not reached]"
+                }
+            }
+            _ => "",
+        };
+        let features = format!("{features}{tail_amt}{short_travel}");
         println!(
             "seed {seed}: {} violation(s), {:.2} s, energy residual {residual:.2e} of the gross flow{features}",
             o.violations.len(),
@@ -389,6 +408,35 @@ fn generated_fixtures_satisfy_every_invariant() {
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 
+/// Open findings of the generator: model bugs found and reported, not yet
+/// fixed, under tests/generated/open (each header gives the seed, what broke,
+/// the expectation and its source). Run with `-- --ignored`; when one is
+/// fixed, move its fixture up to tests/generated, where
+/// `generated_fixtures_satisfy_every_invariant` keeps it fixed.
+#[test]
+#[ignore = "open model findings (take-up stop roots), reported to the lead"]
+fn open_generated_findings_satisfy_every_invariant() {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(generated_fixtures_dir().join("open"))
+        .expect("tests/generated/open exists")
+        .map(|e| e.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "conv"))
+        .collect();
+    paths.sort();
+    let mut failures = Vec::new();
+    for path in &paths {
+        let text = std::fs::read_to_string(path).expect("readable fixture");
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let violations = match run_text(&name, &text) {
+            Err(v) => v,
+            Ok((s, r)) => invariants::check(&s, &r, None),
+        };
+        for v in violations {
+            failures.push(format!("{name}: [{}] {}", v.invariant, v.detail));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
 /// The CI set draws engineering-form cases (issue 10: a belt class and
 /// width, `incline`, `capacity` and `idlers`, a third of them with the
 /// class's `damping_ratio`), so the invariants above run over those inputs
@@ -435,4 +483,56 @@ fn generated_cases_cover_the_engineering_inputs() {
     let seg = scenario.belt.segments().next().expect("a segment");
     let q_b = seg.mass.si / seg.length.expect("a length").si;
     assert!((q_b / loaded.segments[0].belt - 1.0).abs() < 1e-6, "{q_b}");
+}
+
+/// The CI set draws further AMT drives (issue 8), each with its mistuned
+/// twin, and short gravity take-up travels (issue 10), so the invariants of
+/// docs/validation.md ("AMT clutch shares", "mistuned AMT drive refused",
+/// "take-up end stops") run in every `cargo test`; a further drive's designed
+/// belt speed is the head's in every gear, `n r_t / (i_g,t i_r,t)` against
+/// `n r_d / (i_g i_r)` (the same rated speed n), to roundoff in the drawn
+/// values (the text's 7 digits then keep it within 1e-6, and every such run
+/// passing `runnable`'s 1 % shows it), and the twin's gear is 3 % off.
+#[test]
+fn generated_cases_cover_further_amt_drives_and_short_travels() {
+    let cases: Vec<conveyor::Conveyor> = (FIRST_SEED..FIRST_SEED + CI_CASES)
+        .map(conveyor::generate)
+        .collect();
+    let further: Vec<&conveyor::Conveyor> =
+        cases.iter().filter(|c| c.further_amt.is_some()).collect();
+    let short = cases
+        .iter()
+        .filter(|c| {
+            matches!(
+                c.take_up,
+                conveyor::TakeUpSpec::Gravity {
+                    travel: Some(_),
+                    ..
+                }
+            )
+        })
+        .count();
+    assert!(
+        further.len() >= 10 && short >= 8,
+        "{} further AMT drives, {short} short travels",
+        further.len()
+    );
+    for c in &further {
+        let f = c.further_amt.as_ref().unwrap();
+        let head = c.gearbox.as_ref().unwrap();
+        for (i_g, i_g_t) in head.gears.iter().zip(&f.gearbox.gears) {
+            let head_speed = c.pulley_radius / (i_g * c.reducer_ratio);
+            let tail_speed = f.pulley_radius / (i_g_t * f.reducer_ratio);
+            assert!(
+                (tail_speed / head_speed - 1.0).abs() < 1e-12,
+                "seed {}: {tail_speed} against {head_speed}",
+                c.seed
+            );
+        }
+        let twin = c.mistuned().expect("a twin");
+        let off = twin.further_amt.as_ref().unwrap();
+        let k = off.mistuned_gear;
+        let ratio = off.gearbox.gears[k] / f.gearbox.gears[k];
+        assert!((ratio - 1.03).abs() < 1e-12 || (ratio - 0.97).abs() < 1e-12);
+    }
 }
