@@ -83,6 +83,7 @@ fn the_other_examples_are_clean() {
         "examples/two-drives/head-tail-amt.conv",
         "examples/stops/coast-stop.conv",
         "examples/stops/emergency-stop.conv",
+        "examples/stops/emergency-stop-3km.conv",
         "examples/stops/incline-holdback.conv",
         "examples/stops/incline-runback.conv",
     ] {

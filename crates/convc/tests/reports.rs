@@ -23,6 +23,7 @@ const SIMULATED: &[&str] = &[
     "examples/variants/winch-take-up.conv",
     "examples/stops/coast-stop.conv",
     "examples/stops/emergency-stop.conv",
+    "examples/stops/emergency-stop-3km.conv",
     "examples/stops/incline-holdback.conv",
     "examples/stops/incline-runback.conv",
 ];
