@@ -218,6 +218,48 @@ fn slip_margin_of_the_papers_own_parameters() {
 }
 
 #[test]
+fn a_pulley_holding_a_downhill_belt_back_is_judged_on_its_arriving_side() {
+    // tests/fixtures/design/pulley_slip_downhill_holding_back.conv in steady
+    // running: F_f = 25.50 kN, F_lift = -78.26 kN, a = 0, the take-up holds
+    // the leaving side at 60 kN. By hand: F_1 - F_2 = -52.76 kN, so the
+    // arriving side F_1 = 7.24 kN is the slack one; e^(0.35 x 7 pi / 6) - 1
+    // = e^1.282817 - 1 = 2.606786, capacity 7.24 x 2.606786 = 18.8731 kN,
+    // margin 18.8731 / 52.76 = 0.357717; mu_min = ln(60 / 7.24) / (7 pi / 6)
+    // = 2.114721 / 3.665191 = 0.576975. The least loose side for margin 1:
+    // the arriving side must reach 52.76 / 2.606786 = 20.2395 kN, so the
+    // leaving side 20.2395 + 52.76 = 72.9995 kN.
+    let wrap = 7.0 * PI / 6.0;
+    let b = pulley_slip::SlipBudget {
+        loose: 60_000.0,
+        strand: 60_000.0,
+        resistance: 25_500.0,
+        lift: -78_260.0,
+        mass: 119_400.0,
+        accel: 0.0,
+        friction: 0.35,
+        wrap,
+        share: 1.0,
+    };
+    assert!(close(b.drive_force(), -52_760.0, 1e-12));
+    assert!(close(b.slack_side(), 7_240.0, 1e-9));
+    assert!(close(b.capacity(), 18_873.1, 1e-5));
+    assert!(close(b.margin(), 0.357_717, 1e-5));
+    assert!(close(b.mu_min(), 0.576_975, 1e-5));
+    assert!(close(b.loose_for_margin(1.0), 72_999.5, 1e-5));
+    // At mu_min and at that loose side the pulley just holds.
+    let at_min = pulley_slip::SlipBudget {
+        friction: b.mu_min(),
+        ..b
+    };
+    assert!(close(at_min.margin(), 1.0, 1e-12));
+    let raised = pulley_slip::SlipBudget {
+        loose: b.loose_for_margin(1.0),
+        ..b
+    };
+    assert!(close(raised.margin(), 1.0, 1e-12));
+}
+
+#[test]
 fn pulley_slip_warns_of_the_resolved_scenario_at_mu_035() {
     let f = paper_resolved();
     let diags = pulley_slip::check(&f.s);

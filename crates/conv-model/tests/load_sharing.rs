@@ -306,10 +306,12 @@ fn a_delayed_follower_leaves_the_head_everything_until_it_starts() {
     let expected = STRAND * ((0.1 * PI).exp() - 1.0) / (belt_force() + CHAIN_OWN);
     assert!(close(head.budget.margin(), expected, 1e-9));
     // The moments around the tail's switch-on are judged too: just before
-    // 20 s (tail off) and at 20 s (tail on), besides the peak.
+    // 20 s (tail off) and at 20 s (tail on), besides the peak and steady
+    // running after the start (where a downhill belt is held back hardest).
     let points = pulley_slip::judged_points(&s);
-    assert_eq!(points.len(), 3);
-    assert!(points[1].0.time < 20.0 && points[2].0.time == 20.0);
+    assert_eq!(points.len(), 4);
+    assert!(points[1].0.accel == 0.0 && points[1].0.time.is_infinite());
+    assert!(points[2].0.time < 20.0 && points[3].0.time == 20.0);
 }
 
 #[test]

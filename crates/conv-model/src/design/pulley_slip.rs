@@ -88,15 +88,26 @@ impl SlipBudget {
         self.loose + self.drive_force()
     }
 
-    /// F_dmax = F_2 (e^(mu alpha) - 1), N.
-    pub fn capacity(&self) -> f64 {
-        euler_eytelwein_capacity(self.friction, self.wrap, self.loose.max(0.0))
+    /// The slacker of the pulley's two sides, N: the side leaving the
+    /// pulley (`loose`) while the drive pulls, the side arriving while it
+    /// holds the belt back (a downhill conveyor, `drive_force() < 0`): then
+    /// the pulley brakes the belt and the arriving side is the slack one.
+    pub fn slack_side(&self) -> f64 {
+        self.loose.min(self.tight())
     }
 
-    /// F_dmax / (F_1 - F_2); infinite when the start needs no drive force.
+    /// F_dmax = F_slack (e^(mu alpha) - 1), N: what friction can transmit
+    /// either way.
+    pub fn capacity(&self) -> f64 {
+        euler_eytelwein_capacity(self.friction, self.wrap, self.slack_side().max(0.0))
+    }
+
+    /// F_dmax / |F_1 - F_2|; infinite when the belt needs no force from this
+    /// pulley. A pulley that holds a downhill belt back is judged like one
+    /// that drives: friction must transmit the force either way.
     pub fn margin(&self) -> f64 {
-        let need = self.drive_force();
-        if need <= 0.0 {
+        let need = self.drive_force().abs();
+        if need == 0.0 {
             f64::INFINITY
         } else {
             self.capacity() / need
@@ -112,25 +123,32 @@ impl SlipBudget {
     /// The least friction coefficient that gives `margin`:
     /// ln(1 + margin (F_1 - F_2) / F_2) / alpha.
     pub fn mu_for_margin(&self, margin: f64) -> f64 {
-        let need = self.drive_force().max(0.0);
+        let need = self.drive_force().abs();
+        let slack = self.slack_side();
         if need == 0.0 {
             0.0
-        } else if self.loose <= 0.0 || self.wrap <= 0.0 {
+        } else if slack <= 0.0 || self.wrap <= 0.0 {
             f64::INFINITY
         } else {
-            (1.0 + margin * need / self.loose).ln() / self.wrap
+            (1.0 + margin * need / slack).ln() / self.wrap
         }
     }
 
     /// The least loose-side tension that gives `margin` at this friction:
-    /// margin (F_1 - F_2) / (e^(mu alpha) - 1), N.
+    /// margin (F_1 - F_2) / (e^(mu alpha) - 1), N, while the drive pulls;
+    /// while it holds the belt back the arriving side is the slack one and
+    /// lies `|F_1 - F_2|` below the loose side, which must be that much
+    /// higher.
     pub fn loose_for_margin(&self, margin: f64) -> f64 {
-        // The capacity per newton of loose-side tension, e^(mu alpha) - 1.
+        // The capacity per newton of slack-side tension, e^(mu alpha) - 1.
         let e = euler_eytelwein_capacity(self.friction, self.wrap, 1.0);
+        let need = self.drive_force();
         if e <= 0.0 {
             f64::INFINITY
+        } else if need >= 0.0 {
+            margin * need / e
         } else {
-            margin * self.drive_force().max(0.0) / e
+            margin * -need / e - need
         }
     }
 
@@ -256,6 +274,24 @@ pub fn judged_points(s: &Scenario) -> Vec<(OperatingPoint, PeakSource)> {
                 },
             ));
         }
+    }
+    // Steady running at the programme's final speed: where a downhill belt
+    // needs the most holding back (no acceleration helps the pulley), and
+    // for a driving belt never the least margin, so the peak stays the
+    // judged moment there.
+    if let Some(point) = load_sharing::settled_point(s) {
+        let span = match &s.start {
+            Start::Segmented(seg) => seg.span,
+            Start::Curve(c) => c.target_speed.span,
+        };
+        points.push((
+            point,
+            PeakSource {
+                what: "steady running after the start".to_string(),
+                span,
+                is_peak: false,
+            },
+        ));
     }
     if s.drives.len() < 2 {
         return points;
@@ -453,12 +489,17 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
     let slips = margin < 1.0;
     let message = if slips {
         format!(
-            "drive `{}` would slip at the {}: slip margin {} (the pulley holds {} of the {} needed)",
+            "drive `{}` would slip at the {}: slip margin {} (the pulley holds {} of the {} needed{})",
             d.name,
             source.moment(),
             num(margin, 3),
             kn(b.capacity()),
-            kn(b.drive_force())
+            kn(b.drive_force().abs()),
+            if b.drive_force() < 0.0 {
+                " to hold the belt back"
+            } else {
+                ""
+            }
         )
     } else {
         format!(
@@ -470,15 +511,21 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
         )
     };
     let mu_min = b.mu_min();
+    // Holding a downhill belt back, the pulley needs most in steady running:
+    // a gentler start does not help, a brake or a second drive does.
+    let holding_back = b.drive_force() < 0.0;
     let mu_text = if mu_min.is_finite() {
         format!(
             "the least friction coefficient that holds is mu = {}",
             num(mu_min, 3)
         )
+    } else if holding_back {
+        "no friction coefficient holds without tension on the arriving (slack) side".to_string()
     } else {
         "no friction coefficient holds without loose-side tension".to_string()
     };
     let lengthen = match &s.start {
+        _ if holding_back => "share the holding back with a further drive".to_string(),
         Start::Segmented(_) if source.is_peak => format!("lengthen {}'s ramp", source.what),
         _ => "lengthen the start".to_string(),
     };
@@ -502,7 +549,8 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
         String::new()
     };
     let help = format!(
-        "{mu_text} (ln(F_1/F_2)/alpha); for margin {} use mu >= {} (lagging), raise the loose-side tension to {} ({raise}), or {lengthen}{low_mu}",
+        "{mu_text} ({}/alpha); for margin {} use mu >= {} (lagging), raise the loose-side tension to {} ({raise}), or {lengthen}{low_mu}",
+        if holding_back { "ln(F_2/F_1)" } else { "ln(F_1/F_2)" },
         num(limit.si, 3),
         num(b.mu_for_margin(limit.si), 3),
         kn(b.loose_for_margin(limit.si)),
@@ -533,6 +581,11 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
             source.span,
             if source.is_peak {
                 format!("{} sets the peak {}", source.what, accel(b.accel))
+            } else if b.accel == 0.0 && holding_back {
+                format!(
+                    "{}: the belt runs at its final speed, held back",
+                    source.what
+                )
             } else {
                 format!("the start's acceleration is {} then", accel(b.accel))
             },
@@ -554,8 +607,14 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
     if b.lift != 0.0 {
         note.push_str(&format!("F_lift = {}, ", kn(b.lift)));
     }
+    let capacity_text = if holding_back {
+        // F_1 - F_2 < 0: the arriving side is the slack one.
+        "holding the belt back, F_1 is the slack side; capacity F_1 (e^(mu alpha) - 1)"
+    } else {
+        "capacity F_2 (e^(mu alpha) - 1)"
+    };
     note.push_str(&format!(
-        "F_1 = {}, mu = {}, alpha = {} rad; capacity F_2 (e^(mu alpha) - 1) = {}, margin = {}, mu_min = {}",
+        "F_1 = {}, mu = {}, alpha = {} rad; {capacity_text} = {}, margin = {}, mu_min = {}",
         kn(b.tight()),
         num(b.friction, 3),
         sig(b.wrap, 4),
