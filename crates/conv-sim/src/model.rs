@@ -319,6 +319,10 @@ pub struct Model {
     /// (`+travel` or `-travel`), m; `None` while it moves freely. A discrete
     /// state like `mode`, changed only at the take-up root (`take_up.rs`).
     pub take_up_stop: Option<f64>,
+    /// The end stop a free carriage was let go at (or touched and left),
+    /// m, until the run sees it inside its travel: while set, the take-up
+    /// root is `take_up::leaving_root`, which does not start at zero.
+    pub take_up_left: Option<f64>,
     pub mode: Mode,
     /// Per element, N/m and N*s/m.
     pub stiffness: Vec<f64>,
@@ -674,6 +678,7 @@ impl Model {
             programme,
             take_up,
             take_up_stop: None,
+            take_up_left: None,
             mode,
             stiffness,
             damping,

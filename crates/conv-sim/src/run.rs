@@ -181,6 +181,12 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         next_output += 1;
                         progress(t);
                     }
+                    // A carriage let go at its stop and now inside its travel
+                    // goes back to the ordinary stop root (`take_up.rs`).
+                    let y = solver.y().to_vec();
+                    if crate::take_up::leave_stop_if_inside(solver.system_mut(), &y) {
+                        restart(&mut solver, &mut stats, t, &y, phase.end).map_err(fail)?;
+                    }
                 }
                 Step::Root { t, roots } => {
                     let mut y = solver.y().to_vec();
@@ -253,7 +259,16 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                             recorder.note_take_up(t, event);
                             take_up_changed = true;
                         }
+                    } else {
+                        // A carriage let go at its stop and now inside its
+                        // travel: the ordinary root, from a restart.
+                        take_up_changed = crate::take_up::leave_stop_if_inside(model, &y);
                     }
+                    // A take-up root rising from zero is no event, but it may
+                    // read zero again a roundoff step later ("root found at
+                    // and very near t"): a restart sets it aside, as for a
+                    // clutch root below.
+                    take_up_changed |= roots[ROOT_TAKE_UP] > 0;
                     let mut changed = false;
                     let mut rising = false;
                     // Every drive's clutch: only a root function falling

@@ -15,6 +15,25 @@
 //! carriage is let go when that force falls through zero (the belt lets it
 //! go): the same root, now `F_stop`. Held or free, the root function is
 //! positive between events, so CVODE finds each change as a zero crossing.
+//!
+//! A carriage let go at a stop (or touching it and leaving at once) is at
+//! the stop, at rest: `travel - |y|` is exactly zero there, and CVODE sets a
+//! root function that starts at exactly zero aside until it leaves zero,
+//! then takes its sign as it finds it. If the force turns back before the
+//! carriage has moved in, that sign is negative and the carriage passes its
+//! stop with no crossing ever reported (the generator's seed 7231). So until
+//! the run sees the carriage inside its travel (`leave_stop_if_inside`), the
+//! free carriage's root is `leaving_root`,
+//!
+//! ```text
+//! g = max(travel - sign(y_stop) y,  -travel F_stop / F_t)
+//! ```
+//!
+//! (`F_stop` the force the stop would carry, `sign(y_stop) (F_t - 2 T_tu)`,
+//! negative once let go; scaled by `travel / F_t` to metres). It is
+//! positive at the release (the force is already past zero where CVODE
+//! places the root), and it reaches zero only with the carriage at or beyond
+//! the stop and the force pressing it on: a hit, whichever comes first.
 
 use crate::model::{Model, TakeUpModel};
 
@@ -26,11 +45,41 @@ pub fn root(model: &Model, y: &[f64]) -> f64 {
     else {
         return 1.0;
     };
-    match model.take_up_stop {
-        Some(_) => stop_force(model, y),
-        None if travel.is_finite() => travel - y[cy].abs(),
-        None => 1.0,
+    match (model.take_up_stop, model.take_up_left) {
+        (Some(_), _) => stop_force(model, y),
+        (None, Some(left)) if travel.is_finite() => leaving_root(model, y, left),
+        (None, None) if travel.is_finite() => travel - y[cy].abs(),
+        _ => 1.0,
     }
+}
+
+/// The free carriage's root while it leaves the stop `left` (m): `max(travel
+/// - sign(left) y, -travel F_stop / F_t)`, with `F_stop` the force that stop
+/// would carry (module docs). 1 without a gravity carriage.
+pub fn leaving_root(model: &Model, y: &[f64], left: f64) -> f64 {
+    let (Some((cy, _)), TakeUpModel::Gravity { travel, element, force, .. }) =
+        (model.layout.carriage, model.take_up)
+    else {
+        return 1.0;
+    };
+    let pressing = left.signum() * (force - 2.0 * model.element_tension(y, element));
+    (travel - left.signum() * y[cy]).max(-travel * pressing / force)
+}
+
+/// Ends the leaving root once the carriage is inside its travel (`travel -
+/// |y| > 0`, so the ordinary root starts away from zero). Returns whether it
+/// did: the run then restarts the solver, whose root functions changed.
+pub fn leave_stop_if_inside(model: &mut Model, y: &[f64]) -> bool {
+    let (Some(_), Some((cy, _)), TakeUpModel::Gravity { travel, .. }) =
+        (model.take_up_left, model.layout.carriage, model.take_up)
+    else {
+        return false;
+    };
+    if model.take_up_stop.is_some() || travel - y[cy].abs() <= 0.0 {
+        return false;
+    }
+    model.take_up_left = None;
+    true
 }
 
 /// The force on the end stop the carriage is held at, N (0 while it is
@@ -68,6 +117,7 @@ pub fn apply(model: &mut Model, y: &mut [f64]) -> Option<(StopEvent, f64)> {
     };
     if let Some(stop) = model.take_up_stop {
         model.take_up_stop = None;
+        model.take_up_left = Some(stop);
         return Some((StopEvent::Released { stop }, 0.0));
     }
     if !travel.is_finite() {
@@ -78,10 +128,12 @@ pub fn apply(model: &mut Model, y: &mut [f64]) -> Option<(StopEvent, f64)> {
     y[cy] = stop;
     y[cv] = 0.0;
     model.take_up_stop = Some(stop);
+    model.take_up_left = None;
     if stop_force(model, y) > 0.0 {
         Some((StopEvent::Held { stop }, energy))
     } else {
         model.take_up_stop = None;
+        model.take_up_left = Some(stop);
         Some((StopEvent::Touched { stop }, energy))
     }
 }
