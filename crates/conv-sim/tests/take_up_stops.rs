@@ -122,3 +122,45 @@ fn the_example_carriage_is_let_go_and_settles_at_the_free_running_travel() {
     assert!(r.verdicts.iter().all(|v| v.passed), "{:?}", r.verdicts);
     assert!(r.summary.energy.relative_residual.abs() <= 1e-3);
 }
+
+/// A carriage whose travel is exactly where the free running statics settle
+/// it: running, the stop force `F_t - 2 T_tu` at `+travel` is zero, so the
+/// belt's oscillations about that state hold the carriage and let it go
+/// again and again, the force turning back as soon as it is let go. The
+/// generator's seed 7231 (tests/generated): there the free root `travel -
+/// |y|` started at exactly zero after a release, CVODE set it aside and took
+/// it back negative, and the carriage ran out to 11 times its travel. By
+/// statics it can end only at its travel (held, or free at the point the free
+/// statics give, which is the same); it must never pass it.
+#[test]
+fn a_carriage_let_go_where_the_force_turns_back_never_passes_its_stop() {
+    let mut s = common::load_scenario("../../examples/variants/short-take-up.conv");
+    let ring = ring::discretise(&s);
+    let free = statics::running_tensions(&ring, &s.take_up, 0.0);
+    let settled = statics::take_up_travel(&ring, &s.take_up, &free);
+    assert!(settled > 0.0, "{settled} m");
+    let TakeUp::Gravity { travel, .. } = &mut s.take_up else {
+        panic!("a gravity take-up")
+    };
+    *travel = common::v(settled);
+    s.limits.max_take_up_stop_force = common::v(1e9);
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let worst = r
+        .trace
+        .take_up_position
+        .iter()
+        .fold(0.0_f64, |m, y| m.max(y.abs()));
+    assert!(
+        worst <= settled * (1.0 + 1e-9),
+        "the carriage reached {worst} m, its stop is at {settled} m"
+    );
+    let stops = &r.summary.take_up.as_ref().expect("take-up").stops;
+    assert!(stops.hits >= 1, "{stops:?}");
+    let last = r.trace.take_up_position.last().copied().unwrap_or(f64::NAN);
+    assert!(
+        (last - settled).abs() <= 0.02 * settled,
+        "final travel {last} m, statics {settled} m"
+    );
+    let e = &r.summary.energy;
+    assert!(e.relative_residual.abs() <= 1e-3 && e.events >= 0.0, "{e:?}");
+}
