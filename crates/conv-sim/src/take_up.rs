@@ -57,8 +57,15 @@ pub fn root(model: &Model, y: &[f64]) -> f64 {
 /// - sign(left) y, -travel F_stop / F_t)`, with `F_stop` the force that stop
 /// would carry (module docs). 1 without a gravity carriage.
 pub fn leaving_root(model: &Model, y: &[f64], left: f64) -> f64 {
-    let (Some((cy, _)), TakeUpModel::Gravity { travel, element, force, .. }) =
-        (model.layout.carriage, model.take_up)
+    let (
+        Some((cy, _)),
+        TakeUpModel::Gravity {
+            travel,
+            element,
+            force,
+            ..
+        },
+    ) = (model.layout.carriage, model.take_up)
     else {
         return 1.0;
     };

@@ -126,12 +126,12 @@ fn the_example_carriage_is_let_go_and_settles_at_the_free_running_travel() {
 /// A carriage whose travel is exactly where the free running statics settle
 /// it: running, the stop force `F_t - 2 T_tu` at `+travel` is zero, so the
 /// belt's oscillations about that state hold the carriage and let it go
-/// again and again, the force turning back as soon as it is let go. The
-/// generator's seed 7231 (tests/generated): there the free root `travel -
-/// |y|` started at exactly zero after a release, CVODE set it aside and took
-/// it back negative, and the carriage ran out to 11 times its travel. By
-/// statics it can end only at its travel (held, or free at the point the free
-/// statics give, which is the same); it must never pass it.
+/// again and again, the force turning back as soon as it is let go (the
+/// situation of the generator's seed 7231, whose own fixture is in
+/// tests/generated; this smaller case ran right before the fix too, the
+/// state-level test below is the one that pins the fix). By statics it can
+/// end only at its travel (held, or free at the point the free statics give,
+/// which is the same); it must never pass it.
 #[test]
 fn a_carriage_let_go_where_the_force_turns_back_never_passes_its_stop() {
     let mut s = common::load_scenario("../../examples/variants/short-take-up.conv");
@@ -162,5 +162,69 @@ fn a_carriage_let_go_where_the_force_turns_back_never_passes_its_stop() {
         "final travel {last} m, statics {settled} m"
     );
     let e = &r.summary.energy;
-    assert!(e.relative_residual.abs() <= 1e-3 && e.events >= 0.0, "{e:?}");
+    assert!(
+        e.relative_residual.abs() <= 1e-3 && e.events >= 0.0,
+        "{e:?}"
+    );
+}
+
+/// The mechanism of seed 7231 at one state: a carriage held at `+travel`
+/// whose strands pull harder than the counterweight (`2 T_tu > F_t`, the
+/// stop force negative) is let go at the stop, at rest, where `travel - |y|`
+/// is exactly zero. CVODE sets a root function that is zero at the start of
+/// an integration aside and takes it back with whatever sign it finds, so
+/// the root after the release must be nonzero: by the leaving root of
+/// docs/model.md it is `max(0, travel (2 T_tu - F_t) / F_t) > 0`.
+#[test]
+fn a_carriage_let_go_at_its_stop_has_a_root_that_does_not_start_at_zero() {
+    use conv_sim::model::{Model, TakeUpModel};
+    let s = common::load_scenario("../../examples/variants/short-take-up.conv");
+    let mut model = Model::new(&s).expect("a model");
+    let (
+        Some((cy, cv)),
+        TakeUpModel::Gravity {
+            element,
+            force,
+            travel,
+            ..
+        },
+    ) = (model.layout.carriage, model.take_up)
+    else {
+        panic!("a gravity carriage")
+    };
+    let mut y = model.initial_state();
+    // At rest the strands carry the counterweight (2 T_tu = F_t); moved out
+    // to the stop with the belt still, the take-up element is stretched
+    // further by 2 travel, so the strands pull it back off the stop.
+    y[cy] = travel;
+    y[cv] = 0.0;
+    let tension = model.element_tension(&y, element);
+    assert!(
+        2.0 * tension > force,
+        "2 T = {} N, F_t = {force} N",
+        2.0 * tension
+    );
+    model.take_up_stop = Some(travel);
+    assert!(
+        conv_sim::take_up::root(&model, &y) < 0.0,
+        "the release root"
+    );
+    let (event, energy) = conv_sim::take_up::apply(&mut model, &mut y).expect("an event");
+    assert_eq!(
+        event,
+        conv_sim::take_up::StopEvent::Released { stop: travel }
+    );
+    assert_eq!(energy, 0.0);
+    assert_eq!(y[cy], travel, "let go from the stop");
+    let expected = travel * (2.0 * tension - force) / force;
+    let root = conv_sim::take_up::root(&model, &y);
+    assert!(
+        root > 0.0 && (root - expected).abs() <= 1e-12 * expected,
+        "root {root} m, expected {expected} m"
+    );
+    // Moved in (the belt unchanged), the carriage is inside its travel: the
+    // ordinary root `travel - |y|` takes over, away from zero.
+    y[cy] = 0.5 * travel;
+    assert!(conv_sim::take_up::leave_stop_if_inside(&mut model, &y));
+    assert_eq!(conv_sim::take_up::root(&model, &y), 0.5 * travel);
 }
