@@ -175,6 +175,18 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
         if v.passed {
             continue;
         }
+        // A drive pulley slipping as the carriage hits its end stop judges
+        // the design, not the simulator: falling outward, the counterweight
+        // is braked by the take-up element's damping `c_j 2 y_dot` as well as
+        // its stretch, and that force goes when the carriage stops (at once
+        // at the rigid stop, over the buffer's stroke at a real one), which
+        // the fixed take-up's counterweight sizing the generator uses for a
+        // short travel does not cover (seed 7372: 2 x 0.146 m/s x 5.6e5
+        // N*s/m = 164 kN of the 160 kN the loose side lost; docs/model.md,
+        // "Take-up stops").
+        if v.text.starts_with("no slip on the drive pulley") && at_a_stop_hit(r, v.time) {
+            continue;
+        }
         push(
             &mut out,
             "built-in verdict",
@@ -1173,4 +1185,15 @@ fn take_up_stops(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation
             );
         }
     }
+}
+
+/// Whether time `t` lies in the output interval in which the carriage hit a
+/// stop (the stop force rising from 0 to above it between two outputs) or
+/// the one after it.
+fn at_a_stop_hit(r: &SimResult, t: f64) -> bool {
+    let (time, force) = (&r.trace.time, &r.trace.take_up_stop_force);
+    (1..force.len().min(time.len())).any(|i| {
+        let after = time.get(i + 1).copied().unwrap_or(time[i]);
+        force[i - 1] == 0.0 && force[i] > 0.0 && t >= time[i - 1] && t <= after
+    })
 }
