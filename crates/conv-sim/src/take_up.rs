@@ -53,9 +53,9 @@ pub fn root(model: &Model, y: &[f64]) -> f64 {
     }
 }
 
-/// The free carriage's root while it leaves the stop `left` (m): `max(travel
-/// - sign(left) y, -travel F_stop / F_t)`, with `F_stop` the force that stop
-/// would carry (module docs). 1 without a gravity carriage.
+/// The free carriage's root while it leaves the stop `left` (m):
+/// `max(travel - sign(left) y, -travel F_stop / F_t)`, with `F_stop` the
+/// force that stop would carry (module docs). 1 without a gravity carriage.
 pub fn leaving_root(model: &Model, y: &[f64], left: f64) -> f64 {
     let (
         Some((cy, _)),
