@@ -519,6 +519,7 @@ fn enter_phase_of(model: &mut Model, k: usize, phase: &Phase, y: &mut [f64]) -> 
     let before = model.drive_now_of(k, t, y);
     let mut energy = 0.0;
     let old_gear = model.mode_of(k).gear;
+    let old_phase = model.mode_of(k).phase;
     let clutch = model.drive_params(k).clutch.clone();
     // The synchroniser acts on the input shaft and the output side, not on
     // the motor: a clutch still locked
@@ -590,29 +591,45 @@ fn enter_phase_of(model: &mut Model, k: usize, phase: &Phase, y: &mut [f64]) -> 
             let motor_inertia = model.drive_params(k).motor_inertia;
             let plan = model.programme.steps[phase.step.min(model.programme.steps.len() - 1)];
             let mode = model.mode_mut(k);
-            mode.closing_accel = 0.0;
-            mode.closing_feedback = None;
-            if !mode.locked && mode.gear.is_some() {
-                // Close the remaining slip at a constant output acceleration
-                // over half the hold (a quarter of the ramp when there is no
-                // hold), so that the clutch locks gently.
-                let closing_time = crate::model::slip_closing_time(&plan);
-                let slip = (before.motor_speed - y[b.input_speed]) / mode.ratio;
-                mode.closing_accel = slip.max(0.0) / closing_time;
-                if motor_inertia > 0.0 && slip > 0.0 {
-                    // A motor with rotor inertia does not stay at the speed
-                    // it had at the hold's start: relieved of the ramp's
-                    // torque it speeds up (a VFD's speed loop even
-                    // overshoots), so a constant acceleration planned from
-                    // the slip at the start falls short. The TCU closes the
-                    // slip it measures instead, by the same time; aiming a
-                    // tenth of the initial slip beyond zero makes the slip
-                    // cross zero (the lock root) rather than creep towards it.
-                    mode.closing_feedback = Some(crate::model::SlipClosing {
-                        end: t + closing_time,
-                        shortest: closing_time / 10.0,
-                        bias: 0.25 * slip * mode.ratio,
-                    });
+            // A clutch still slipping when the last hold ends into the run
+            // keeps the hold's slip-closing law (its end and its bias): the
+            // run is the same step in the same gear, and the TCU goes on
+            // closing the slip it planned to close. Re-planned from the
+            // slip at the run's start, the bias (a quarter of that slip)
+            // could be all but zero - beside a further drive that holds the
+            // belt's speed the slip had nearly closed - and without it the
+            // law only creeps towards zero: the head's clutch of the
+            // generator's seed 7392 still slipped 0.02 rad/s 14 s after the
+            // programme, its slip decaying as exp(-t / 8 s).
+            let still_closing = phase.kind == PhaseKind::Run
+                && old_phase == PhaseKind::Hold
+                && !mode.locked
+                && mode.closing_feedback.is_some();
+            if !still_closing {
+                mode.closing_accel = 0.0;
+                mode.closing_feedback = None;
+                if !mode.locked && mode.gear.is_some() {
+                    // Close the remaining slip at a constant output acceleration
+                    // over half the hold (a quarter of the ramp when there is no
+                    // hold), so that the clutch locks gently.
+                    let closing_time = crate::model::slip_closing_time(&plan);
+                    let slip = (before.motor_speed - y[b.input_speed]) / mode.ratio;
+                    mode.closing_accel = slip.max(0.0) / closing_time;
+                    if motor_inertia > 0.0 && slip > 0.0 {
+                        // A motor with rotor inertia does not stay at the speed
+                        // it had at the hold's start: relieved of the ramp's
+                        // torque it speeds up (a VFD's speed loop even
+                        // overshoots), so a constant acceleration planned from
+                        // the slip at the start falls short. The TCU closes the
+                        // slip it measures instead, by the same time; aiming a
+                        // tenth of the initial slip beyond zero makes the slip
+                        // cross zero (the lock root) rather than creep towards it.
+                        mode.closing_feedback = Some(crate::model::SlipClosing {
+                            end: t + closing_time,
+                            shortest: closing_time / 10.0,
+                            bias: 0.25 * slip * mode.ratio,
+                        });
+                    }
                 }
             }
         }
