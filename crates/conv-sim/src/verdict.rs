@@ -309,17 +309,23 @@ pub fn evaluate_with(s: &Scenario, trace: &Trace, standard: &StandardValues) -> 
         .collect();
     out.extend(trace.drives.iter().map(|d| slip_verdict(s, d, &trace.time)));
     out.extend(start_verdict(s, trace));
+    // Every further clutch is judged; beside one, the programme drive's
+    // clutch too: a locked further drive can hold the belt at its speed
+    // while the programme drive's clutch slips on, and the start verdict,
+    // which reads the belt, then passes (the generator's seed 7392).
+    let has_clutch = |d: &&crate::trace::DriveSeries| {
+        s.drives
+            .iter()
+            .any(|x| x.name == d.name && x.clutch.is_some())
+    };
+    let further_clutch = trace.drives.iter().skip(1).any(|d| has_clutch(&d));
     out.extend(
         trace
             .drives
             .iter()
-            .skip(1)
-            .filter(|d| {
-                s.drives
-                    .iter()
-                    .any(|x| x.name == d.name && x.clutch.is_some())
-            })
-            .map(|d| further_clutch_verdict(d, &trace.time)),
+            .enumerate()
+            .filter(|(k, d)| has_clutch(d) && (*k > 0 || further_clutch))
+            .map(|(_, d)| clutch_locked_verdict(d, &trace.time)),
     );
     fill_units(&mut out, trace);
     out
@@ -434,15 +440,16 @@ fn start_verdict(s: &Scenario, trace: &Trace) -> Option<Verdict> {
     })
 }
 
-/// A further AMT drive's clutch locked at the end of the run. The start
-/// verdict judges the belt at the programme drive, whose clutch carries what
-/// a further clutch does not: a further clutch too weak for its share slips
-/// on at its capacity (heating for as long as the belt runs) while the belt
-/// reaches its speed. Judged at the last output, not at `end_of_start`:
+/// An AMT drive's clutch locked at the end of the run, for every clutch of
+/// a run with several AMT drives. The start verdict judges the belt at the
+/// programme drive: a further clutch too weak for its share slips on at its
+/// capacity (heating for as long as the belt runs) while the belt reaches
+/// its speed, and a locked further drive can hold the belt's speed while
+/// the programme drive's clutch slips on. Judged at the last output, not at `end_of_start`:
 /// under a curve start the TCU closes every slip only after the curve
 /// (docs/model.md, section 4). Deciding value: the clutch's slip there,
 /// rad/s (0 when locked).
-fn further_clutch_verdict(d: &crate::trace::DriveSeries, time: &[f64]) -> Verdict {
+fn clutch_locked_verdict(d: &crate::trace::DriveSeries, time: &[f64]) -> Verdict {
     let slip = d.clutch_slip.last().copied().unwrap_or(f64::NAN);
     let t = time.last().copied().unwrap_or(f64::NAN);
     // A locked clutch's slip is the difference of two equal speeds, 0 or a

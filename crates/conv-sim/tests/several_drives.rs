@@ -776,13 +776,12 @@ fn a_further_clutch_that_never_locks_fails_its_verdict() {
     let plain = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
     let v = locked(&plain, "tail");
     assert!(v.passed, "the example's tail clutch locks: {v:?}");
-    assert!(
-        !plain
-            .verdicts
-            .iter()
-            .any(|v| v.text.starts_with("the clutch of `head`")),
-        "the programme drive's clutch is judged by the start verdict"
-    );
+    // Beside a further clutch the programme drive's clutch has the verdict
+    // too: a locked tail can hold the belt's speed while the head's clutch
+    // slips on, and the start verdict, which reads the belt, then passes
+    // (the generator's seed 7392, tests/generated).
+    let v = locked(&plain, "head");
+    assert!(v.passed, "the example's head clutch locks: {v:?}");
     for d in &mut s.drives {
         match d.name.as_str() {
             "tail" => {
