@@ -414,7 +414,7 @@ fn generated_fixtures_satisfy_every_invariant() {
 /// fixed, move its fixture up to tests/generated, where
 /// `generated_fixtures_satisfy_every_invariant` keeps it fixed.
 #[test]
-#[ignore = "open model findings (take-up stop roots), reported to the lead"]
+#[ignore = "open model findings (take-up stop roots, an ideal clutch released at a near-zero torque, a clutch without rotor inertia beside a locked one), reported to the lead"]
 fn open_generated_findings_satisfy_every_invariant() {
     let mut paths: Vec<PathBuf> = std::fs::read_dir(generated_fixtures_dir().join("open"))
         .expect("tests/generated/open exists")
