@@ -384,15 +384,16 @@ fn generated_fixtures_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/generated")
 }
 
-#[test]
-fn generated_fixtures_satisfy_every_invariant() {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(generated_fixtures_dir())
-        .expect("tests/generated exists")
+/// Every fixture (`.conv`) in `dir` run through the invariants: the
+/// violations, one line each.
+fn fixture_violations(dir: &Path) -> Vec<String> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("the fixture folder exists")
         .map(|e| e.expect("directory entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "conv"))
         .collect();
     paths.sort();
-    assert!(!paths.is_empty(), "no generated fixtures");
+    assert!(!paths.is_empty(), "no fixtures in {}", dir.display());
     let mut failures = Vec::new();
     for path in &paths {
         let text = std::fs::read_to_string(path).expect("readable fixture");
@@ -405,6 +406,12 @@ fn generated_fixtures_satisfy_every_invariant() {
             failures.push(format!("{name}: [{}] {}", v.invariant, v.detail));
         }
     }
+    failures
+}
+
+#[test]
+fn generated_fixtures_satisfy_every_invariant() {
+    let failures = fixture_violations(&generated_fixtures_dir());
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 
@@ -416,24 +423,7 @@ fn generated_fixtures_satisfy_every_invariant() {
 #[test]
 #[ignore = "open model findings (an ideal clutch released at a near-zero torque, a clutch without rotor inertia beside a locked one), reported to the lead"]
 fn open_generated_findings_satisfy_every_invariant() {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(generated_fixtures_dir().join("open"))
-        .expect("tests/generated/open exists")
-        .map(|e| e.expect("directory entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "conv"))
-        .collect();
-    paths.sort();
-    let mut failures = Vec::new();
-    for path in &paths {
-        let text = std::fs::read_to_string(path).expect("readable fixture");
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let violations = match run_text(&name, &text) {
-            Err(v) => v,
-            Ok((s, r)) => invariants::check(&s, &r, None),
-        };
-        for v in violations {
-            failures.push(format!("{name}: [{}] {}", v.invariant, v.detail));
-        }
-    }
+    let failures = fixture_violations(&generated_fixtures_dir().join("open"));
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 
