@@ -516,23 +516,7 @@ fn settled_statics(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violati
             // The loop's length is fixed: sum over the elements of
             // (T_final - T_rest) / k is zero once the damping forces have
             // died out (the displacements telescope round the ring).
-            let ring = conv_model::ring::discretise(s);
-            let n = ring.len();
-            let tu = ring.take_up_element.unwrap_or(n - 1);
-            let mut rest = vec![0.0; n];
-            rest[tu] = strand;
-            for j in tu + 1..n {
-                rest[j] = rest[j - 1] - ring.nodes[j].gravity_force;
-            }
-            for j in (0..tu).rev() {
-                rest[j] = rest[j + 1] + ring.nodes[j + 1].gravity_force;
-            }
-            let (mut stretch, mut compliance) = (0.0, 0.0);
-            for (j, env) in r.summary.envelope.iter().enumerate() {
-                let k = ring.elements[j].stiffness;
-                stretch += (env.final_value - rest[j]) / k;
-                compliance += 1.0 / k;
-            }
+            let (_, stretch, compliance) = stretch_against_rest(s, r, strand);
             let mean_change = stretch / compliance;
             if mean_change.abs() > STATICS * scale {
                 push(
@@ -1061,6 +1045,32 @@ fn clutch_shares(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation
 /// is the path the carriage added, `sum (T_j - T_j,rest) / k_j = 2 y` (free
 /// or held; held, that fixes the take-up's tension, and the stop carries
 /// `sign(y) (F_t - 2 T_tu)`).
+/// The belt's stretch at the end against its rest, `sum (T_final - T_rest) / k`,
+/// and the loop's compliance `sum 1 / k`, with the rest tensions built from the
+/// take-up's strand tension `strand` at its element and the nodes' gravity
+/// between; also the take-up element. A fixed take-up's loop keeps its length
+/// (the stretch is zero), a gravity take-up's carriage takes up twice its path.
+fn stretch_against_rest(s: &Scenario, r: &SimResult, strand: f64) -> (usize, f64, f64) {
+    let ring = conv_model::ring::discretise(s);
+    let n = ring.len();
+    let tu = ring.take_up_element.unwrap_or(n - 1);
+    let mut rest = vec![0.0; n];
+    rest[tu] = strand;
+    for j in tu + 1..n {
+        rest[j] = rest[j - 1] - ring.nodes[j].gravity_force;
+    }
+    for j in (0..tu).rev() {
+        rest[j] = rest[j + 1] + ring.nodes[j + 1].gravity_force;
+    }
+    let (mut stretch, mut compliance) = (0.0, 0.0);
+    for (j, env) in r.summary.envelope.iter().enumerate() {
+        let k = ring.elements[j].stiffness;
+        stretch += (env.final_value - rest[j]) / k;
+        compliance += 1.0 / k;
+    }
+    (tu, stretch, compliance)
+}
+
 fn take_up_stops(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation>) {
     let TakeUp::Gravity { force, travel, .. } = &s.take_up else {
         return;
@@ -1142,23 +1152,7 @@ fn take_up_stops(s: &Scenario, r: &SimResult, f: &Facts, out: &mut Vec<Violation
     }
     // The loop's length at the end: the same telescoping sum as a fixed
     // take-up's, with the carriage's path 2 y.
-    let ring = conv_model::ring::discretise(s);
-    let n = ring.len();
-    let tu = ring.take_up_element.unwrap_or(n - 1);
-    let mut rest = vec![0.0; n];
-    rest[tu] = force.si / 2.0;
-    for j in tu + 1..n {
-        rest[j] = rest[j - 1] - ring.nodes[j].gravity_force;
-    }
-    for j in (0..tu).rev() {
-        rest[j] = rest[j + 1] + ring.nodes[j + 1].gravity_force;
-    }
-    let (mut stretch, mut compliance) = (0.0, 0.0);
-    for (j, env) in r.summary.envelope.iter().enumerate() {
-        let k = ring.elements[j].stiffness;
-        stretch += (env.final_value - rest[j]) / k;
-        compliance += 1.0 / k;
-    }
+    let (tu, stretch, compliance) = stretch_against_rest(s, r, force.si / 2.0);
     let y_end = last(y);
     let mismatch = (stretch - 2.0 * y_end) / compliance;
     if mismatch.abs() > STATICS * scale {
