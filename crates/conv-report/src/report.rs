@@ -12,7 +12,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use crate::run::{is_power_phase, Run, Trace};
+use crate::run::{NamedPeak, Run, Trace};
 
 /// Bumped whenever a field of the JSON report is renamed, removed or changes
 /// meaning; adding a field keeps the version.
@@ -402,13 +402,6 @@ pub fn build(run: &Run, scenario: Option<&Path>) -> Report {
     let summary = &run.summary;
     let probes = trace.probes();
     let drive = trace.drives().into_iter().next();
-    let in_window = |start: f64, end: f64| {
-        move |i: usize| {
-            let t = trace.time[i];
-            t >= start && t <= end && is_power_phase(&trace.phase[i])
-        }
-    };
-
     let (gearbox, clutch) = drive_parts(run);
     let verdicts: Vec<VerdictRow> = summary
         .verdicts
@@ -491,17 +484,22 @@ pub fn build(run: &Run, scenario: Option<&Path>) -> Report {
         .gears
         .iter()
         .map(|g| {
-            let keep = in_window(g.start, g.end);
+            // The summary's peaks, not the trace's: they include the state
+            // on each side of every event between outputs (a clutch
+            // lock-up's transient), which the trace's grid does not hold.
+            let named = |peaks: &[NamedPeak], name: String| {
+                peaks
+                    .iter()
+                    .find(|p| p.name == name)
+                    .map_or_else(At::default, |p| At::new(p.value, p.time))
+            };
             let probe_peaks = probes
                 .iter()
-                .map(|p| {
-                    let col = |q: &str| trace.values(&format!("{p}.{q}")).unwrap_or(&[]);
-                    ProbePeaks {
-                        probe: p.clone(),
-                        acceleration: peak_abs(trace, col("acceleration"), keep),
-                        jerk: peak_abs(trace, col("jerk"), keep),
-                        tension: peak_max(trace, col("tension"), keep),
-                    }
+                .map(|p| ProbePeaks {
+                    probe: p.clone(),
+                    acceleration: named(&g.peak_accelerations, format!("{p}.acceleration")),
+                    jerk: named(&g.peak_jerks, format!("{p}.jerk")),
+                    tension: named(&g.peak_tensions, format!("{p}.tension")),
                 })
                 .collect();
             let tight = g

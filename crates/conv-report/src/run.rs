@@ -230,6 +230,8 @@ pub struct GearSummary {
     pub peak_jerk: Peak,
     pub peak_output_jerk: Peak,
     pub peak_tensions: Vec<NamedPeak>,
+    pub peak_accelerations: Vec<NamedPeak>,
+    pub peak_jerks: Vec<NamedPeak>,
     pub least_slip_margin: Peak,
     pub clutch_heat: Option<f64>,
     pub motor_peak_torque: Peak,

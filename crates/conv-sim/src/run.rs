@@ -115,8 +115,13 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         };
         if index > 0 {
             let mut y = solver.y().to_vec();
+            // The peaks see both sides of the boundary (the state before it
+            // in the phase that ends, after it in the one that begins):
+            // `Recorder::record_event_instant`.
+            recorder.record_event_instant(phase.start, &y, solver.system_mut())?;
             let energy = enter_phase(solver.system_mut(), phase, &mut y);
             add_event_energy(&mut event_energy, energy, solver.system(), &y, phase.start)?;
+            recorder.record_event_instant(phase.start, &y, solver.system_mut())?;
             if phase.kind.is_stop() {
                 stop_recorder.begin(phase.start, &y, solver.system());
                 // A belt already at or below the rest speed when the stop
@@ -191,6 +196,8 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                 Step::Root { t, roots } => {
                     let mut y = solver.y().to_vec();
                     let model = solver.system_mut();
+                    // The state at the root, before any event changes it.
+                    recorder.record_event_instant(t, &y, model)?;
                     let mut pulley_roots_found = false;
                     for k in 0..model.drive_count() {
                         let r = model.drive_roots(k);
@@ -337,6 +344,11 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         || rising
                         || pulley_root_at_zero
                     {
+                        // And the state the event left, which the outputs
+                        // after it see only as the transient decays.
+                        if changed || take_up_changed || holdback_changed {
+                            recorder.record_event_instant(t, &y, model)?;
+                        }
                         restart(&mut solver, &mut stats, t, &y, phase.end).map_err(fail)?;
                     }
                 }

@@ -273,6 +273,10 @@ pub struct GearSummary {
     pub peak_output_jerk: Peak,
     /// The tight side and every probe.
     pub peak_tensions: Vec<NamedPeak>,
+    /// Every probe's largest |acceleration| (`<probe>.acceleration`), m/s^2.
+    pub peak_accelerations: Vec<NamedPeak>,
+    /// Every probe's largest |jerk| (`<probe>.jerk`), m/s^3.
+    pub peak_jerks: Vec<NamedPeak>,
     pub least_slip_margin: Peak,
     /// Slip heat generated inside the window, J.
     pub clutch_heat: f64,
@@ -441,6 +445,14 @@ pub struct Recorder {
     stops: crate::take_up::StopRecorder,
 }
 
+/// What a recorded state is: an output on the grid, or the state on one
+/// side of an event between outputs (`Recorder::record_event_instant`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Sample {
+    Output,
+    EventInstant,
+}
+
 fn bigger(p: &mut Peak, value: f64, time: f64) {
     if value > p.value {
         *p = Peak { value, time };
@@ -495,6 +507,16 @@ impl Recorder {
             std::iter::once(format!("{}.tight_tension", model.drive.name))
                 .chain(s.probes.iter().map(|p| format!("{}.tension", p.name)))
                 .collect();
+        let named = |quantity: &str| -> Vec<NamedPeak> {
+            s.probes
+                .iter()
+                .map(|p| NamedPeak {
+                    name: format!("{}.{quantity}", p.name),
+                    value: 0.0,
+                    time: 0.0,
+                })
+                .collect()
+        };
         let gears = model
             .programme
             .steps
@@ -517,6 +539,8 @@ impl Recorder {
                             time: 0.0,
                         })
                         .collect(),
+                    peak_accelerations: named("acceleration"),
+                    peak_jerks: named("jerk"),
                     least_slip_margin: Peak {
                         value: f64::INFINITY,
                         time: 0.0,
@@ -660,9 +684,44 @@ impl Recorder {
         }
     }
 
-    /// Records one output and checks its loss rates (`second_law`).
+    /// Records one output (a trace row and the run's extremes) and checks
+    /// its loss rates (`second_law`).
     pub fn record(
         &mut self,
+        t: f64,
+        y: &[f64],
+        model: &mut Model,
+    ) -> Result<(), second_law::Violation> {
+        Self::observe_and_check(t, y, model)?;
+        let model: &Model = model;
+        self.push_trace_row(t, y, model);
+        self.add_extremes(t, y, model, Sample::Output);
+        Ok(())
+    }
+
+    /// Records the state on one side of an event between outputs (a clutch
+    /// locking or breaking away, a phase boundary, a take-up stop): its
+    /// loss rates are checked and it enters the run's peaks and extremes,
+    /// but not the trace, whose rows stay on the output grid, nor the
+    /// counts of outputs. A peak right after an event is a transient
+    /// that decays within a millisecond or so (the output-shaft jerk after
+    /// a clutch lock-up); sampled only on the output grid it would be
+    /// whatever the first output after it happens to catch, ill-conditioned
+    /// and far below the true peak (docs/validation.md, "Peaks at events").
+    pub fn record_event_instant(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        model: &mut Model,
+    ) -> Result<(), second_law::Violation> {
+        Self::observe_and_check(t, y, model)?;
+        self.add_extremes(t, y, model, Sample::EventInstant);
+        Ok(())
+    }
+
+    /// Evaluates the model's observation at `(t, y)` and checks every loss
+    /// rate in it.
+    fn observe_and_check(
         t: f64,
         y: &[f64],
         model: &mut Model,
@@ -670,7 +729,6 @@ impl Recorder {
         model.observe(t, y);
         let model: &Model = model;
         let obs = model.observation();
-        let tensions = model.tensions();
         second_law::check_rates(
             &obs.losses,
             obs.clutch_torque.abs() * model.slip_resolution,
@@ -687,6 +745,13 @@ impl Recorder {
                 model.mode.phase,
             )?;
         }
+        Ok(())
+    }
+
+    /// One trace row from the observation `observe_and_check` made.
+    fn push_trace_row(&mut self, t: f64, y: &[f64], model: &Model) {
+        let obs = model.observation();
+        let tensions = model.tensions();
         // The rest only reads the model: borrowing its layout instead of
         // cloning it saves two allocations per output.
         let l = &model.layout;
@@ -774,6 +839,33 @@ impl Recorder {
             d.pulley_slip_distance.push(y[b.pulley_slip_distance]);
             d.pulley_slip_heat.push(y[l.slip_heat(k)]);
         }
+        if let Some((cy, _)) = l.carriage {
+            // Held, the carriage is at its stop: the solver's interpolation
+            // of the constant state can put it an ulp past (seed 7041 of the
+            // generator failed the travel verdict by 8.7e-19 m).
+            let position = crate::take_up::recorded_position(model, y, cy);
+            tr.take_up_position.push(position);
+            tr.take_up_stop_force
+                .push(crate::take_up::stop_force(model, y));
+        }
+    }
+
+    /// The run's peaks and extremes at one recorded state. Counts of
+    /// outputs (slack, slipping), first and final values come from outputs
+    /// only (`Sample::Output`); an event instant adds only to maxima and
+    /// minima.
+    fn add_extremes(&mut self, t: f64, y: &[f64], model: &Model, sample: Sample) {
+        let output = sample == Sample::Output;
+        let obs = model.observation();
+        let tensions = model.tensions();
+        let l = &model.layout;
+        let n = l.nodes;
+        let tight = tensions[0];
+        let loose = tensions[n - 1];
+        let margin = model.drive.pulley.slip_margin(tight, loose);
+        let heat = y[l.clutch_heat(0)];
+        let slip_speed = model.pulley_slip_speed(y);
+        let slip_distance = y[l.pulley_slip_distance];
         bigger(&mut self.slip.max_slip_speed, slip_speed.abs(), t);
         bigger(
             &mut self.slip.max_slip_power,
@@ -781,21 +873,20 @@ impl Recorder {
             t,
         );
         bigger(&mut self.slip.max_slip_distance, slip_distance.abs(), t);
-        self.slip.final_slip_distance = slip_distance;
-        self.slip.slip_heat = slip_heat;
-        if model.grip.slipping(slip_speed) {
-            self.slip.samples_belt_slipping += 1;
-            self.slip.first_belt_slip_time.get_or_insert(t);
+        if output {
+            self.slip.final_slip_distance = slip_distance;
+            self.slip.slip_heat = y[l.slip_heat(0)];
+            if model.grip.slipping(slip_speed) {
+                self.slip.samples_belt_slipping += 1;
+                self.slip.first_belt_slip_time.get_or_insert(t);
+            }
         }
         if let Some((cy, _)) = l.carriage {
-            // Held, the carriage is at its stop: the solver's interpolation
-            // of the constant state can put it an ulp past (seed 7041 of the
-            // generator failed the travel verdict by 8.7e-19 m).
-            let position = model.take_up_stop.unwrap_or(y[cy]);
-            tr.take_up_position.push(position);
-            let stop_force = crate::take_up::stop_force(model, y);
-            tr.take_up_stop_force.push(stop_force);
-            self.stops.record(t, model.take_up_stop, stop_force);
+            let position = crate::take_up::recorded_position(model, y, cy);
+            if output {
+                let stop_force = crate::take_up::stop_force(model, y);
+                self.stops.record(t, model.take_up_stop, stop_force);
+            }
             if let Some((lo, hi)) = &mut self.take_up {
                 smaller(lo, position, t);
                 bigger(hi, position, t);
@@ -815,11 +906,13 @@ impl Recorder {
                 &mut element.after_start
             };
             Extremes::add(window, tension, t);
-            element.slack.record(t, during_start, stretch, tension);
-            element.final_value = tension;
+            if output {
+                element.slack.record(t, during_start, stretch, tension);
+                element.final_value = tension;
+            }
         }
         smaller(&mut self.slip.least_margin, margin, t);
-        if margin < 1.0 {
+        if output && margin < 1.0 {
             self.slip.samples_slipping += 1;
             if self.slip.first_slip_time.is_none() {
                 self.slip.first_slip_time = Some(t);
@@ -834,21 +927,36 @@ impl Recorder {
         if matches!(phase, PhaseKind::Ramp | PhaseKind::Hold) {
             if let Some(g) = self.gears.get_mut(model.mode.step) {
                 let s = &mut g.summary;
-                s.achieved_speed = model.pulley_belt_speed(y);
+                if output {
+                    s.achieved_speed = model.pulley_belt_speed(y);
+                }
+                let probes = &self.trace.probes;
                 let head = [0usize];
-                let probe_nodes = tr.probes.iter().map(|p| p.node);
+                let probe_nodes = probes.iter().map(|p| p.node);
                 let probe_nodes = head
                     .iter()
                     .copied()
-                    .filter(|_| tr.probes.is_empty())
+                    .filter(|_| probes.is_empty())
                     .chain(probe_nodes);
                 for node in probe_nodes {
                     bigger(&mut s.peak_acceleration, obs.node_accel[node].abs(), t);
                     bigger(&mut s.peak_jerk, obs.node_jerk[node].abs(), t);
                 }
+                for ((p, a), j) in probes
+                    .iter()
+                    .zip(&mut s.peak_accelerations)
+                    .zip(&mut s.peak_jerks)
+                {
+                    for (peak, value) in [(a, obs.node_accel[p.node]), (j, obs.node_jerk[p.node])] {
+                        if value.abs() > peak.value {
+                            peak.value = value.abs();
+                            peak.time = t;
+                        }
+                    }
+                }
                 bigger(&mut s.peak_output_jerk, obs.output_jerk.abs(), t);
                 let tensions = std::iter::once(tight)
-                    .chain(tr.probes.iter().map(|p| tensions[(p.node + n - 1) % n]));
+                    .chain(probes.iter().map(|p| tensions[(p.node + n - 1) % n]));
                 for (peak, value) in s.peak_tensions.iter_mut().zip(tensions) {
                     if value > peak.value {
                         peak.value = value;
@@ -857,11 +965,12 @@ impl Recorder {
                 }
                 smaller(&mut s.least_slip_margin, margin, t);
                 bigger(&mut s.motor_peak_torque, obs.motor_torque.abs(), t);
-                g.heat_start.get_or_insert(heat);
-                g.heat_end = heat;
+                if output {
+                    g.heat_start.get_or_insert(heat);
+                    g.heat_end = heat;
+                }
             }
         }
-        Ok(())
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -37,6 +37,29 @@
 
 use crate::model::{Model, TakeUpModel};
 
+/// The carriage's position as recorded, m: its stop while held; free, its
+/// state, except that near a stop (at the root of a hit, or just let go by
+/// it: the states on each side of an event, `Recorder::record_event_instant`)
+/// the solver's error can leave it a hair past the stop: seed 7231 read
+/// 7.3e-12 m past a 0.2 mm travel at a clutch event, an output never did.
+/// A hair is a millionth of the travel (nanometres), the solver's relative
+/// accuracy at its default tolerance and far below any overtravel that
+/// matters (the same seed once ran to 11 times its travel), which stays
+/// visible.
+pub fn recorded_position(model: &Model, y: &[f64], cy: usize) -> f64 {
+    if let Some(stop) = model.take_up_stop {
+        return stop;
+    }
+    let position = y[cy];
+    if let TakeUpModel::Gravity { travel, .. } = model.take_up {
+        let past = position.abs() - travel;
+        if travel.is_finite() && past > 0.0 && past <= 1e-6 * travel {
+            return travel.copysign(position);
+        }
+    }
+    position
+}
+
 /// The take-up's root function: `travel - |y|` while free (1 without a
 /// finite travel or a gravity carriage), the stop force while held.
 pub fn root(model: &Model, y: &[f64]) -> f64 {

@@ -32,3 +32,54 @@ fn amt_8_gear_example_reaches_the_paper_end_state() {
         );
     }
 }
+
+/// Every gear's peaks (belt acceleration and jerk at the probes, the
+/// output shaft's jerk) at the example's tolerances agree with a run at a
+/// hundred times tighter tolerances within 2 %: the peaks are converged
+/// quantities, not artefacts of where an output happens to fall. The
+/// output shaft's jerk peaks right after each clutch lock-up, in a
+/// transient that decays within about a millisecond; sampled on the 10 ms
+/// output grid only, gear 5's read 792 rad/s^3 at the example's tolerances
+/// against 57.9 at rtol = atol/m = 1e-9, and gear 1's 239 against a true
+/// 21,900 just after its lock-up. The peaks now see the state on both sides
+/// of every event (`Recorder::record_event_instant`); docs/validation.md,
+/// "Peaks at events".
+#[test]
+fn gear_peaks_agree_with_a_run_at_tighter_tolerances() {
+    let s = load("amt-8-gear.conv");
+    let mut tight = s.clone();
+    tight.simulate.rtol.si = s.simulate.rtol.si / 100.0;
+    tight.simulate.atol.si = s.simulate.atol.si / 100.0;
+    let run = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let reference = conv_sim::simulate(&tight, &mut |_| {}).expect("runs");
+    assert_eq!(run.summary.gears.len(), 8);
+    for (k, (g, r)) in run
+        .summary
+        .gears
+        .iter()
+        .zip(&reference.summary.gears)
+        .enumerate()
+    {
+        for (what, value, converged) in [
+            (
+                "belt acceleration",
+                g.peak_acceleration.value,
+                r.peak_acceleration.value,
+            ),
+            ("belt jerk", g.peak_jerk.value, r.peak_jerk.value),
+            (
+                "output-shaft jerk",
+                g.peak_output_jerk.value,
+                r.peak_output_jerk.value,
+            ),
+        ] {
+            let deviation = (value - converged).abs() / converged.abs();
+            assert!(
+                deviation < 0.02,
+                "gear {}: peak {what} {value} against {converged} at tighter tolerances ({:.1} %)",
+                k + 1,
+                100.0 * deviation
+            );
+        }
+    }
+}

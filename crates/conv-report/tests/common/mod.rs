@@ -285,6 +285,14 @@ pub fn summary_json() -> String {
                     {"name": "front.tension", "value": 105000.0, "time": 1.0},
                     {"name": "rear.tension", "value": 72400.0, "time": 1.5}
                 ],
+                "peak_accelerations": [
+                    {"name": "front.acceleration", "value": 0.18, "time": 1.0},
+                    {"name": "rear.acceleration", "value": 0.162, "time": 1.5}
+                ],
+                "peak_jerks": [
+                    {"name": "front.jerk", "value": 0.18, "time": 0.0},
+                    {"name": "rear.jerk", "value": 0.162, "time": 0.5}
+                ],
                 "least_slip_margin": peak(mv, time(mi)),
                 "clutch_heat": 78000.0,
                 "motor_peak_torque": peak(2900.0, 1.0),
@@ -299,6 +307,14 @@ pub fn summary_json() -> String {
                     {"name": "head.tight_tension", "value": 95000.0, "time": 11.0},
                     {"name": "front.tension", "value": 90000.0, "time": 11.0},
                     {"name": "rear.tension", "value": 61600.0, "time": 11.5}
+                ],
+                "peak_accelerations": [
+                    {"name": "front.acceleration", "value": 0.12, "time": 11.0},
+                    {"name": "rear.acceleration", "value": 0.108, "time": 11.5}
+                ],
+                "peak_jerks": [
+                    {"name": "front.jerk", "value": 0.12, "time": 10.0},
+                    {"name": "rear.jerk", "value": 0.27, "time": 10.2}
                 ],
                 "least_slip_margin": {"value": null, "time": 0.0},
                 "clutch_heat": 80000.0,
