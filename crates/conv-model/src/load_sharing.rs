@@ -543,9 +543,13 @@ pub fn judging_split(splits: &[LoadSplit], drive: usize) -> Option<&LoadSplit> {
 }
 
 /// The settled running point of a scenario: the programme's final speed,
-/// no acceleration, every drive switched on.
+/// no acceleration, every drive switched on. `None` when a stop during the
+/// start cuts it: the belt never runs settled, and no check judges it there.
 pub fn settled_point(s: &Scenario) -> Option<OperatingPoint> {
     let programme = Programme::from_scenario(s).ok()?;
+    if programme.interrupted_at.is_some() {
+        return None;
+    }
     Some(OperatingPoint {
         time: f64::INFINITY,
         accel: 0.0,

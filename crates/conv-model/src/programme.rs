@@ -80,9 +80,16 @@ pub struct Programme {
     pub end_of_start: f64,
     /// `simulate.until`, s.
     pub until: f64,
-    /// The stop after the start (`stop coast { at = ... }`), if any: from
-    /// its time on, every drive's motor is off.
+    /// The stop (`stop coast { at = ... }`), if any: from its time on, every
+    /// drive's motor is off.
     pub stop: Option<TimedStop>,
+    /// When a stop during the start cut it short, s (the timeline's
+    /// `interrupted_at`): `phases` has no ramp, hold or shift after it, and
+    /// `steps` keeps every planned step (the TCU's plan; the command and
+    /// the VFD's reference are scaled by its final speed).
+    pub interrupted_at: Option<f64>,
+    /// How many of `steps` begin (`Timeline::steps_begun`).
+    begun_steps: usize,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -200,31 +207,33 @@ impl Programme {
                 }
             }
         };
-        let phases = timeline
-            .phases_until(until)
-            .into_iter()
-            .map(|p| {
-                let gear = steps[p.step].gear;
-                let previous = p.step.checked_sub(1).map(|k| steps[k].gear);
-                // Release and Open still have the old gear in; from Neutral
-                // to the end of EngageGear no gear is in; CloseGap, Touch and
-                // the step's own phases run in the new gear.
-                let engaged = if p.kind.is_neutral() {
-                    None
-                } else if matches!(p.kind, PhaseKind::Release | PhaseKind::Open) {
-                    previous
-                } else {
-                    Some(gear)
-                };
-                Phase {
-                    kind: p.kind,
-                    start: p.start,
-                    end: p.end,
-                    step: p.step,
-                    gear: engaged,
-                }
-            })
-            .collect();
+        let mut phases: Vec<Phase> = Vec::new();
+        for p in timeline.phases_until(until) {
+            let gear = steps[p.step].gear;
+            let previous = p.step.checked_sub(1).map(|k| steps[k].gear);
+            // Release and Open still have the old gear in; from Neutral
+            // to the end of EngageGear no gear is in; CloseGap, Touch and
+            // the step's own phases run in the new gear. A stop keeps the
+            // gear (or neutral) of the phase it cuts: without power the
+            // AMT's shift actuator does not move (docs/model.md, "Stops
+            // during the start").
+            let engaged = if p.kind.is_stop() {
+                phases.last().map_or(Some(gear), |before| before.gear)
+            } else if p.kind.is_neutral() {
+                None
+            } else if matches!(p.kind, PhaseKind::Release | PhaseKind::Open) {
+                previous
+            } else {
+                Some(gear)
+            };
+            phases.push(Phase {
+                kind: p.kind,
+                start: p.start,
+                end: p.end,
+                step: p.step,
+                gear: engaged,
+            });
+        }
         Ok(Programme {
             phases,
             steps,
@@ -232,7 +241,22 @@ impl Programme {
             end_of_start: timeline.end_of_start,
             until,
             stop: timeline.stop,
+            interrupted_at: timeline.interrupted_at,
+            begun_steps: timeline.steps_begun().len(),
         })
+    }
+
+    /// When the start's phases end, s: `end_of_start`, or the stop's time
+    /// when a stop cuts the start short (`Timeline::start_ends`).
+    pub fn start_ends(&self) -> f64 {
+        self.interrupted_at.unwrap_or(self.end_of_start)
+    }
+
+    /// The planned steps the run begins (`Timeline::steps_begun`): all of
+    /// them, or with a stop during the start those up to the one in force
+    /// at the stop. The design checks judge these and no others.
+    pub fn steps_begun(&self) -> &[StepPlan] {
+        &self.steps[..self.begun_steps.min(self.steps.len())]
     }
 
     /// Index of the phase in force at `t`: the one with `start <= t < end`;

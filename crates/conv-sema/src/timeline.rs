@@ -206,15 +206,23 @@ pub struct Timeline {
     pub steps: Vec<TimedStep>,
     /// End of the last hold (segmented) or of the curve, s.
     pub end_of_start: f64,
-    /// The stop that follows the start, if the programme has one.
+    /// The stop, if the programme has one: after the start, or during it.
     pub stop: Option<TimedStop>,
+    /// When a stop during the start cut it short (the stop's time, before
+    /// `end_of_start`), s; `None` when the start runs to its end. `phases`
+    /// then ends at this time: the phases after it never happen, and
+    /// `steps` still holds every planned step (the TCU's plan, whose
+    /// speeds the command and the VFD's reference are scaled by), of which
+    /// [`steps_begun`](Self::steps_begun) are the ones that began.
+    pub interrupted_at: Option<f64>,
 }
 
 /// The stop on the timeline: its kind and when it begins.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TimedStop {
     pub kind: StopKind,
-    /// s, at or after `end_of_start`.
+    /// s, after the run's start: after `end_of_start`, or during the start
+    /// (then [`Timeline::interrupted_at`]).
     pub at: f64,
     /// A braked stop's brake.
     pub brake: Option<TimedBrake>,
@@ -252,17 +260,30 @@ impl Timeline {
             .with_stop(s.stop.as_ref())
     }
 
-    /// This start's timeline followed by `stop`, or every reason the stop
-    /// cannot follow it, as `conv::design::programme` errors. A stop is
-    /// planned only after the start: `stop.at` may be written relative to
-    /// `end_of_start`, which the start's plan gives.
+    /// This start's timeline with `stop`, or every reason the stop cannot
+    /// be planned, as `conv::design::programme` errors. `stop.at` may be
+    /// written relative to `end_of_start`, which the start's plan gives. A
+    /// stop during the start (a power failure on a ramp or in a shift) cuts
+    /// the start there: the phase in force at `at` ends at `at`, the phases
+    /// after it are dropped (they never happen: no further ramp, hold or
+    /// shift phase, no clutch command of the TCU), and
+    /// [`interrupted_at`](Self::interrupted_at) records the cut, which the
+    /// design checks, the verdicts and the reports read.
     pub fn with_stop(mut self, stop: Option<&Stop>) -> Result<Timeline, Vec<Diagnostic>> {
         let Some(stop) = stop else {
             return Ok(self);
         };
-        let problems = stop_problems(stop, self.end_of_start);
+        let problems = stop_problems(stop);
         if !problems.is_empty() {
             return Err(problems);
+        }
+        let at = stop.at.si;
+        if at < self.end_of_start {
+            self.phases.retain(|p| p.start < at);
+            if let Some(last) = self.phases.last_mut() {
+                last.end = last.end.min(at);
+            }
+            self.interrupted_at = Some(at);
         }
         self.stop = Some(TimedStop {
             kind: stop.kind,
@@ -350,7 +371,23 @@ impl Timeline {
             steps,
             end_of_start,
             stop: None,
+            interrupted_at: None,
         })
+    }
+
+    /// When the start's phases end on this timeline, s: `end_of_start`, or
+    /// the stop's time when a stop cuts the start short. The windows "during
+    /// the start" (the start's extremes, its rms torque, its slack) end here.
+    pub fn start_ends(&self) -> f64 {
+        self.interrupted_at.unwrap_or(self.end_of_start)
+    }
+
+    /// The planned steps the run begins: every step without a stop during
+    /// the start; with one, the steps up to the one in force at the stop (a
+    /// step begins with the shift that leads into it). A design check judges
+    /// these and no others: the steps after the cut never happen.
+    pub fn steps_begun(&self) -> &[TimedStep] {
+        &self.steps[..begun_step_count(&self.phases, self.steps.len(), self.interrupted_at)]
     }
 
     /// The phases of a run that ends at `until`: a `Run` phase after the
@@ -358,7 +395,9 @@ impl Timeline {
     /// phases after `until` are dropped, the last one is cut at it).
     pub fn phases_until(&self, until: f64) -> Vec<TimedPhase> {
         let mut phases = self.phases.clone();
-        let last_step = self.steps.len().saturating_sub(1);
+        // The run and the stop belong to the last step that began (a stop
+        // during the start: the step in force at the stop).
+        let last_step = self.steps_begun().len().saturating_sub(1);
         // The drive runs on from the start's end to the stop (if any), and
         // the stop's phase lasts to the end of the run; a stop at the
         // start's end has no `Run` phase before it.
@@ -548,43 +587,33 @@ fn problems(start: &Start, drive: Option<&Drive>) -> Vec<Diagnostic> {
     out
 }
 
-/// Every reason `stop` cannot follow a start that ends at `end_of_start`:
-/// it must not begin at a negative time (before the run), nor before the
-/// start has ended - a stop during the start (a power failure in a shift or
-/// on a ramp) is not modelled yet, and reporting it is better than running
-/// a start whose end the stop would silently cut.
-fn stop_problems(stop: &Stop, end_of_start: f64) -> Vec<Diagnostic> {
+/// How many of `step_count` planned steps begin on a timeline whose start
+/// phases are `phases`: all without a cut, else up to the step of the last
+/// phase (the one the cut ends).
+fn begun_step_count(phases: &[TimedPhase], step_count: usize, cut: Option<f64>) -> usize {
+    match (cut, phases.last()) {
+        (Some(_), Some(last)) => (last.step + 1).min(step_count),
+        _ => step_count,
+    }
+}
+
+/// Every reason `stop` cannot be planned: it must begin after the run's
+/// start (t = 0). At t = 0 there is no start to cut and no motion to stop;
+/// before it, time would run backwards. Any later time is a stop: after the
+/// start, or during it (a power failure on a ramp or in a shift).
+fn stop_problems(stop: &Stop) -> Vec<Diagnostic> {
     let code = codes::DESIGN_PROGRAMME;
     let at = stop.at.si;
     let what = format!("stop {}", stop.kind.name());
-    let inputs = format!(
-        "inputs: stop at {}, end_of_start = {}",
-        secs(at),
-        secs(end_of_start)
-    );
-    if !non_negative(at) {
+    if !positive(at) {
         return vec![Diagnostic::error(
             code,
-            format!("the {what} is at {}; it must not be before the run starts", secs(at)),
+            format!("the {what} is at {}; it must be after the run starts (t = 0)", secs(at)),
         )
         .with_primary(stop.at.span, format!("at = {}", secs(at)))
         .with_secondary(stop.kind_span, "this stop")
-        .with_help("`at` counts from the run's start (t = 0): write a time at or after `end_of_start`, e.g. `at = end_of_start + 10 s`")
-        .with_note(inputs)];
-    }
-    if at < end_of_start {
-        return vec![Diagnostic::error(
-            code,
-            format!(
-                "the {what} at {} comes before the start ends at {}",
-                secs(at),
-                secs(end_of_start)
-            ),
-        )
-        .with_primary(stop.at.span, format!("at = {}", secs(at)))
-        .with_secondary(stop.kind_span, "this stop")
-        .with_help("stop at or after `end_of_start` (`at = end_of_start + 10 s`); a stop during the start (a power failure on a ramp or in a shift) is not modelled yet")
-        .with_note(inputs)];
+        .with_help("`at` counts from the run's start (t = 0): write a time after it, during the start (`at = 12 s`, a power failure on the ramp) or after it (`at = end_of_start + 10 s`)")
+        .with_note(format!("inputs: stop at {}", secs(at)))];
     }
     Vec::new()
 }

@@ -70,6 +70,12 @@ pub struct Mode {
     pub slip_dir: f64,
     /// Clutch torque at the start of a release, N*m.
     pub release_torque: f64,
+    /// An ideal clutch's torque while the power is off (a stop phase), N*m:
+    /// without power the TCU commands nothing and the actuator holds the
+    /// clamp where it was, so a slipping clutch passes the torque it passed
+    /// at the stop and a locked one holds up to the limit it had then
+    /// (docs/model.md, "Stops during the start"). Set on entering the stop.
+    pub stop_clutch_torque: f64,
     /// Factor on the programme's ramp acceleration (the TCU's re-plan from
     /// the measured speed at the ramp start; 1 in gear 1).
     pub accel_scale: f64,
@@ -592,6 +598,7 @@ impl Model {
             locked,
             slip_dir: 1.0,
             release_torque: 0.0,
+            stop_clutch_torque: 0.0,
             accel_scale: 1.0,
             closing_accel: 0.0,
             closing_feedback: None,
@@ -645,6 +652,7 @@ impl Model {
                             locked: true,
                             slip_dir: 1.0,
                             release_torque: 0.0,
+                            stop_clutch_torque: 0.0,
                             accel_scale: 1.0,
                             closing_accel: 0.0,
                             closing_feedback: None,

@@ -648,6 +648,20 @@ fn enter_phase_of(model: &mut Model, k: usize, phase: &Phase, y: &mut [f64]) -> 
                 }
             }
         }
+        // The power goes off: the TCU commands nothing from here on, and the
+        // actuator holds the ideal clutch's clamp where it was - a locked
+        // clutch holds up to the limit it had, a slipping one passes the
+        // torque it passed (docs/model.md, "Stops during the start"). A later
+        // phase of the same stop (the brake after its delay) finds the
+        // value the stop set.
+        kind if kind.is_stop() => {
+            let held = if model.mode_of(k).locked {
+                before.clutch_limit
+            } else {
+                before.clutch_torque.v.abs()
+            };
+            model.mode_mut(k).stop_clutch_torque = held;
+        }
         PhaseKind::Release => {
             model.mode_mut(k).release_torque = before.clutch_torque.v.abs();
             // The ideal clutch's torque falls from the torque it held to

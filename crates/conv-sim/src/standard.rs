@@ -671,11 +671,12 @@ fn rated_torque(
     }
 }
 
-/// Model drive `k`'s rms motor torque from 0 to `end_of_start` and the
-/// time the window ends at (the run's end, if earlier).
+/// Model drive `k`'s rms motor torque from 0 to `end_of_start` (to the
+/// stop, when a stop during the start cuts it) and the time the window ends
+/// at (the run's end, if earlier).
 fn start_rms_torque(model: &Model, trace: &Trace, k: usize) -> Option<(f64, f64)> {
     let d = trace.drives.get(k)?;
-    let end = model.programme.end_of_start;
+    let end = model.programme.start_ends();
     let rms = rms_over(&trace.time, &d.motor_torque, end)?;
     let ran_to = trace.time.last().copied().unwrap_or(0.0).min(end);
     Some((rms, ran_to))

@@ -301,7 +301,8 @@ pub struct ElementEnvelope {
     /// The belt segment the element belongs to (its name): an element joins
     /// two units of one segment, or a unit and the pulley at its end.
     pub segment: String,
-    /// The extremes during the start (outputs at or before `end_of_start`),
+    /// The extremes during the start (outputs at or before `end_of_start`,
+    /// or before the stop when a stop during the start cuts it),
     /// which the standard verdicts judge against the momentary limits.
     pub during_start: Option<Extremes>,
     /// The extremes after the start, judged against the steady limits.
@@ -804,7 +805,8 @@ impl Recorder {
         // One pass over the elements, with the stretches `observe` has
         // just evaluated at this state.
         let stretches = model.last_stretches();
-        let during_start = in_start(t, model.programme.end_of_start);
+        // A stop during the start ends the start's window at the stop.
+        let during_start = in_start(t, model.programme.start_ends());
         for ((element, &tension), &stretch) in self.elements.iter_mut().zip(tensions).zip(stretches)
         {
             bigger(&mut element.max, tension, t);

@@ -308,6 +308,18 @@ pub fn evaluate_with(s: &Scenario, trace: &Trace, standard: &StandardValues) -> 
         .map(|e| evaluate_one(e, trace, standard))
         .collect();
     out.extend(trace.drives.iter().map(|d| slip_verdict(s, d, &trace.time)));
+    // A stop during the start cuts the programme: the start never
+    // completes and no TCU locks a clutch after it, so the verdicts that
+    // judge the start's end are not applicable (with the reason); the
+    // stop's own verdicts (`stop::verdicts`) judge the run.
+    let cut = Programme::from_scenario(s)
+        .ok()
+        .and_then(|p| p.interrupted_at.map(|at| (at, p.end_of_start)));
+    if let Some((at, end_of_start)) = cut {
+        out.extend(interrupted_start_verdicts(s, trace, at, end_of_start));
+        fill_units(&mut out, trace);
+        return out;
+    }
     out.extend(start_verdict(s, trace));
     // Every further clutch is judged; beside one, the programme drive's
     // clutch too: a locked further drive can hold the belt at its speed
@@ -438,6 +450,60 @@ fn start_verdict(s: &Scenario, trace: &Trace) -> Option<Verdict> {
         not_applicable: None,
         standard: false,
     })
+}
+
+/// The start verdict and the clutch verdicts of a run whose start a stop at
+/// `at` cuts before `end_of_start`: not applicable, each with the reason, so
+/// that the report says why the start is not judged rather than leave it
+/// out (or fail a start the scenario itself interrupts).
+fn interrupted_start_verdicts(
+    s: &Scenario,
+    trace: &Trace,
+    at: f64,
+    end_of_start: f64,
+) -> Vec<Verdict> {
+    let reason = format!(
+        "the stop at {} cuts the start, which was to end at {}: the start does not complete, the stop's verdicts judge the run",
+        show(at, "s"),
+        show(end_of_start, "s")
+    );
+    let not_applicable = |text: String, series: String| Verdict {
+        text,
+        passed: true,
+        value: f64::NAN,
+        time: f64::NAN,
+        series,
+        compare: "",
+        target: f64::NAN,
+        tolerance: 0.0,
+        margin: f64::NAN,
+        unit: "",
+        not_applicable: Some(reason.clone()),
+        standard: false,
+    };
+    let mut out = Vec::new();
+    if let Some(drive) = trace.drives.first() {
+        out.push(not_applicable(
+            format!("the start completes: the belt at `{}` runs at its target speed", drive.name),
+            format!("{}.belt_speed", drive.name),
+        ));
+    }
+    // The clutches the run would judge at its end (`evaluate_with`).
+    let has_clutch = |d: &crate::trace::DriveSeries| {
+        s.drives
+            .iter()
+            .any(|x| x.name == d.name && x.clutch.is_some())
+    };
+    let further_clutch = trace.drives.iter().skip(1).any(has_clutch);
+    for (k, d) in trace.drives.iter().enumerate() {
+        if has_clutch(d) && (k > 0 || further_clutch) {
+            out.push(not_applicable(
+                format!("the clutch of `{}` is locked at the end of the run", d.name),
+                format!("{}.clutch_slip", d.name),
+            ));
+        }
+    }
+    out
 }
 
 /// An AMT drive's clutch locked at the end of the run, for every clutch of

@@ -324,3 +324,78 @@ fn a_brake_after_a_delay_stops_the_belt_in_the_hand_time_and_its_heat_is_the_han
         .phase
         .contains(&conv_model::programme::PhaseKind::Brake));
 }
+
+#[test]
+fn a_power_failure_half_way_through_the_start_coasts_down_from_the_speed_reached() {
+    // The rigid level belt of the coast-down test above, its 8 s triangular
+    // start cut by a power failure at 4 s: every drive's power goes off
+    // there, the rest of the start never happens, and the belt coasts down
+    // from the speed the start had reached.
+    let s = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[("stop coast { at = end_of_start + 2 s }", "stop coast { at = 4 s }")],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let reflected = 2.0 * (reducer_ratio / radius).powi(2) + (20.0 + 50.0) / (radius * radius);
+    let moving_mass = 3000.0 + 3000.0 + 300.0 + 0.01 * 3000.0 / 3.0 + reflected;
+    let resistance = 2000.0;
+    // The triangular curve's acceleration is symmetric about T / 2, so half
+    // the target speed is reached half-way: v_0 = 2 m/s at 4 s. A VFD that
+    // follows its curve on a rigid belt runs within a per cent of it.
+    let v0 = speed / 2.0;
+    let stop = r.summary.stop.as_ref().expect("a stop summary");
+    assert!((stop.at - 4.0).abs() < 1e-12, "{stop:?}");
+    assert!(
+        (stop.speed_at_stop - v0).abs() <= 0.01 * v0,
+        "speed at the failure {} m/s, the curve's {v0} m/s",
+        stop.speed_at_stop
+    );
+    // The same coast-down law as above from v_0 instead of the full speed.
+    let v_s: f64 = 0.01;
+    let hand = moving_mass / resistance * (v0 - v_s * (2f64.ln() + 1f64.sinh().ln()));
+    let measured = stop.stopping_time.expect("the belt came to rest");
+    assert!(
+        (measured - hand).abs() <= 0.02 * hand,
+        "stopping time {measured} s, by hand {hand} s (M = {moving_mass} kg)"
+    );
+    let distance = v0 * hand / 2.0;
+    assert!(
+        (stop.stopping_distance - distance).abs() <= 0.02 * distance,
+        "stopping distance {} m, by hand {distance} m",
+        stop.stopping_distance
+    );
+    // The start's phases end at the failure: the programme has no ramp
+    // after 4 s, and no motor torque after it.
+    let programme = conv_model::programme::Programme::from_scenario(&s).expect("plans");
+    assert_eq!(programme.interrupted_at, Some(4.0));
+    assert!(programme
+        .phases
+        .iter()
+        .all(|p| p.kind.is_stop() || p.end <= 4.0 + 1e-12));
+    let head = &r.trace.drives[0];
+    for (t, torque) in r.trace.time.iter().zip(&head.motor_torque) {
+        if *t > 4.0 + 1e-9 {
+            assert_eq!(*torque, 0.0, "motor torque {torque} N*m at {t} s");
+        }
+    }
+    // It ends at rest, far below `until` and before the start would have
+    // ended (8 s + the ~6 s coast-down is beyond it: the run ends at rest).
+    assert!((r.summary.end_time - stop.rest_time.unwrap()).abs() < 1e-9);
+    let balance = &r.summary.energy;
+    assert!(
+        balance.relative_residual.abs() < 1e-3,
+        "energy balance {balance:?}"
+    );
+    // The start's end is not judged (it never comes); the stop is.
+    let start = r
+        .verdicts
+        .iter()
+        .find(|v| v.text.starts_with("the start completes"))
+        .expect("the start verdict");
+    assert!(start.not_applicable.is_some(), "{start:?}");
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}

@@ -47,7 +47,9 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     let rho = p.rim_per_output_radian();
     // The first gear whose designed speed the clutch cannot hold, with the
     // programme drive's settled share of the belt's load at that speed.
-    let short = programme.steps.iter().find_map(|step| {
+    // The steps the run begins: a gear after a stop during the start is
+    // never engaged.
+    let short = programme.steps_begun().iter().find_map(|step| {
         let point = crate::load_sharing::OperatingPoint {
             time: step.hold_end,
             accel: 0.0,

@@ -12,9 +12,17 @@ pub const CODE: &str = "conv::design::horizon";
 /// When the start programme ends, s - the timeline's `end_of_start`, the
 /// very number `until = end_of_start` resolves to - and the input that ends
 /// it (the last hold, or the curve's time). `None` when the programme cannot
-/// be planned (`conv::design::programme` reports why).
+/// be planned (`conv::design::programme` reports why), and when a stop cuts
+/// the start short.
 pub fn programme_end(s: &Scenario) -> Option<(f64, Span)> {
-    let end = Timeline::of(s).ok()?.end_of_start;
+    let timeline = Timeline::of(s).ok()?;
+    // A stop during the start cuts it: the run need reach only the stop,
+    // which `timeline::stop_beyond_run` demands, and warning that the whole
+    // start is not simulated would ask for phases that never happen.
+    if timeline.interrupted_at.is_some() {
+        return None;
+    }
+    let end = timeline.end_of_start;
     let span = match &s.start {
         Start::Segmented(seg) => seg.gears.last()?.hold.span,
         Start::Curve(c) => c.time.span,

@@ -138,7 +138,9 @@ pub fn segmented_gearbox(s: &Scenario) -> Option<(&Drive, &Gearbox)> {
 
 /// The gear steps of a segmented start, in order, read off the simulator's
 /// own [`Programme`](crate::programme::Programme) (its times, gears and
-/// designed speeds) with the scenario's values and spans beside them. Empty
+/// designed speeds) with the scenario's values and spans beside them: the
+/// steps the run begins (`Programme::steps_begun`; a step a stop during the
+/// start cuts is judged as planned, the steps after it not). Empty
 /// for a curve start and for a programme that cannot be planned (the
 /// checker reports that as `conv::design::programme` and builds no
 /// scenario).
@@ -151,7 +153,9 @@ pub fn gear_plan(s: &Scenario) -> Vec<GearPlan> {
     };
     let mut plan = Vec::new();
     let mut v_prev = 0.0;
-    for (step, (gs, planned)) in seg.gears.iter().zip(&programme.steps).enumerate() {
+    // Only the steps the run begins: a stop during the start cuts the
+    // programme, and the steps after it never happen.
+    for (step, (gs, planned)) in seg.gears.iter().zip(programme.steps_begun()).enumerate() {
         let designed = planned.speed_step / (0.75 * planned.ramp);
         plan.push(GearPlan {
             step,

@@ -301,7 +301,9 @@ pub fn judged_points(s: &Scenario) -> Vec<(OperatingPoint, PeakSource)> {
     };
     for d in &s.drives {
         let t = d.start_delay.si;
-        if !(t > 0.0 && t < programme.end_of_start) {
+        // A drive that would switch on after a stop during the start never
+        // does.
+        if !(t > 0.0 && t < programme.start_ends()) {
             continue;
         }
         let accel = programme.accel(t);

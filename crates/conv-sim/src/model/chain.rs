@@ -345,6 +345,16 @@ impl Chain<'_> {
                 _ => zero,
             }
         };
+        // Without power (a stop phase) the actuator neither opens nor closes
+        // the clutch: its travel, and with it eq. 7's torque, stays where
+        // the stop found it (docs/model.md, "Stops during the start").
+        let held_actuator = |rate: D| -> D {
+            if self.mode.phase.is_stop() {
+                zero
+            } else {
+                rate
+            }
+        };
         let dry_travel_for = |torque: D| -> D {
             match &p.clutch {
                 ClutchModel::Dry(d) => {
@@ -382,9 +392,13 @@ impl Chain<'_> {
                 // from the torque it held to zero: stuck, it holds what the
                 // locked system needs up to that falling ramp, and breaks
                 // away (the root) in the direction of that torque.
+                // With the power off it holds up to the limit it had at the
+                // stop (`Mode::stop_clutch_torque`).
                 ClutchModel::TorqueControlled { capacity } => {
                     let limit = if self.mode.phase == PhaseKind::Release {
                         self.clutch_request(t, wo, slip, load, Some(zero)).v
+                    } else if self.mode.phase.is_stop() {
+                        self.mode.stop_clutch_torque
                     } else {
                         *capacity
                     };
@@ -396,7 +410,8 @@ impl Chain<'_> {
                     // follows the falling torque, then it goes to open, and
                     // the lock breaks when eq. 7 can no longer carry the
                     // torque (or, at the latest, when the opening phases
-                    // begin: `run::enter_phase`).
+                    // begin: `run::enter_phase`). With the power off the
+                    // actuator holds its travel (`held_actuator`).
                     let command = if self.mode.phase == PhaseKind::Release {
                         dry_travel_for(self.clutch_request(t, wo, slip, load, Some(zero)))
                     } else if crate::run::clutch_commanded_open(self.mode.phase) {
@@ -404,7 +419,7 @@ impl Chain<'_> {
                     } else {
                         D::c(d.max_travel)
                     };
-                    (d.torque_at(xa.v), actuator(command))
+                    (d.torque_at(xa.v), held_actuator(actuator(command)))
                 }
             };
             return DriveEval {
@@ -430,7 +445,9 @@ impl Chain<'_> {
         let plant_accel = |tc: D| self.geared(tc, wo, load, ji).0;
         let (clutch_torque, limit, actuator_dot) = match &p.clutch {
             ClutchModel::TorqueControlled { capacity } => {
-                let request = if in_gear {
+                let request = if self.mode.phase.is_stop() {
+                    D::c(self.mode.stop_clutch_torque)
+                } else if in_gear {
                     self.clutch_request(t, wo, slip, load, None)
                 } else {
                     zero
@@ -447,7 +464,7 @@ impl Chain<'_> {
                     zero
                 };
                 let command = dry_travel_for(request.clamp(0.0, f64::INFINITY));
-                (tc, capacity.v, actuator(command))
+                (tc, capacity.v, held_actuator(actuator(command)))
             }
             ClutchModel::None => (zero, f64::INFINITY, zero),
         };
