@@ -536,11 +536,19 @@ fn motor_verdicts(s: &Scenario, model: &Model, trace: &Trace) -> Vec<Verdict> {
         return Vec::new();
     }
     let mut out = Vec::new();
+    // The motor is judged against its curve while it has power: from a
+    // stop on it has none, and an induction motor running down below its
+    // breakdown speed without power is no stall (it failed the verdict at
+    // every stop of a Kloss motor).
+    let powered = match model.programme.stop {
+        Some(stop) => trace.time.partition_point(|&t| t <= stop.at),
+        None => trace.time.len(),
+    };
     for (k, d) in trace.drives.iter().enumerate().take(model.drive_count()) {
         out.push(motor_curve_verdict(
             d,
             &model.chain(k, None).drive.motor,
-            trace,
+            &trace.time[..powered],
         ));
     }
     for k in 0..trace.drives.len().min(model.drive_count()) {
@@ -550,11 +558,9 @@ fn motor_verdicts(s: &Scenario, model: &Model, trace: &Trace) -> Vec<Verdict> {
 }
 
 /// One drive's motor against its torque-speed curve.
-fn motor_curve_verdict(
-    d: &crate::trace::DriveSeries,
-    motor: &MotorModel,
-    trace: &Trace,
-) -> Verdict {
+/// `time` is the outputs judged (those with power), a prefix of the trace's.
+fn motor_curve_verdict(d: &crate::trace::DriveSeries, motor: &MotorModel, time: &[f64]) -> Verdict {
+    let n = time.len();
     let name = &d.name;
     match motor {
         MotorModel::Kloss(k) => {
@@ -572,21 +578,20 @@ fn motor_curve_verdict(
                     show(breakdown_speed, "rad/s")
                 ),
                 format!("{name}.motor_speed"),
-                &d.motor_speed,
-                &trace.time,
+                &d.motor_speed[..n],
+                time,
                 breakdown_speed,
             )
         }
         MotorModel::Vfd(v) => {
             // The share of the available torque (limit up to rated speed,
             // constant power above) the motor used, at its largest.
-            let used: Vec<f64> = d
-                .motor_torque
+            let used: Vec<f64> = d.motor_torque[..n]
                 .iter()
                 .zip(&d.motor_speed)
                 .map(|(t, w)| t.abs() / vfd_available_torque(v.max_torque, v.rated_speed, *w))
                 .collect();
-            let (value, time) = largest(&used, &trace.time);
+            let (value, time) = largest(&used, time);
             Verdict {
                 text: format!(
                     "motor of `{name}` within its curve: |torque| / available torque <= 1 ({} up to {}, constant power above)",

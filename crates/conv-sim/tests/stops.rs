@@ -356,6 +356,12 @@ fn a_power_failure_half_way_through_the_start_coasts_down_from_the_speed_reached
     let v_s: f64 = 0.01;
     let hand = moving_mass / resistance * (v0 - v_s * (2f64.ln() + 1f64.sinh().ln()));
     let measured = stop.stopping_time.expect("the belt came to rest");
+    eprintln!(
+        "power failure at 4 s: v_0 {} m/s, stopping time {measured} s (hand {hand} s), distance {} m (hand {} m)",
+        stop.speed_at_stop,
+        stop.stopping_distance,
+        v0 * hand / 2.0
+    );
     assert!(
         (measured - hand).abs() <= 0.02 * hand,
         "stopping time {measured} s, by hand {hand} s (M = {moving_mass} kg)"

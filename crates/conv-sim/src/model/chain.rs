@@ -471,7 +471,16 @@ impl Chain<'_> {
         // A motor without rotor inertia cannot turn on its own: its speed is
         // set by the torque the clutch draws (the inverse of its curve), its
         // state is not integrated, and it cannot give more than its maximum.
-        let (motor_torque, clutch_torque, motor_dot, motor_speed, speed_loop_dot) = if jm <= 0.0 {
+        let (motor_torque, clutch_torque, motor_dot, motor_speed, speed_loop_dot) = if jm <= 0.0
+            && self.model.mode.phase.is_stop()
+        {
+            // With the power off such a rotor has no torque, so the clutch
+            // can pass none (whatever clamp it holds: nothing reacts it);
+            // the massless rotor turns with the input shaft. Taking its
+            // speed from the motor curve instead would let the clutch draw
+            // the curve's torque from a motor without power.
+            (zero, zero, zero, wi.v, zero)
+        } else if jm <= 0.0 {
             let cap = p.motor.max_torque();
             let tc = clutch_torque.clamp(-cap, cap);
             let (speed, loop_dot) = match &p.motor {
