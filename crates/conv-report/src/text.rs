@@ -330,6 +330,15 @@ pub fn sections(r: &Report) -> Vec<Section> {
         num(r.end_time),
         r.samples
     ));
+    // A stop during the start cuts it: say so where the start's length is.
+    if let (Some(at), Some(end)) = (r.stop.as_ref().and_then(|s| s.at), r.start_duration) {
+        if at < end {
+            head.lines.push(format!(
+                "the stop at {} s cuts the start: its later phases never happen",
+                num(Some(at))
+            ));
+        }
+    }
     head.lines.push(format!(
         "expectations: {overall} ({} passed, {} failed)",
         r.expectations_passed, r.expectations_failed

@@ -496,15 +496,19 @@ impl Recorder {
             std::iter::once(format!("{}.tight_tension", model.drive.name))
                 .chain(s.probes.iter().map(|p| format!("{}.tension", p.name)))
                 .collect();
+        // The gear steps the run begins, each window ending at the stop when
+        // a stop during the start cuts it: a gear after the cut is never
+        // engaged, and the coast-down is no part of the step it cuts.
+        let start_ends = model.programme.start_ends();
         let gears = model
             .programme
-            .steps
+            .steps_begun()
             .iter()
             .map(|plan| GearAcc {
                 summary: GearSummary {
                     gear: plan.gear_number,
                     start: plan.ramp_start,
-                    end: plan.hold_end,
+                    end: plan.hold_end.min(start_ends),
                     designed_speed: plan.designed_speed,
                     achieved_speed: 0.0,
                     peak_acceleration: Peak::default(),
