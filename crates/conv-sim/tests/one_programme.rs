@@ -66,13 +66,20 @@ fn every_scenario_has_one_programme() {
                 "{name}"
             );
         }
-        // The design checks' horizon and gear plan are the programme's.
-        let (end, _) = horizon::programme_end(s).expect("a planned programme has an end");
-        assert_eq!(end, programme.end_of_start, "{name}");
+        // The design checks' horizon and gear plan are the programme's: the
+        // horizon has no end to ask for when a stop cuts the start (the run
+        // need only reach the stop), and the gear plan holds the steps the
+        // run begins.
+        assert_eq!(timeline.interrupted_at, programme.interrupted_at, "{name}");
+        match horizon::programme_end(s) {
+            Some((end, _)) => assert_eq!(end, programme.end_of_start, "{name}"),
+            None => assert!(programme.interrupted_at.is_some(), "{name}: no programme end"),
+        }
+        assert_eq!(timeline.steps_begun().len(), programme.steps_begun().len(), "{name}");
         if matches!(s.start, Start::Segmented(_)) {
             let plan = gear_plan(s);
-            assert_eq!(plan.len(), programme.steps.len(), "{name}");
-            for (g, step) in plan.iter().zip(&programme.steps) {
+            assert_eq!(plan.len(), programme.steps_begun().len(), "{name}");
+            for (g, step) in plan.iter().zip(programme.steps_begun()) {
                 assert_eq!(g.gear, step.gear_number, "{name}");
                 assert_eq!(g.ratio.si, step.ratio, "{name}");
                 assert_eq!(g.start, step.ramp_start, "{name}");
