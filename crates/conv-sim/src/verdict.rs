@@ -484,7 +484,10 @@ fn interrupted_start_verdicts(
     let mut out = Vec::new();
     if let Some(drive) = trace.drives.first() {
         out.push(not_applicable(
-            format!("the start completes: the belt at `{}` runs at its target speed", drive.name),
+            format!(
+                "the start completes: the belt at `{}` runs at its target speed",
+                drive.name
+            ),
             format!("{}.belt_speed", drive.name),
         ));
     }

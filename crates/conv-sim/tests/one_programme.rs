@@ -73,9 +73,16 @@ fn every_scenario_has_one_programme() {
         assert_eq!(timeline.interrupted_at, programme.interrupted_at, "{name}");
         match horizon::programme_end(s) {
             Some((end, _)) => assert_eq!(end, programme.end_of_start, "{name}"),
-            None => assert!(programme.interrupted_at.is_some(), "{name}: no programme end"),
+            None => assert!(
+                programme.interrupted_at.is_some(),
+                "{name}: no programme end"
+            ),
         }
-        assert_eq!(timeline.steps_begun().len(), programme.steps_begun().len(), "{name}");
+        assert_eq!(
+            timeline.steps_begun().len(),
+            programme.steps_begun().len(),
+            "{name}"
+        );
         if matches!(s.start, Start::Segmented(_)) {
             let plan = gear_plan(s);
             assert_eq!(plan.len(), programme.steps_begun().len(), "{name}");

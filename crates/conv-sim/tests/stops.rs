@@ -333,7 +333,10 @@ fn a_power_failure_half_way_through_the_start_coasts_down_from_the_speed_reached
     // from the speed the start had reached.
     let s = scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
-        &[("stop coast { at = end_of_start + 2 s }", "stop coast { at = 4 s }")],
+        &[(
+            "stop coast { at = end_of_start + 2 s }",
+            "stop coast { at = 4 s }",
+        )],
     );
     let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
     let (speed, radius) = (4.0, 0.5);
@@ -402,6 +405,66 @@ fn a_power_failure_half_way_through_the_start_coasts_down_from_the_speed_reached
         .expect("the start verdict");
     assert!(start.not_applicable.is_some(), "{start:?}");
     for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}
+
+#[test]
+fn a_power_failure_in_a_shifts_neutral_leaves_the_belt_to_coast_without_the_gearbox_input() {
+    // The Li & Li conveyor of examples/stops/power-failure-during-start.conv
+    // losing its power at 9.25 s, in the first shift's `neutral` phase
+    // (gear 1's 4 s ramp and 5 s hold, then release, open and neutral of
+    // 0.1 s each). Without power the AMT's shift actuator does not move: no
+    // gear is engaged for the rest of the run, so the belt coasts with the
+    // output side alone - the gearbox input shaft and the motor take no part.
+    let s = scenario_edited(
+        "../../examples/stops/power-failure-during-start.conv",
+        &[(
+            "stop coast { at = 0.5 * end_of_start }",
+            "stop coast { at = 9.25 s }",
+        )],
+    );
+    let programme = conv_model::programme::Programme::from_scenario(&s).expect("plans");
+    let coast = programme.phases.last().expect("phases");
+    assert!(coast.kind.is_stop() && coast.gear.is_none(), "{coast:?}");
+    assert_eq!(
+        programme.steps_begun().len(),
+        2,
+        "gear 1 and the shift into gear 2"
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    // The inputs: belt, load and tail pulley, 249,571 kg; the reducer and
+    // the gearbox's output (31.5 + 10 kg*m^2) at r_d = 0.5 m, 166 kg; the belt
+    // on the drive pulley, a hundredth of a 5787.6 kg return unit; no
+    // gearbox input (0.135 kg*m^2 x (i_g i_r / r_d)^2 = 27.5 t in gear 1,
+    // which would lengthen the stop by 11 %).
+    let moving_mass = 79695.0 + 109368.0 + 2632.0 + 57876.0 + 41.5 / 0.25 + 0.01 * 5787.6;
+    // The output shaft's drag, 0.03 N*m*s/rad at w_o = v i_r / r_d, is
+    // 0.03 (i_r / r_d)^2 v = 12 v N at the belt: under 0.02 % of F_f.
+    let resistance = 50819.0;
+    let stop = r.summary.stop.as_ref().expect("a stop summary");
+    let v0 = stop.speed_at_stop;
+    let v_s: f64 = 0.01;
+    let hand = moving_mass / resistance * (v0 - v_s * (2f64.ln() + 1f64.sinh().ln()));
+    let measured = stop.stopping_time.expect("the belt came to rest");
+    eprintln!("power failure in neutral: v_0 {v0} m/s, stopping time {measured} s (hand {hand} s)");
+    assert!(
+        (measured - hand).abs() <= 0.02 * hand,
+        "stopping time {measured} s, by hand {hand} s (M = {moving_mass} kg)"
+    );
+    let balance = &r.summary.energy;
+    assert!(
+        balance.relative_residual.abs() < 1e-3,
+        "energy balance {balance:?}"
+    );
+    // The stop's own verdicts (the example's expectations are for its
+    // failure half-way through the start, not this one).
+    for series in ["stop.at_rest", "stop.reverse_speed"] {
+        let v = r
+            .verdicts
+            .iter()
+            .find(|v| v.series == series)
+            .expect(series);
         assert!(v.passed, "{v:?}");
     }
 }

@@ -471,39 +471,38 @@ impl Chain<'_> {
         // A motor without rotor inertia cannot turn on its own: its speed is
         // set by the torque the clutch draws (the inverse of its curve), its
         // state is not integrated, and it cannot give more than its maximum.
-        let (motor_torque, clutch_torque, motor_dot, motor_speed, speed_loop_dot) = if jm <= 0.0
-            && self.model.mode.phase.is_stop()
-        {
-            // With the power off such a rotor has no torque, so the clutch
-            // can pass none (whatever clamp it holds: nothing reacts it);
-            // the massless rotor turns with the input shaft. Taking its
-            // speed from the motor curve instead would let the clutch draw
-            // the curve's torque from a motor without power.
-            (zero, zero, zero, wi.v, zero)
-        } else if jm <= 0.0 {
-            let cap = p.motor.max_torque();
-            let tc = clutch_torque.clamp(-cap, cap);
-            let (speed, loop_dot) = match &p.motor {
-                MotorModel::Kloss(k) => (k.speed_for_torque(tc.v), zero),
-                MotorModel::Vfd(v) => {
-                    // The loop's error is what its law needs for this torque:
-                    // `e = (T - z) / K_p` inside the limit.
-                    let reference = self.vfd_reference(v, t);
-                    let speed = v.speed_for_torque(reference.v, tc.v, z.v);
-                    let error = (tc - z) / v.speed_gain;
-                    (speed, error * v.integral_gain())
-                }
+        let (motor_torque, clutch_torque, motor_dot, motor_speed, speed_loop_dot) =
+            if jm <= 0.0 && self.model.mode.phase.is_stop() {
+                // With the power off such a rotor has no torque, so the clutch
+                // can pass none (whatever clamp it holds: nothing reacts it);
+                // the massless rotor turns with the input shaft. Taking its
+                // speed from the motor curve instead would let the clutch draw
+                // the curve's torque from a motor without power.
+                (zero, zero, zero, wi.v, zero)
+            } else if jm <= 0.0 {
+                let cap = p.motor.max_torque();
+                let tc = clutch_torque.clamp(-cap, cap);
+                let (speed, loop_dot) = match &p.motor {
+                    MotorModel::Kloss(k) => (k.speed_for_torque(tc.v), zero),
+                    MotorModel::Vfd(v) => {
+                        // The loop's error is what its law needs for this torque:
+                        // `e = (T - z) / K_p` inside the limit.
+                        let reference = self.vfd_reference(v, t);
+                        let speed = v.speed_for_torque(reference.v, tc.v, z.v);
+                        let error = (tc - z) / v.speed_gain;
+                        (speed, error * v.integral_gain())
+                    }
+                };
+                (tc, tc, zero, speed, loop_dot)
+            } else {
+                (
+                    motor_torque,
+                    clutch_torque,
+                    (motor_torque - clutch_torque) / jm,
+                    wm.v,
+                    speed_loop_dot,
+                )
             };
-            (tc, tc, zero, speed, loop_dot)
-        } else {
-            (
-                motor_torque,
-                clutch_torque,
-                (motor_torque - clutch_torque) / jm,
-                wm.v,
-                speed_loop_dot,
-            )
-        };
         let (input_dot, output_dot, mesh_loss, synchroniser_loss) = if in_gear {
             let (output_dot, mesh_loss) = self.geared(clutch_torque, wo, load, ji);
             (output_dot * g, output_dot, mesh_loss, 0.0)
