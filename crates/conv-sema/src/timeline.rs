@@ -11,7 +11,12 @@
 //! lasts), and - between gears - the upshift sequence of Li & Li 2022,
 //! section 4.1 ([`ShiftTiming::phases`]). A curve start (eq. 1-4) is one
 //! `Ramp`. After the start a `Run` phase lasts to `simulate.until`
-//! ([`Timeline::phases_until`]).
+//! ([`Timeline::phases_until`]). A stop follows the run, or - a power
+//! failure during the start - cuts the start at its time
+//! ([`Timeline::with_stop`]): the phases after it never happen, and
+//! everything that judges the start reads the cut from here
+//! ([`Timeline::interrupted_at`], [`Timeline::start_ends`],
+//! [`Timeline::steps_begun`]).
 //!
 //! The rules a plannable programme obeys: ramps last a positive time (a zero
 //! ramp is an infinite acceleration), holds and shift phases are not negative
