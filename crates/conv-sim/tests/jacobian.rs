@@ -373,3 +373,36 @@ fn brake() {
         check(&mut model, &format!("brake, clutch locked={locked}"));
     }
 }
+
+#[test]
+fn coast_during_the_start() {
+    // A stop during the start (the small scenario's start ends at 14.9 s):
+    // the clutch keeps the clamp it had (`Mode::stop_clutch_torque`), a
+    // slipping one passing that torque, a locked one holding up to it; a
+    // motor without rotor inertia passes none. In gear and in neutral.
+    for rotor in [4.5, 0.0] {
+        let mut s = common::small_scenario(20.0);
+        if let Motor::Induction(m) = &mut s.drives[0].motor {
+            m.rotor_inertia = common::v(rotor);
+        }
+        s.stop = Some(Stop {
+            span: conv_syntax::Span::default(),
+            kind: StopKind::Coast,
+            kind_span: conv_syntax::Span::default(),
+            at: common::v(5.0),
+            brake: None,
+        });
+        let mut model = Model::new(&s).unwrap();
+        assert_eq!(model.programme.interrupted_at, Some(5.0));
+        for (gear, locked) in [(Some(1), true), (Some(1), false), (None, false)] {
+            enter(&mut model, PhaseKind::Coast, gear, locked);
+            model.mode.stop_clutch_torque = 900.0;
+            check(
+                &mut model,
+                &format!(
+                    "coast in the start, rotor {rotor}, gear {gear:?}, clutch locked={locked}"
+                ),
+            );
+        }
+    }
+}
