@@ -1237,7 +1237,7 @@ pub static STOP_COAST: BlockSpec = block(
         "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there).",
     )],
     &[],
-    "A coast stop after the start: at `at` every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
+    "A coast stop (after the start, or during it: a power failure): at `at` every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
 );
 
 pub static STOP_BRAKE: BlockSpec = block(
