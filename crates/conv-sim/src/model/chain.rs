@@ -345,6 +345,16 @@ impl Chain<'_> {
                 _ => zero,
             }
         };
+        // Without power (a stop phase) the actuator neither opens nor closes
+        // the clutch: its travel, and with it eq. 7's torque, stays where
+        // the stop found it (docs/model.md, "Stops during the start").
+        let held_actuator = |rate: D| -> D {
+            if self.mode.phase.is_stop() {
+                zero
+            } else {
+                rate
+            }
+        };
         let dry_travel_for = |torque: D| -> D {
             match &p.clutch {
                 ClutchModel::Dry(d) => {
@@ -382,9 +392,13 @@ impl Chain<'_> {
                 // from the torque it held to zero: stuck, it holds what the
                 // locked system needs up to that falling ramp, and breaks
                 // away (the root) in the direction of that torque.
+                // With the power off it holds up to the limit it had at the
+                // stop (`Mode::stop_clutch_torque`).
                 ClutchModel::TorqueControlled { capacity } => {
                     let limit = if self.mode.phase == PhaseKind::Release {
                         self.clutch_request(t, wo, slip, load, Some(zero)).v
+                    } else if self.mode.phase.is_stop() {
+                        self.mode.stop_clutch_torque
                     } else {
                         *capacity
                     };
@@ -396,7 +410,8 @@ impl Chain<'_> {
                     // follows the falling torque, then it goes to open, and
                     // the lock breaks when eq. 7 can no longer carry the
                     // torque (or, at the latest, when the opening phases
-                    // begin: `run::enter_phase`).
+                    // begin: `run::enter_phase`). With the power off the
+                    // actuator holds its travel (`held_actuator`).
                     let command = if self.mode.phase == PhaseKind::Release {
                         dry_travel_for(self.clutch_request(t, wo, slip, load, Some(zero)))
                     } else if crate::run::clutch_commanded_open(self.mode.phase) {
@@ -404,7 +419,7 @@ impl Chain<'_> {
                     } else {
                         D::c(d.max_travel)
                     };
-                    (d.torque_at(xa.v), actuator(command))
+                    (d.torque_at(xa.v), held_actuator(actuator(command)))
                 }
             };
             return DriveEval {
@@ -430,7 +445,9 @@ impl Chain<'_> {
         let plant_accel = |tc: D| self.geared(tc, wo, load, ji).0;
         let (clutch_torque, limit, actuator_dot) = match &p.clutch {
             ClutchModel::TorqueControlled { capacity } => {
-                let request = if in_gear {
+                let request = if self.mode.phase.is_stop() {
+                    D::c(self.mode.stop_clutch_torque)
+                } else if in_gear {
                     self.clutch_request(t, wo, slip, load, None)
                 } else {
                     zero
@@ -447,37 +464,45 @@ impl Chain<'_> {
                     zero
                 };
                 let command = dry_travel_for(request.clamp(0.0, f64::INFINITY));
-                (tc, capacity.v, actuator(command))
+                (tc, capacity.v, held_actuator(actuator(command)))
             }
             ClutchModel::None => (zero, f64::INFINITY, zero),
         };
         // A motor without rotor inertia cannot turn on its own: its speed is
         // set by the torque the clutch draws (the inverse of its curve), its
         // state is not integrated, and it cannot give more than its maximum.
-        let (motor_torque, clutch_torque, motor_dot, motor_speed, speed_loop_dot) = if jm <= 0.0 {
-            let cap = p.motor.max_torque();
-            let tc = clutch_torque.clamp(-cap, cap);
-            let (speed, loop_dot) = match &p.motor {
-                MotorModel::Kloss(k) => (k.speed_for_torque(tc.v), zero),
-                MotorModel::Vfd(v) => {
-                    // The loop's error is what its law needs for this torque:
-                    // `e = (T - z) / K_p` inside the limit.
-                    let reference = self.vfd_reference(v, t);
-                    let speed = v.speed_for_torque(reference.v, tc.v, z.v);
-                    let error = (tc - z) / v.speed_gain;
-                    (speed, error * v.integral_gain())
-                }
+        let (motor_torque, clutch_torque, motor_dot, motor_speed, speed_loop_dot) =
+            if jm <= 0.0 && self.model.mode.phase.is_stop() {
+                // With the power off such a rotor has no torque, so the clutch
+                // can pass none (whatever clamp it holds: nothing reacts it);
+                // the massless rotor turns with the input shaft. Taking its
+                // speed from the motor curve instead would let the clutch draw
+                // the curve's torque from a motor without power.
+                (zero, zero, zero, wi.v, zero)
+            } else if jm <= 0.0 {
+                let cap = p.motor.max_torque();
+                let tc = clutch_torque.clamp(-cap, cap);
+                let (speed, loop_dot) = match &p.motor {
+                    MotorModel::Kloss(k) => (k.speed_for_torque(tc.v), zero),
+                    MotorModel::Vfd(v) => {
+                        // The loop's error is what its law needs for this torque:
+                        // `e = (T - z) / K_p` inside the limit.
+                        let reference = self.vfd_reference(v, t);
+                        let speed = v.speed_for_torque(reference.v, tc.v, z.v);
+                        let error = (tc - z) / v.speed_gain;
+                        (speed, error * v.integral_gain())
+                    }
+                };
+                (tc, tc, zero, speed, loop_dot)
+            } else {
+                (
+                    motor_torque,
+                    clutch_torque,
+                    (motor_torque - clutch_torque) / jm,
+                    wm.v,
+                    speed_loop_dot,
+                )
             };
-            (tc, tc, zero, speed, loop_dot)
-        } else {
-            (
-                motor_torque,
-                clutch_torque,
-                (motor_torque - clutch_torque) / jm,
-                wm.v,
-                speed_loop_dot,
-            )
-        };
         let (input_dot, output_dot, mesh_loss, synchroniser_loss) = if in_gear {
             let (output_dot, mesh_loss) = self.geared(clutch_torque, wo, load, ji);
             (output_dot * g, output_dot, mesh_loss, 0.0)
