@@ -191,6 +191,7 @@ pub fn complete(cx: &Context<'_>, pos: Position) -> Vec<CompletionItem> {
             Some(FieldType::Location) => places(&model),
             Some(FieldType::DriveName) => drive_names(&model),
             Some(FieldType::Segments) => segment_items(&model),
+            Some(FieldType::Shaft) => shaft_items(),
             Some(FieldType::Quantity(units)) => {
                 if after_number(value) {
                     unit_items(units)
@@ -361,6 +362,21 @@ fn drive_names(model: &Model) -> Vec<CompletionItem> {
                 &name,
                 CompletionItemKind::VALUE,
                 format!("drive `{name}`"),
+                None,
+            )
+        })
+        .collect()
+}
+
+/// The shafts a brake can act on (`conv_sema::scenario::Shaft`).
+fn shaft_items() -> Vec<CompletionItem> {
+    conv_sema::scenario::Shaft::ALL
+        .into_iter()
+        .map(|shaft| {
+            item(
+                shaft.name(),
+                CompletionItemKind::VALUE,
+                format!("the drive's {} shaft", shaft.name()),
                 None,
             )
         })

@@ -157,6 +157,7 @@ pub fn type_text(fs: &FieldSpec) -> String {
         FieldType::Location => "place in the belt loop".into(),
         FieldType::DriveName => "name of a drive".into(),
         FieldType::Segments => "list of segment names".into(),
+        FieldType::Shaft => "shaft of the drive (motor, reducer_input, pulley)".into(),
     }
 }
 

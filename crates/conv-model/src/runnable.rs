@@ -42,7 +42,35 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     several_drives(s, &mut out);
     drive_inertia(s, &mut out);
     belt_nodes(s, &mut out);
+    brake_shaft(s, &mut out);
     out
+}
+
+/// A `stop brake` on the motor shaft holds the belt only through the
+/// clutch: the model holds a stuck brake's shaft with everything geared to
+/// it (`Chain::held`), which for the motor shaft is the belt only when no
+/// clutch can slip between them. On a drive with a clutch it would be
+/// simulated as something it is not.
+fn brake_shaft(s: &Scenario, out: &mut Vec<Diagnostic>) {
+    let Some(brake) = s.stop.as_ref().and_then(|stop| stop.brake.as_ref()) else {
+        return;
+    };
+    let Some((_, d)) = s.programme_drive() else {
+        return;
+    };
+    if brake.on == conv_sema::scenario::Shaft::Motor && d.clutch.is_some() {
+        out.push(
+            Diagnostic::error(
+                CODE_UNSUPPORTED,
+                format!(
+                    "a brake on the motor shaft of drive `{}` is not yet supported: the drive has a clutch between the motor and the belt",
+                    d.name
+                ),
+            )
+            .with_primary(brake.on_span, "on the motor shaft, behind the clutch")
+            .with_help("put the brake on the gearbox's output (`on = reducer_input`) or the pulley (`on = pulley`), or use a drive without a clutch"),
+        );
+    }
 }
 
 /// The drives the model assembles (docs/model.md, "Several drives"): the

@@ -261,6 +261,7 @@ fn example_value(fs: &FieldSpec) -> String {
         FieldType::Location => "SEGMENT.end".into(),
         FieldType::DriveName => "DRIVE".into(),
         FieldType::Segments => "[SEGMENT, ...]".into(),
+        FieldType::Shaft => "pulley".into(),
     }
 }
 
@@ -325,7 +326,7 @@ fn read_value(
     // the lowering resolves them (`Fields::loc`).
     if matches!(
         fs.ty,
-        FieldType::Location | FieldType::Segments | FieldType::DriveName
+        FieldType::Location | FieldType::Segments | FieldType::DriveName | FieldType::Shaft
     ) {
         return Some(FieldVal::Loc {
             expr: f.value.clone(),
@@ -441,7 +442,7 @@ fn read_value(
             }
             Some(FieldVal::List { items: out, span })
         }
-        FieldType::Location | FieldType::Segments | FieldType::DriveName => {
+        FieldType::Location | FieldType::Segments | FieldType::DriveName | FieldType::Shaft => {
             unreachable!("handled above")
         }
     }

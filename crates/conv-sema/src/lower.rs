@@ -234,6 +234,7 @@ fn index_fields(
                         fs.ty,
                         schema::FieldType::Location
                             | schema::FieldType::Segments
+                            | schema::FieldType::Shaft
                             | schema::FieldType::DriveName
                     )
                 }) =>
@@ -1407,6 +1408,8 @@ impl Cx<'_> {
             Some("brake") => (
                 StopKind::Brake,
                 Some(Brake {
+                    on: self.shaft(&f, "on", Shaft::Pulley)?,
+                    on_span: f.loc("on").map_or(b.header_span, |e| e.span),
                     torque: f.num("torque")?,
                     delay: f.num("delay")?,
                     ramp: f.num("ramp")?,
@@ -1421,6 +1424,31 @@ impl Cx<'_> {
             at: f.num("at")?,
             brake,
         })
+    }
+
+    /// A shaft field (`on = motor`), `default` when not written; an unknown
+    /// name is a `conv::schema::wrong_kind` error listing the shafts.
+    fn shaft(&mut self, f: &Fields, name: &str, default: Shaft) -> Option<Shaft> {
+        let Some(expr) = f.loc(name) else {
+            return Some(default);
+        };
+        let written = expr
+            .dotted()
+            .filter(|p| p.len() == 1)
+            .map(|p| p[0].name.clone());
+        if let Some(shaft) = written.as_deref().and_then(Shaft::from_name) {
+            return Some(shaft);
+        }
+        let names: Vec<&str> = Shaft::ALL.iter().map(|s| s.name()).collect();
+        self.diags.push(
+            Diagnostic::error(
+                codes::SCHEMA_WRONG_KIND,
+                format!("`{name}` expects a shaft of the drive"),
+            )
+            .with_primary(expr.span, "not a shaft")
+            .with_help(format!("write one of {}", names.join(", "))),
+        );
+        None
     }
 
     fn simulate(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Simulate> {

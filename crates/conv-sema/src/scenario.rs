@@ -139,6 +139,39 @@ pub enum FlywheelShaft {
     ReducerInput,
 }
 
+/// A shaft of a drive a brake can act on (`stop brake { on = ... }`). The
+/// names are the flywheels' labels (`flywheel motor`, `flywheel
+/// reducer_input`) and the pulley's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shaft {
+    /// The motor shaft, turning with the rotor at motor speed (behind the
+    /// clutch from the belt's side).
+    Motor,
+    /// The reducer's input shaft, the gearbox's output (`w_o`).
+    ReducerInput,
+    /// The drive pulley's shaft, the reducer's output (`w_o / i_r`).
+    Pulley,
+}
+
+impl Shaft {
+    /// Every shaft, in power-flow order.
+    pub const ALL: [Shaft; 3] = [Shaft::Motor, Shaft::ReducerInput, Shaft::Pulley];
+
+    /// The shaft's name in the language.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shaft::Motor => "motor",
+            Shaft::ReducerInput => "reducer_input",
+            Shaft::Pulley => "pulley",
+        }
+    }
+
+    /// The shaft called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Shaft> {
+        Shaft::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
 impl Drive {
     /// The inertia on the motor shaft, kg*m^2: the rotor's and every
     /// flywheel's there. The one sum the model and the design checks read.
@@ -797,10 +830,14 @@ pub struct Stop {
     pub brake: Option<Brake>,
 }
 
-/// The brake of a `stop brake` on the programme drive's pulley shaft.
+/// The brake of a `stop brake` on a shaft of the programme drive.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Brake {
-    /// Its full torque at the pulley shaft, N*m.
+    /// The shaft it acts on (`on`; the pulley shaft when not written).
+    pub on: Shaft,
+    /// The span of `on`'s value, or of the block's header when not written.
+    pub on_span: Span,
+    /// Its full torque at the shaft it is on, N*m.
     pub torque: Val,
     /// From the power-off to the brake's first torque, s.
     pub delay: Val,
@@ -814,8 +851,8 @@ pub enum StopKind {
     /// Power off: every drive's motor torque falls to zero at `at`, and the
     /// belt, pulleys and drive trains run down against the resistance.
     Coast,
-    /// Power off at `at`, and a brake on the programme drive's pulley shaft
-    /// after a delay, its torque rising over a ramp.
+    /// Power off at `at`, and a brake on a shaft of the programme drive
+    /// (`Brake::on`) after a delay, its torque rising over a ramp.
     Brake,
 }
 

@@ -20,6 +20,9 @@ pub enum FieldType {
     DriveName,
     /// A list of the belt's segment names: `[carry, incline]`.
     Segments,
+    /// A shaft of the drive: `motor`, `reducer_input` or `pulley`
+    /// (`scenario::Shaft`).
+    Shaft,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -1253,11 +1256,18 @@ pub static STOP_BRAKE: BlockSpec = block(
             "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. At or after `end_of_start`.",
         ),
         field(
+            "on",
+            FieldType::Shaft,
+            Optional,
+            Range::ANY,
+            "The programme drive's shaft the brake acts on: `motor`, `reducer_input` (the gearbox's output) or `pulley`; `pulley` when not written. `motor` only for a drive without a clutch.",
+        ),
+        field(
             "torque",
             q(&["N*m"]),
             Required,
             Range::POSITIVE,
-            "The brake's full torque at the programme drive's pulley shaft.",
+            "The brake's full (sliding and holding) torque at the shaft it is on.",
         ),
         field(
             "delay",
@@ -1275,7 +1285,7 @@ pub static STOP_BRAKE: BlockSpec = block(
         ),
     ],
     &[],
-    "A braked stop after the start (an emergency stop): at `at` every drive's motor torque falls to zero, and after `delay` a brake on the programme drive's pulley shaft applies its torque, rising over `ramp`; the brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
+    "A braked stop after the start (an emergency stop): at `at` every drive's motor torque falls to zero, and after `delay` a brake on a shaft of the programme drive (`on`) applies its torque, rising over `ramp`. It is a Coulomb brake: sliding, it passes its torque against the rotation, and once the shaft has stopped it holds it at rest as long as the torque holding needs is within its torque, slipping again beyond. The brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
 );
 
 pub static SIMULATE: BlockSpec = required(block(

@@ -223,7 +223,9 @@ pub struct TimedStop {
 /// A `stop brake`'s brake on the timeline.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TimedBrake {
-    /// Full torque at the programme drive's pulley shaft, N*m.
+    /// The programme drive's shaft it acts on.
+    pub on: crate::scenario::Shaft,
+    /// Full torque at that shaft, N*m.
     pub torque: f64,
     /// When it begins to act (`at + delay`), s.
     pub start: f64,
@@ -268,6 +270,7 @@ impl Timeline {
             kind: stop.kind,
             at: stop.at.si,
             brake: stop.brake.as_ref().map(|b| TimedBrake {
+                on: b.on,
                 torque: b.torque.si,
                 start: stop.at.si + b.delay.si.max(0.0),
                 ramp: b.ramp.si.max(0.0),

@@ -14,6 +14,16 @@ use crate::model::Model;
 /// to rest. Returns the kinetic energy that removes, J (>= 0).
 pub fn lock(model: &mut Model, k: usize, y: &mut [f64]) -> f64 {
     let before = model.stored_energy(y);
+    bring_held_shafts_to_rest(model, k, y);
+    model.mode_mut(k).holdback_locked = true;
+    before - model.stored_energy(y)
+}
+
+/// Brings the shafts a lock on drive `k`'s output side holds to rest: the
+/// output shaft, the input shaft in gear, the motor behind a locked clutch
+/// (`Chain::held`). The holdback's lock and a brake sticking
+/// (`brake::lock`) both do this.
+pub fn bring_held_shafts_to_rest(model: &Model, k: usize, y: &mut [f64]) {
     let b = model.layout.drives[k];
     let rho = model.drive_rho(k);
     let mode = model.mode_of(k).clone();
@@ -27,8 +37,6 @@ pub fn lock(model: &mut Model, k: usize, y: &mut [f64]) -> f64 {
             y[b.motor_speed] = 0.0;
         }
     }
-    model.mode_mut(k).holdback_locked = true;
-    before - model.stored_energy(y)
 }
 
 /// Lets drive `k`'s holdback go: the belt pulls the pulley forward again.

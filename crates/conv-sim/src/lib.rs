@@ -5,6 +5,7 @@
 //! between integrations - and records a trace, a summary and the verdicts of
 //! the scenario's expectations. The model is described in `docs/model.md`.
 
+pub mod brake;
 pub mod codes;
 mod dual;
 pub mod element_law;

@@ -7,7 +7,7 @@ use conv_cvode::{JacobianMut, OdeSystem, RhsError};
 use conv_model::drive::{ClutchModel, DriveParams, FeedForward, MotorModel};
 use conv_model::programme::{head_drive_index, Command, PhaseKind, Programme};
 use conv_model::ring::{self, Ring};
-use conv_sema::scenario::{Motor, Scenario, Start, TakeUp};
+use conv_sema::scenario::{Motor, Scenario, Shaft, Start, TakeUp};
 
 use crate::dual::{D, I_L, I_T, I_WI, I_WM, I_WO, I_XA, I_Z};
 use crate::layout::{self, DriveBlock, DriveSlots, Layout};
@@ -84,6 +84,13 @@ pub struct Mode {
     /// The drive's holdback is locked: its pulley (and every shaft geared to
     /// it) is held at rest (`Chain::drive_eval`, `holdback.rs`).
     pub holdback_locked: bool,
+    /// A `stop brake`'s brake holds its shaft at rest (stuck; `brake.rs`):
+    /// the chain is held as by a holdback (`Chain::held`), the brake
+    /// carrying the torque.
+    pub brake_locked: bool,
+    /// The direction the braked shaft slides in while the brake is not
+    /// stuck, +1 forward, -1 back: the Coulomb brake's torque opposes it.
+    pub brake_slip_dir: f64,
 }
 
 /// The TCU's slip-closing law for a motor with rotor inertia
@@ -155,8 +162,14 @@ pub struct DriveEval {
     /// against reverse rotation; 0 while it is free). Its value is what the
     /// holdback's release root watches.
     pub holdback_torque: D,
-    /// The heat rate of a `stop brake`'s brake, W: `T_b,o w_o >= 0`.
+    /// The heat rate of a `stop brake`'s brake, W: its sliding torque times
+    /// its shaft's speed, `T_b(t) s w >= 0` (`s` the slide's direction; 0
+    /// while it holds).
     pub brake_loss: f64,
+    /// The torque a stuck brake holds at its shaft, N*m (positive against
+    /// forward rotation; 0 while it slides). Its break-away root compares
+    /// it with the brake's torque.
+    pub brake_held_torque: D,
 }
 
 /// One drive at the state `eval_rhs` last saw: its chain's evaluation and
@@ -284,7 +297,7 @@ pub struct Chain<'a> {
     /// The fraction of the belt's mass and resistance this drive's TCU law
     /// drives (`FurtherDrive::share`, `Model::share`).
     pub share: f64,
-    /// A `stop brake`'s brake on this drive's pulley shaft (the programme
+    /// A `stop brake`'s brake on a shaft of this drive (the programme
     /// drive's only).
     pub brake: Option<conv_model::programme::TimedBrake>,
 }
@@ -596,6 +609,8 @@ impl Model {
             closing_accel: 0.0,
             closing_feedback: None,
             holdback_locked: false,
+            brake_locked: false,
+            brake_slip_dir: 1.0,
         };
         // The linear slopes until the first evaluation; `pattern` reads only
         // the columns.
@@ -649,6 +664,8 @@ impl Model {
                             closing_accel: 0.0,
                             closing_feedback: None,
                             holdback_locked: false,
+                            brake_locked: false,
+                            brake_slip_dir: 1.0,
                         }
                     };
                     FurtherDrive {
@@ -855,6 +872,44 @@ impl Model {
     /// Where drive `k`'s holdback root is: after the rest root.
     pub fn holdback_root(&self, k: usize) -> usize {
         self.rest_root() + 1 + k
+    }
+
+    /// Where the brake's root is: after the holdbacks' (`brake.rs`).
+    pub fn brake_root(&self) -> usize {
+        self.holdback_root(0) + self.drive_count()
+    }
+
+    /// The speed of the shaft a `stop brake`'s brake is on, rad/s (0
+    /// without a brake).
+    pub fn braked_shaft_speed(&self, y: &[f64]) -> f64 {
+        let b = self.layout.drives[0];
+        match self.programme.stop.and_then(|s| s.brake).map(|b| b.on) {
+            Some(Shaft::Motor) => y[b.motor_speed],
+            Some(Shaft::ReducerInput) => y[b.output_speed],
+            Some(Shaft::Pulley) => y[b.output_speed] / self.drive.reducer.ratio,
+            None => 0.0,
+        }
+    }
+
+    /// The brake's root (the programme drive's; 1 without a brake, outside
+    /// the brake phase and while a holdback holds the shaft). Sliding, the
+    /// braked shaft's speed in its slide's direction, `s w`, falling through
+    /// zero as the brake stops it; stuck, its torque less the torque it
+    /// holds, `T_b(t) - |T_held|`, falling through zero when it can hold no
+    /// more (docs/model.md, "The brake").
+    fn brake_root_value(&self, t: f64, y: &[f64]) -> f64 {
+        if self.programme.stop.and_then(|s| s.brake).is_none()
+            || self.mode.phase != PhaseKind::Brake
+            || self.mode.holdback_locked
+        {
+            return 1.0;
+        }
+        if self.mode.brake_locked {
+            let held = self.drive_now_of(0, t, y).brake_held_torque.v;
+            self.chain(0, None).brake_capacity(t) - held.abs()
+        } else {
+            self.mode.brake_slip_dir * self.braked_shaft_speed(y)
+        }
     }
 
     /// The output-shaft speed below which drive `k`'s free holdback locks,
@@ -1463,7 +1518,7 @@ impl OdeSystem for Model {
     }
 
     fn num_roots(&self) -> usize {
-        self.holdback_root(0) + self.drive_count()
+        self.brake_root() + 1
     }
 
     /// Per drive: the clutch's lock-up (the slip reaching zero in its
@@ -1531,6 +1586,7 @@ impl OdeSystem for Model {
         for k in 0..self.drive_count() {
             g[self.holdback_root(k)] = self.holdback_root_value(k, t, y);
         }
+        g[self.brake_root()] = self.brake_root_value(t, y);
         Ok(())
     }
 }

@@ -106,6 +106,8 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     let mut at_rest: Option<f64> = None;
     // When a holdback last locked, while it stays locked.
     let mut holdback_locked_at: Option<f64> = None;
+    // When the brake last stuck, while it stays stuck.
+    let mut brake_locked_at: Option<f64> = None;
     'phases: for (index, phase) in phases.iter().enumerate() {
         let fail = |source| SimError::Solver {
             t: phase.start,
@@ -243,12 +245,36 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         if model.mode_of(k).holdback_locked {
                             crate::holdback::release(model, k);
                             holdback_locked_at = None;
+                            // The belt pulls forward again from rest under
+                            // the brake: it holds what it can (`brake.rs`).
+                            if k == 0
+                                && model.mode.phase == PhaseKind::Brake
+                                && model.programme.stop.and_then(|s| s.brake).is_some()
+                            {
+                                let (energy, stuck) = crate::brake::lock(model, t, &mut y);
+                                add_event_energy(&mut event_energy, energy, model, &y, t)?;
+                                brake_locked_at = stuck.then_some(t);
+                            }
                         } else {
                             let energy = crate::holdback::lock(model, k, &mut y);
                             add_event_energy(&mut event_energy, energy, model, &y, t)?;
                             holdback_locked_at = Some(t);
                         }
                         holdback_changed = true;
+                    }
+                    // The brake stopping its shaft and sticking, or breaking
+                    // away (`brake.rs`).
+                    let brake_root = model.brake_root();
+                    let brake_changed = roots[brake_root] != 0;
+                    if roots[brake_root] < 0 {
+                        if model.mode.brake_locked {
+                            crate::brake::release(model, t, &y);
+                            brake_locked_at = None;
+                        } else {
+                            let (energy, stuck) = crate::brake::lock(model, t, &mut y);
+                            add_event_energy(&mut event_energy, energy, model, &y, t)?;
+                            brake_locked_at = stuck.then_some(t);
+                        }
                     }
                     // The take-up's carriage reaching an end stop, or let go
                     // by it (`take_up.rs`).
@@ -334,6 +360,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     if changed
                         || take_up_changed
                         || holdback_changed
+                        || brake_changed
                         || rising
                         || pulley_root_at_zero
                     {
@@ -354,7 +381,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         && model.mode.phase.is_stop()
         && model.mean_belt_speed(&y_end).abs() <= model.rest_speed()
     {
-        at_rest = holdback_locked_at;
+        at_rest = holdback_locked_at.or(brake_locked_at);
     }
     stats.wall_time_s = started.elapsed().as_secs_f64();
     let stored_change = model.stored_energy(&y_end) - stored_start;
@@ -667,6 +694,9 @@ fn enter_phase_of(model: &mut Model, k: usize, phase: &Phase, y: &mut [f64]) -> 
             }
         }
         _ => {}
+    }
+    if k == 0 && phase.kind == PhaseKind::Brake {
+        crate::brake::begin(model, y);
     }
     // The jumps above (the synchroniser's above all) can leave the slip with
     // the other sign than the direction the clutch last slipped in.

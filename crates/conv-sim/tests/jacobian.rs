@@ -351,25 +351,65 @@ fn holdback_locked() {
     }
 }
 
-#[test]
-fn brake() {
-    // A `stop brake`'s torque, ramped in time and smoothed through rest in
-    // the output speed, loads the output shaft (`Chain::brake_torque`).
-    let mut s = common::small_scenario(20.0);
+fn braked(mut s: Scenario, on: Shaft) -> Scenario {
     s.stop = Some(Stop {
         span: conv_syntax::Span::default(),
         kind: StopKind::Brake,
         kind_span: conv_syntax::Span::default(),
         at: common::v(15.0),
         brake: Some(Brake {
+            on,
+            on_span: conv_syntax::Span::default(),
             torque: common::v(5000.0),
             delay: common::v(0.5),
             ramp: common::v(10.0),
         }),
     });
+    s
+}
+
+#[test]
+fn brake() {
+    // A `stop brake`'s Coulomb torque, ramped in time, against the slide's
+    // direction (`Chain::brake_sliding_torque`), on the pulley shaft or the
+    // reducer's input (loading the output shaft) both ways; and stuck, the
+    // chain held as by a holdback with the brake's torque a linear function
+    // of the free chain's acceleration (`Chain::held`).
+    for on in [Shaft::Pulley, Shaft::ReducerInput] {
+        let mut model = Model::new(&braked(common::small_scenario(20.0), on)).unwrap();
+        for locked in [true, false] {
+            for (stuck, direction) in [(false, 1.0), (false, -1.0), (true, 1.0)] {
+                enter(&mut model, PhaseKind::Brake, Some(1), locked);
+                model.mode.brake_locked = stuck;
+                model.mode.brake_slip_dir = direction;
+                check(
+                    &mut model,
+                    &format!("brake on {on:?}, stuck={stuck}, direction {direction}, clutch locked={locked}"),
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn brake_on_the_motor_shaft() {
+    // A brake on the motor shaft of a drive without a clutch takes its
+    // torque from the motor's, through the gear mesh to the belt.
+    // tests/scenarios/coast-rigid-level.conv: a VFD with rotor inertia, a
+    // reducer, no clutch; its stop at 10 s (the start ends at 8 s).
+    let mut s = common::load_scenario("tests/scenarios/coast-rigid-level.conv");
+    s = braked(s, Shaft::Motor);
+    if let Some(stop) = &mut s.stop {
+        stop.at = common::v(10.0);
+    }
     let mut model = Model::new(&s).unwrap();
-    for locked in [true, false] {
-        enter(&mut model, PhaseKind::Brake, Some(1), locked);
-        check(&mut model, &format!("brake, clutch locked={locked}"));
+    for (stuck, direction) in [(false, 1.0), (false, -1.0), (true, 1.0)] {
+        enter(&mut model, PhaseKind::Brake, Some(0), true);
+        model.mode.brake_locked = stuck;
+        model.mode.brake_slip_dir = direction;
+        check(
+            &mut model,
+            &format!("brake on the motor, stuck={stuck}, direction {direction}"),
+        );
     }
 }

@@ -40,6 +40,7 @@ fn type_text(ty: FieldType) -> String {
         FieldType::Location => "belt place".to_string(),
         FieldType::DriveName => "drive name".to_string(),
         FieldType::Segments => "list of segment names".to_string(),
+        FieldType::Shaft => "shaft name".to_string(),
     }
 }
 

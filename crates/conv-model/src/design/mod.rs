@@ -22,6 +22,7 @@
 pub mod a_max_mismatch;
 pub mod acceleration_limit;
 pub mod belt_waves;
+pub mod brake_capacity;
 pub mod breakdown_torque;
 pub mod clutch_capacity;
 pub mod holdback;
@@ -52,6 +53,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     out.extend(implausible_drag::check(s));
     out.extend(motor_nameplate::check(s));
     out.extend(holdback::check(s));
+    out.extend(brake_capacity::check(s));
     out.extend(belt_waves::check(s));
     out
 }

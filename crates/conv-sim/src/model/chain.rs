@@ -24,20 +24,47 @@ impl Chain<'_> {
         (direction * eta.ln()).exp()
     }
 
-    /// The brake's torque at the output shaft in a brake phase, as a dual in
-    /// time and output speed: `T_b(t) tanh(w_o r_d / (i_r v_s)) / i_r`, its
-    /// full torque at the pulley shaft `T_b` scaled by its ramp
-    /// (`TimedBrake::share`) and smoothed through rest with the
-    /// resistance's `v_s` at the rim, so that it opposes the rotation and its
-    /// heat `T_b,o w_o` is never negative (docs/model.md, "Stops").
-    fn brake_torque(&self, t: D, wo: D) -> D {
+    /// The brake's torque at `t`, N*m at its shaft: its full torque `T_b`
+    /// scaled by its ramp (`TimedBrake::share`), in the brake phase; 0
+    /// before it. A Coulomb brake slides with this torque and holds up to it.
+    pub(crate) fn brake_capacity(&self, t: f64) -> f64 {
         match self.brake {
-            Some(b) if self.mode.phase == PhaseKind::Brake => {
+            Some(b) if self.mode.phase == PhaseKind::Brake => b.torque * b.share(t).0,
+            _ => 0.0,
+        }
+    }
+
+    /// The sliding brake's torque at its shaft, as a dual in time:
+    /// `T_b(t) s`, against the slide's direction `s` (`Mode::brake_slip_dir`),
+    /// which the run keeps the sign of the shaft's speed (the lock root
+    /// `s w` stops the slide at zero), so that its heat `T_b(t) s w` is
+    /// never negative (docs/model.md, "The brake"). Zero while the brake is
+    /// stuck (`Chain::held` gives its torque then) and while a holdback
+    /// holds the shaft at rest.
+    fn brake_sliding_torque(&self, t: D) -> D {
+        match self.brake {
+            Some(b)
+                if self.mode.phase == PhaseKind::Brake
+                    && !self.mode.brake_locked
+                    && !self.mode.holdback_locked =>
+            {
                 let (share, rate) = b.share(t.v);
-                let ramp = t.map(share, rate) * (b.torque / self.drive.reducer.ratio);
-                (wo * (self.rho / self.smoothing)).tanh() * ramp
+                t.map(share, rate) * (b.torque * self.mode.brake_slip_dir)
             }
             _ => D::c(0.0),
+        }
+    }
+
+    /// The sliding brake's torque as the chain's equations take it: at the
+    /// output shaft (`T_b / i_r` from the pulley shaft through the rigid
+    /// reducer, `T_b` on the reducer's input) and at the motor shaft.
+    fn brake_loads(&self, t: D) -> (D, D) {
+        let torque = self.brake_sliding_torque(t);
+        match self.brake.map(|b| b.on) {
+            Some(Shaft::Pulley) => (torque / self.drive.reducer.ratio, D::c(0.0)),
+            Some(Shaft::ReducerInput) => (torque, D::c(0.0)),
+            Some(Shaft::Motor) => (D::c(0.0), torque),
+            None => (D::c(0.0), D::c(0.0)),
         }
     }
 
@@ -253,7 +280,7 @@ impl Chain<'_> {
     /// `F_1 - F_2` at the drive pulley.
     pub fn drive_eval(&self, t: f64, y: &[f64], force: f64) -> DriveEval {
         let free = self.drive_eval_free(t, y, force);
-        if self.mode.holdback_locked {
+        if self.mode.holdback_locked || self.mode.brake_locked {
             self.held(free)
         } else {
             free
@@ -269,6 +296,13 @@ impl Chain<'_> {
     /// the rotor while locked; the efficiency factors are 1 at rest), and
     /// `i_r` times that at the pulley shaft. It is linear in the free
     /// acceleration, so its derivatives (the Jacobian's) follow from it.
+    ///
+    /// A stuck brake holds the chain the same way (docs/model.md, "The
+    /// brake"): the torque is then the brake's, `J_eff w_o_dot,free` at the
+    /// output shaft (positive against forward rotation), referred to its
+    /// shaft: `i_r` times it at the pulley, itself at the reducer's input,
+    /// `1 / i_g` times it at the motor (a motor-shaft brake is on a drive
+    /// without a clutch, whose motor is geared to the output shaft).
     fn held(&self, mut d: DriveEval) -> DriveEval {
         let p = &self.drive;
         let in_gear = self.mode.gear.is_some();
@@ -283,7 +317,16 @@ impl Chain<'_> {
         } else {
             p.output_side_inertia()
         };
-        d.holdback_torque = d.output_dot * (-effective * p.reducer.ratio);
+        let needed = d.output_dot * effective;
+        if self.mode.brake_locked {
+            d.brake_held_torque = match self.brake.map(|b| b.on) {
+                Some(Shaft::Pulley) | None => needed * p.reducer.ratio,
+                Some(Shaft::ReducerInput) => needed,
+                Some(Shaft::Motor) => needed / g,
+            };
+        } else {
+            d.holdback_torque = -needed * p.reducer.ratio;
+        }
         let zero = D::c(0.0);
         d.output_dot = zero;
         if in_gear {
@@ -309,11 +352,13 @@ impl Chain<'_> {
         let xa = D::var(l.actuator.map_or(0.0, |i| y[i]), I_XA);
         let z = D::var(l.speed_loop.map_or(0.0, |i| y[i]), I_Z);
         let force = D::var(force, I_L);
-        // A brake on the pulley shaft loads the output shaft as the belt
-        // does (through a rigid reducer: it acts on the pulley's side).
-        let brake = self.brake_torque(t, wo);
-        let brake_loss = brake.v * wo.v;
-        let load = self.reducer_load(force, wo) + brake;
+        // A brake on the pulley shaft or the reducer's input loads the
+        // output shaft as the belt does (through a rigid reducer: it acts on
+        // the pulley's side); one on the motor shaft takes its torque from
+        // the motor's.
+        let (brake_on_output, brake_on_motor) = self.brake_loads(t);
+        let brake_loss = brake_on_output.v * wo.v + brake_on_motor.v * wm.v;
+        let load = self.reducer_load(force, wo) + brake_on_output;
         // The reducer passes L w_o in and (F_1 - F_2) v_rim out; written as
         // a product whose sign is exact (see `directed_efficiency`).
         let reducer_loss = {
@@ -323,6 +368,8 @@ impl Chain<'_> {
             force.v * self.rho * wo.v * (1.0 / f - 1.0)
         };
         let (motor_torque, speed_loop_dot) = self.motor_torque(t, wm, z);
+        // What turns the motor shaft: the motor's torque less a brake on it.
+        let shaft_torque = motor_torque - brake_on_motor;
         let g = self.mode.ratio;
         let (jm, ji, ci, co) = (
             p.motor_inertia,
@@ -361,19 +408,19 @@ impl Chain<'_> {
             let (motor_dot, input_dot, output_dot, clutch_torque, mesh_loss);
             let mut synchroniser_loss = 0.0;
             if in_gear {
-                let (accel, loss) = self.geared(motor_torque, wo, load, ji + jm);
+                let (accel, loss) = self.geared(shaft_torque, wo, load, ji + jm);
                 output_dot = accel;
                 mesh_loss = loss;
                 motor_dot = output_dot * g;
                 input_dot = motor_dot;
-                clutch_torque = motor_torque - output_dot * (jm * g);
+                clutch_torque = shaft_torque - output_dot * (jm * g);
             } else {
                 let ts = self.synchroniser_torque(wi, wo, jm + ji);
                 synchroniser_loss = self.synchroniser_power(ts, wi, wo);
-                motor_dot = (motor_torque - wi * ci - ts) / (jm + ji);
+                motor_dot = (shaft_torque - wi * ci - ts) / (jm + ji);
                 input_dot = motor_dot;
                 output_dot = (-(wo * co) - load + ts * self.synchroniser_ratio()) / jout;
-                clutch_torque = motor_torque - motor_dot * jm;
+                clutch_torque = shaft_torque - motor_dot * jm;
                 mesh_loss = 0.0;
             }
             let (limit, actuator_dot) = match &p.clutch {
@@ -423,6 +470,7 @@ impl Chain<'_> {
                 motor_speed: wm.v,
                 holdback_torque: D::c(0.0),
                 brake_loss,
+                brake_held_torque: D::c(0.0),
             };
         }
 
@@ -473,7 +521,7 @@ impl Chain<'_> {
             (
                 motor_torque,
                 clutch_torque,
-                (motor_torque - clutch_torque) / jm,
+                (shaft_torque - clutch_torque) / jm,
                 wm.v,
                 speed_loop_dot,
             )
@@ -506,6 +554,7 @@ impl Chain<'_> {
             motor_speed,
             holdback_torque: D::c(0.0),
             brake_loss,
+            brake_held_torque: D::c(0.0),
         }
     }
 
