@@ -405,6 +405,7 @@ impl Cx<'_> {
                 .next()
                 .and_then(|(spec, _)| spec.type_name),
             has_stop: of(matched, "stop").next().is_some(),
+            has_brake: of(matched, "stop").any(|(spec, _)| spec.type_name == Some("brake")),
         };
         let expectations = self.expectations(
             of(matched, "expect").map(|(_, b)| b).collect(),
@@ -1809,6 +1810,7 @@ impl Cx<'_> {
             belt: owners.belt,
             take_up_type: owners.take_up_type,
             has_stop: owners.has_stop,
+            has_brake: owners.has_brake,
         };
         let (value, unit) = self.standard_value(owner, name, a.lhs.span, series_owner, &context)?;
         let name = format!("{}.{}", owner.name, name.name);
@@ -1922,6 +1924,8 @@ struct SignalOwners<'a> {
     take_up_type: Option<&'static str>,
     /// Whether the programme has a stop (for the `stop.*` values).
     has_stop: bool,
+    /// Whether that stop is a `stop brake` (for `stop.brake_heat`).
+    has_brake: bool,
 }
 
 fn probe_quantity(name: &str) -> ProbeQuantity {

@@ -976,6 +976,9 @@ pub enum StandardValue {
     StopDistance,
     /// `stop.reverse_distance`: how far the belt ran back after the stop, m.
     StopReverseDistance,
+    /// `stop.brake_heat`: a `stop brake`'s brake heat from the stop to the
+    /// end of the run, J.
+    StopBrakeHeat,
 }
 
 impl StandardValue {
@@ -991,6 +994,7 @@ impl StandardValue {
             StandardValue::StopTime => ("stop", "time"),
             StandardValue::StopDistance => ("stop", "distance"),
             StandardValue::StopReverseDistance => ("stop", "reverse_distance"),
+            StandardValue::StopBrakeHeat => ("stop", "brake_heat"),
         }
     }
 

@@ -1554,6 +1554,12 @@ pub const STANDARD_VALUES: &[(&str, &str, &str, &str)] = &[
         "m",
         "how far the belt on a drive pulley ran back after the stop, below the furthest position it reached there",
     ),
+    (
+        "stop",
+        "brake_heat",
+        "J",
+        "a `stop brake`'s brake heat from the stop to the end of the run (its sliding torque times its shaft's speed, integrated)",
+    ),
 ];
 /// The owners of [`STANDARD_VALUES`], in order, once each.
 pub const STANDARD_OWNERS: &[&str] = &["safety_factor", "sag", "take_up", "motor", "stop"];

@@ -757,6 +757,10 @@ pub fn standard_value(
                 "stop.reverse_distance".into(),
             ))
         }
+        StandardValue::StopBrakeHeat => {
+            let stop = summary.stop.as_ref()?;
+            Some((stop.brake_heat?, summary.end_time, "stop.brake_heat".into()))
+        }
     }
 }
 

@@ -76,6 +76,10 @@ pub struct StopSummary {
     pub brake_heat: Option<f64>,
     /// The brake's largest heat rate, W (0 for a coast).
     pub peak_brake_power: Peak,
+    /// The torque a stuck brake holds at its shaft at the end of the run,
+    /// N*m (positive against forward rotation); `None` when the brake is not
+    /// stuck then (it slides, or the stop is a coast).
+    pub brake_held_torque: Option<f64>,
 }
 
 /// One holdback during the stop.
@@ -200,6 +204,7 @@ impl StopRecorder {
                     .collect(),
                 brake_heat: stop.brake.map(|_| 0.0),
                 peak_brake_power: peak(0.0),
+                brake_held_torque: None,
             }
         }))
     }
@@ -306,6 +311,10 @@ impl StopRecorder {
             summary.reverse_distance = summary.reverse_distance.max(*furthest - at);
         }
         summary.stopping_distance = position - self.start_position;
+        summary.brake_held_torque = model
+            .mode
+            .brake_locked
+            .then(|| model.drive_now_of(0, t, y).brake_held_torque.v);
     }
 
     /// The summary at the end of the run; `rest` is when the belt came to

@@ -290,9 +290,11 @@ fn a_brake_after_a_delay_stops_the_belt_in_the_hand_time_and_its_heat_is_the_han
     let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
     // The moving mass of the coast-down test, M = 9674.25 kg, and its
     // resistance, 2000 N. For the 1 s delay the belt coasts: v_1 = v_0 -
-    // F_f / M; then the brake's 2 kN*m at the 0.5 m pulley adds 4000 N, and
-    // under both (smoothed over the same v_s) the belt stops in
-    // (M / F)(v_1 - v_s (ln 2 + ln sinh 1)).
+    // F_f / M; then the brake's 2 kN*m at the 0.5 m pulley adds 4000 N (a
+    // Coulomb brake: its full torque while the belt moves), and under both
+    // the belt reaches the rest speed v_s after (M / F)(v_1 - v_s) (the
+    // resistance's tanh(v / v_s) is within 1 % of 1 down to 2.7 v_s; the
+    // rest of the way is a few milliseconds).
     let (speed, radius) = (4.0, 0.5);
     let reducer_ratio = RATED_SPEED * radius / speed;
     let per_metre = reducer_ratio / radius;
@@ -302,7 +304,7 @@ fn a_brake_after_a_delay_stops_the_belt_in_the_hand_time_and_its_heat_is_the_han
     let v_s: f64 = 0.01;
     let v_1 = speed - resistance * 1.0 / moving_mass;
     let force = resistance + brake;
-    let hand = 1.0 + moving_mass / force * (v_1 - v_s * (2f64.ln() + 1f64.sinh().ln()));
+    let hand = 1.0 + moving_mass / force * (v_1 - v_s);
     let stop = r.summary.stop.as_ref().expect("a stop");
     let measured = stop.stopping_time.expect("at rest");
     assert!(
@@ -323,4 +325,124 @@ fn a_brake_after_a_delay_stops_the_belt_in_the_hand_time_and_its_heat_is_the_han
         .trace
         .phase
         .contains(&conv_model::programme::PhaseKind::Brake));
+}
+
+/// The moving mass of tests/scenarios/brake-rigid-downhill.conv, kg: belt,
+/// load, tail pulley, the belt on the drive pulley and the drive's inertias
+/// reflected to the belt.
+fn downhill_moving_mass() -> f64 {
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let per_metre = reducer_ratio / radius;
+    let belt = 30.0 * 400.0;
+    let load = 100.0 * 200.0;
+    let tail = 300.0;
+    // The belt on the 180 deg arc: the return strand's 30 kg/m over r_d pi
+    // (docs/model.md, "Wrap mass").
+    let wrap = 30.0 * radius * std::f64::consts::PI;
+    let reflected = 2.0 * per_metre * per_metre + (20.0 + 50.0) / (radius * radius);
+    belt + load + tail + wrap + reflected
+}
+
+#[test]
+fn a_brake_stops_a_downhill_belt_in_the_hand_time_and_holds_it() {
+    let s = common::load_scenario("tests/scenarios/brake-rigid-downhill.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let moving_mass = downhill_moving_mass();
+    // The load's weight along the loop: 100 kg/m over a 20 m fall (the
+    // belt's own weight goes down one strand and up the other), pulling the
+    // belt forward; the resistance, 2000 N, holds it back.
+    let pull = 100.0 * 9.80665 * 20.0;
+    let resistance = 2000.0;
+    // The power is off at the stop: for the 1 s delay the pull, less the
+    // resistance, speeds the belt up; then the brake's 15 kN*m at the
+    // 0.5 m pulley, 30 kN at the belt, decelerates it at
+    // (F_b - G + F_f) / M to rest.
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    let v_0 = stop.speed_at_stop;
+    let v_1 = v_0 + (pull - resistance) / moving_mass * 1.0;
+    let brake = 15000.0 / 0.5;
+    let deceleration = (brake - pull + resistance) / moving_mass;
+    let hand = 1.0 + v_1 / deceleration;
+    // The brake sticks when the pulley stops: the belt is at rest then.
+    let measured = stop.stopping_time.expect("at rest");
+    assert!(
+        (measured - hand).abs() <= 0.02 * hand,
+        "braked stop {measured} s, by hand {hand} s (M = {moving_mass} kg)"
+    );
+    // The brake's heat is its force times the distance it slid:
+    // F_b v_1^2 / (2 a).
+    let heat = brake * v_1 * v_1 / (2.0 * deceleration);
+    let measured_heat = stop.brake_heat.expect("a brake");
+    assert!(
+        (measured_heat - heat).abs() <= 0.02 * heat,
+        "brake heat {measured_heat} J, by hand {heat} J"
+    );
+    // Stuck, the brake holds the belt to the end of the run (26 s after
+    // the stop): the belt on the pulley does not creep on, and the torque
+    // it holds is what the statics give, the pull at the pulley's radius
+    // (the regularised resistance is zero at rest).
+    assert!(r.summary.end_time > stop.rest_time.unwrap() + 20.0);
+    let head = &r.trace.drives[0];
+    let last = head.belt_speed.len() - 1;
+    assert!(head.belt_speed[last].abs() < 1e-3, "{}", head.belt_speed[last]);
+    assert!(stop.stopping_distance < v_1 * hand, "{stop:?}");
+    let held = stop.brake_held_torque.expect("the brake holds at the end");
+    let statics = pull * 0.5;
+    assert!(
+        (held - statics).abs() <= 0.02 * statics,
+        "held torque {held} N*m, by hand {statics} N*m"
+    );
+    let balance = &r.summary.energy;
+    assert!(balance.relative_residual.abs() < 1e-3, "{balance:?}");
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}
+
+#[test]
+fn a_brake_weaker_than_the_downhill_pull_cannot_hold_the_belt() {
+    // 9.6 kN*m at the 0.5 m pulley is 19.2 kN at the belt: with the
+    // running resistance's 2 kN it slows the belt down (19.2 + 2 > 19.6
+    // kN), but it cannot hold the whole pull, 9.8 kN*m, alone: the
+    // regularised resistance, zero at rest, balances the rest of the pull,
+    // 0.41 kN, at a creep speed v_s artanh(0.41 / 2) = 2.1 mm/s, and the
+    // belt creeps on downhill: the brake never sticks and the stop's
+    // verdict fails. The design check says so before the run.
+    let s = scenario_edited(
+        "tests/scenarios/brake-rigid-downhill.conv",
+        &[
+            ("torque = 15 kN*m", "torque = 9.6 kN*m"),
+            ("until = end_of_start + 40 s", "until = end_of_start + 160 s"),
+        ],
+    );
+    let warnings = conv_model::design::check(&s);
+    assert!(
+        warnings
+            .iter()
+            .any(|d| d.code == conv_model::design::brake_capacity::CODE),
+        "{warnings:#?}"
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    assert_eq!(stop.rest_time, None, "{stop:?}");
+    assert_eq!(stop.brake_held_torque, None, "{stop:?}");
+    let at_rest = r
+        .verdicts
+        .iter()
+        .find(|v| v.series == "stop.at_rest")
+        .expect("the at-rest verdict");
+    assert!(!at_rest.passed, "{at_rest:?}");
+    // The creep speed by hand, below the rest speed but not at rest.
+    let creep = 0.01 * ((100.0 * 9.80665 * 20.0 - 19200.0) / 2000.0f64).atanh();
+    assert!(
+        (stop.least_speed.value - creep).abs() <= 0.02 * creep,
+        "{stop:?}, creep by hand {creep} m/s"
+    );
+    let head = &r.trace.drives[0];
+    assert!(*head.belt_speed.last().unwrap() > 0.0);
+    // Sliding on, the brake heat stays a loss and the balance closes.
+    assert!(stop.brake_heat.unwrap() > 0.0);
+    let balance = &r.summary.energy;
+    assert!(balance.relative_residual.abs() < 1e-3, "{balance:?}");
 }

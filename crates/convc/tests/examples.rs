@@ -86,6 +86,7 @@ fn the_other_examples_are_clean() {
         "examples/stops/emergency-stop-3km.conv",
         "examples/stops/incline-holdback.conv",
         "examples/stops/incline-runback.conv",
+        "examples/stops/downhill-brake.conv",
     ] {
         let (errors, warnings) = codes(rel);
         assert!(

@@ -26,6 +26,7 @@ const SIMULATED: &[&str] = &[
     "examples/stops/emergency-stop-3km.conv",
     "examples/stops/incline-holdback.conv",
     "examples/stops/incline-runback.conv",
+    "examples/stops/downhill-brake.conv",
 ];
 
 fn without_solver_text(text: &str) -> String {

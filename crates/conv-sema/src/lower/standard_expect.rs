@@ -21,6 +21,8 @@ pub(super) struct StandardContext<'a> {
     pub take_up_type: Option<&'static str>,
     /// Whether the programme has a stop (for `stop.*`).
     pub has_stop: bool,
+    /// Whether that stop is a `stop brake` (for `stop.brake_heat`).
+    pub has_brake: bool,
 }
 
 impl Cx<'_> {
@@ -129,9 +131,18 @@ impl Cx<'_> {
                     );
                     return None;
                 }
+                if which == "brake_heat" && !cx.has_brake {
+                    self.not_given(
+                        span,
+                        "`stop.brake_heat` is the heat of a `stop brake`'s brake, and the stop is a coast".into(),
+                        "brake the stop: `stop brake { at = ...   torque = ... }`",
+                    );
+                    return None;
+                }
                 match which {
                     "time" => StandardValue::StopTime,
                     "distance" => StandardValue::StopDistance,
+                    "brake_heat" => StandardValue::StopBrakeHeat,
                     _ => StandardValue::StopReverseDistance,
                 }
             }
