@@ -446,3 +446,48 @@ fn a_brake_weaker_than_the_downhill_pull_cannot_hold_the_belt() {
     let balance = &r.summary.energy;
     assert!(balance.relative_residual.abs() < 1e-3, "{balance:?}");
 }
+
+#[test]
+fn on_a_long_elastic_downhill_belt_the_brake_sticks_breaks_away_and_holds() {
+    // examples/stops/downhill-brake.conv: the brake on the reducer's input
+    // stops the drive pulley while the 1 km belt behind it still moves; the
+    // stretched carrying strand breaks the stuck brake away again
+    // (stick-slip) before it holds the belt for good.
+    let s = common::load_scenario("../../examples/stops/downhill-brake.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    let head = &r.trace.drives[0];
+    let brake_start = stop.at + 1.0;
+    let stuck: Vec<bool> = r
+        .trace
+        .time
+        .iter()
+        .zip(&head.output_speed)
+        .map(|(&t, &w)| t > brake_start && w == 0.0)
+        .collect();
+    // Stuck, let go, stuck again.
+    let first = stuck.iter().position(|&s| s).expect("the brake sticks");
+    let away = stuck[first..].iter().position(|&s| !s).expect("breaks away") + first;
+    assert!(head.output_speed[away] > 0.0, "it slides on forward");
+    assert!(stuck[away..].iter().any(|&s| s), "and sticks again");
+    assert!(*stuck.last().unwrap(), "stuck at the end");
+    // Held at the end with about what the statics give: the load's pull,
+    // 120 kg/m x g x 80 m, at the pulley's radius, referred to the
+    // reducer's input (within 10 %: the long belt's stretch is still
+    // relaxing under the regularised resistance).
+    let reducer_ratio = 1485.0 * std::f64::consts::PI / 30.0 * 0.4 / 3.15;
+    let statics = 120.0 * 9.80665 * 80.0 * 0.4 / reducer_ratio;
+    let held = stop.brake_held_torque.expect("stuck at the end");
+    assert!(
+        (held - statics).abs() <= 0.1 * statics,
+        "held {held} N*m, statics {statics} N*m"
+    );
+    // Through every stick and slide the brake heat is a loss and the
+    // balance closes.
+    assert!(stop.brake_heat.unwrap() > 0.0);
+    let balance = &r.summary.energy;
+    assert!(balance.relative_residual.abs() < 1e-3, "{balance:?}");
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}
