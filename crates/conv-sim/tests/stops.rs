@@ -385,7 +385,11 @@ fn a_brake_stops_a_downhill_belt_in_the_hand_time_and_holds_it() {
     assert!(r.summary.end_time > stop.rest_time.unwrap() + 20.0);
     let head = &r.trace.drives[0];
     let last = head.belt_speed.len() - 1;
-    assert!(head.belt_speed[last].abs() < 1e-3, "{}", head.belt_speed[last]);
+    assert!(
+        head.belt_speed[last].abs() < 1e-3,
+        "{}",
+        head.belt_speed[last]
+    );
     assert!(stop.stopping_distance < v_1 * hand, "{stop:?}");
     let held = stop.brake_held_torque.expect("the brake holds at the end");
     let statics = pull * 0.5;
@@ -413,7 +417,10 @@ fn a_brake_weaker_than_the_downhill_pull_cannot_hold_the_belt() {
         "tests/scenarios/brake-rigid-downhill.conv",
         &[
             ("torque = 15 kN*m", "torque = 9.6 kN*m"),
-            ("until = end_of_start + 40 s", "until = end_of_start + 160 s"),
+            (
+                "until = end_of_start + 40 s",
+                "until = end_of_start + 160 s",
+            ),
         ],
     );
     let warnings = conv_model::design::check(&s);
@@ -467,7 +474,11 @@ fn on_a_long_elastic_downhill_belt_the_brake_sticks_breaks_away_and_holds() {
         .collect();
     // Stuck, let go, stuck again.
     let first = stuck.iter().position(|&s| s).expect("the brake sticks");
-    let away = stuck[first..].iter().position(|&s| !s).expect("breaks away") + first;
+    let away = stuck[first..]
+        .iter()
+        .position(|&s| !s)
+        .expect("breaks away")
+        + first;
     assert!(head.output_speed[away] > 0.0, "it slides on forward");
     assert!(stuck[away..].iter().any(|&s| s), "and sticks again");
     assert!(*stuck.last().unwrap(), "stuck at the end");

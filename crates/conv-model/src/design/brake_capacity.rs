@@ -31,8 +31,10 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     let Some((_, drive)) = s.programme_drive() else {
         return Vec::new();
     };
-    let (Ok(params), Ok(programme)) = (DriveParams::from_scenario(drive), Programme::from_scenario(s))
-    else {
+    let (Ok(params), Ok(programme)) = (
+        DriveParams::from_scenario(drive),
+        Programme::from_scenario(s),
+    ) else {
         return Vec::new();
     };
     let gear_ratio = programme.steps.last().map_or(1.0, |step| step.ratio);
