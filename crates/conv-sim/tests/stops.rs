@@ -502,3 +502,37 @@ fn on_a_long_elastic_downhill_belt_the_brake_sticks_breaks_away_and_holds() {
         assert!(v.passed, "{v:?}");
     }
 }
+
+#[test]
+fn a_brake_holds_an_inclined_belt_against_running_back() {
+    // examples/stops/incline-runback.conv (no holdback), stopped by a brake
+    // of 10 kN*m on the pulley shaft after 0.5 s: the load's weight and the
+    // brake stop the belt, the brake sticks as the pulley stops, and it then
+    // holds the belt against its weight, with the torque against turning
+    // back (negative) that the statics give: the net weight,
+    // 300 t/h / 2.5 m/s over a 40 m lift, at the 0.5 m pulley.
+    let s = scenario_edited(
+        "../../examples/stops/incline-runback.conv",
+        &[(
+            "stop coast { at = end_of_start + 10 s }",
+            "stop brake { at = end_of_start + 10 s   torque = 10 kN*m   delay = 0.5 s }",
+        )],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    assert!(stop.rest_time.is_some(), "{stop:?}");
+    assert!(stop.reverse_distance < 0.01, "{stop:?}");
+    let statics = -(300_000.0 / 3600.0 / 2.5) * 9.80665 * 40.0 * 0.5;
+    let held = stop.brake_held_torque.expect("stuck at the end");
+    assert!(
+        (held - statics).abs() <= 0.02 * statics.abs(),
+        "held {held} N*m, statics {statics} N*m"
+    );
+    let balance = &r.summary.energy;
+    assert!(balance.relative_residual.abs() < 1e-3, "{balance:?}");
+    // The stop's own verdicts (the file's expectation is for its coast).
+    for series in ["stop.at_rest", "stop.reverse_speed"] {
+        let v = r.verdicts.iter().find(|v| v.series == series).unwrap();
+        assert!(v.passed, "{v:?}");
+    }
+}
