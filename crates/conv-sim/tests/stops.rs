@@ -536,3 +536,44 @@ fn a_brake_holds_an_inclined_belt_against_running_back() {
         assert!(v.passed, "{v:?}");
     }
 }
+
+#[test]
+fn a_brake_on_the_high_speed_shaft_acts_as_its_torque_times_the_reducer_ratio_on_the_pulley() {
+    // tests/scenarios/brake-rigid-downhill.conv has no gearbox and a
+    // reducer of 100 % efficiency: 15 kN*m / i_r on the motor shaft or on
+    // the reducer's input is the pulley's 15 kN*m, and the stop is the same.
+    let reducer_ratio = RATED_SPEED * 0.5 / 4.0;
+    let high_speed = format!("torque = {} N*m", 15000.0 / reducer_ratio);
+    let pulley = common::load_scenario("tests/scenarios/brake-rigid-downhill.conv");
+    let on_pulley = conv_sim::simulate(&pulley, &mut |_| {}).expect("runs");
+    let reference = on_pulley.summary.stop.as_ref().unwrap();
+    for shaft in ["motor", "reducer_input"] {
+        let s = scenario_edited(
+            "tests/scenarios/brake-rigid-downhill.conv",
+            &[("torque = 15 kN*m", &format!("on = {shaft}   {high_speed}"))],
+        );
+        let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+        let stop = r.summary.stop.as_ref().unwrap();
+        let (time, reference_time) = (
+            stop.stopping_time.expect("at rest"),
+            reference.stopping_time.unwrap(),
+        );
+        assert!(
+            (time - reference_time).abs() <= 1e-3 * reference_time,
+            "on {shaft}: {time} s, on the pulley {reference_time} s"
+        );
+        let (heat, reference_heat) = (stop.brake_heat.unwrap(), reference.brake_heat.unwrap());
+        assert!(
+            (heat - reference_heat).abs() <= 1e-3 * reference_heat,
+            "on {shaft}: {heat} J, on the pulley {reference_heat} J"
+        );
+        // Held at its shaft with the pulley's torque over i_r.
+        let held = stop.brake_held_torque.expect("stuck");
+        let expected = reference.brake_held_torque.unwrap() / reducer_ratio;
+        assert!(
+            (held - expected).abs() <= 1e-3 * expected,
+            "on {shaft}: held {held} N*m, expected {expected} N*m"
+        );
+        assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+    }
+}
