@@ -234,6 +234,7 @@ fn index_fields(
                         fs.ty,
                         schema::FieldType::Location
                             | schema::FieldType::Segments
+                            | schema::FieldType::Shaft
                             | schema::FieldType::DriveName
                     )
                 }) =>
@@ -404,6 +405,7 @@ impl Cx<'_> {
                 .next()
                 .and_then(|(spec, _)| spec.type_name),
             has_stop: of(matched, "stop").next().is_some(),
+            has_brake: of(matched, "stop").any(|(spec, _)| spec.type_name == Some("brake")),
         };
         let expectations = self.expectations(
             of(matched, "expect").map(|(_, b)| b).collect(),
@@ -1407,6 +1409,8 @@ impl Cx<'_> {
             Some("brake") => (
                 StopKind::Brake,
                 Some(Brake {
+                    on: self.shaft(&f, "on", Shaft::Pulley)?,
+                    on_span: f.loc("on").map_or(b.header_span, |e| e.span),
                     torque: f.num("torque")?,
                     delay: f.num("delay")?,
                     ramp: f.num("ramp")?,
@@ -1421,6 +1425,31 @@ impl Cx<'_> {
             at: f.num("at")?,
             brake,
         })
+    }
+
+    /// A shaft field (`on = motor`), `default` when not written; an unknown
+    /// name is a `conv::schema::wrong_kind` error listing the shafts.
+    fn shaft(&mut self, f: &Fields, name: &str, default: Shaft) -> Option<Shaft> {
+        let Some(expr) = f.loc(name) else {
+            return Some(default);
+        };
+        let written = expr
+            .dotted()
+            .filter(|p| p.len() == 1)
+            .map(|p| p[0].name.clone());
+        if let Some(shaft) = written.as_deref().and_then(Shaft::from_name) {
+            return Some(shaft);
+        }
+        let names: Vec<&str> = Shaft::ALL.iter().map(|s| s.name()).collect();
+        self.diags.push(
+            Diagnostic::error(
+                codes::SCHEMA_WRONG_KIND,
+                format!("`{name}` expects a shaft of the drive"),
+            )
+            .with_primary(expr.span, "not a shaft")
+            .with_help(format!("write one of {}", names.join(", "))),
+        );
+        None
     }
 
     fn simulate(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Simulate> {
@@ -1781,6 +1810,7 @@ impl Cx<'_> {
             belt: owners.belt,
             take_up_type: owners.take_up_type,
             has_stop: owners.has_stop,
+            has_brake: owners.has_brake,
         };
         let (value, unit) = self.standard_value(owner, name, a.lhs.span, series_owner, &context)?;
         let name = format!("{}.{}", owner.name, name.name);
@@ -1894,6 +1924,8 @@ struct SignalOwners<'a> {
     take_up_type: Option<&'static str>,
     /// Whether the programme has a stop (for the `stop.*` values).
     has_stop: bool,
+    /// Whether that stop is a `stop brake` (for `stop.brake_heat`).
+    has_brake: bool,
 }
 
 fn probe_quantity(name: &str) -> ProbeQuantity {
