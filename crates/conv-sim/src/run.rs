@@ -11,7 +11,7 @@ use conv_model::programme::{Phase, PhaseKind};
 use conv_sema::scenario::Scenario;
 
 use crate::model::{ramp_scale, DriveRoots, Model, TakeUpModel, ROOT_TAKE_UP};
-use crate::summary::Recorder;
+use crate::summary::{EventSide, Recorder};
 use crate::{second_law, verdict, SimError, SimResult, SolverStats};
 
 /// How many clutch events may fall within one output interval before the
@@ -120,10 +120,20 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
             // The peaks see both sides of the boundary (the state before it
             // in the phase that ends, after it in the one that begins):
             // `Recorder::record_event_instant`.
-            recorder.record_event_instant(phase.start, &y, solver.system_mut())?;
+            recorder.record_event_instant(
+                phase.start,
+                &y,
+                solver.system_mut(),
+                EventSide::Judged,
+            )?;
             let energy = enter_phase(solver.system_mut(), phase, &mut y);
             add_event_energy(&mut event_energy, energy, solver.system(), &y, phase.start)?;
-            recorder.record_event_instant(phase.start, &y, solver.system_mut())?;
+            recorder.record_event_instant(
+                phase.start,
+                &y,
+                solver.system_mut(),
+                EventSide::Judged,
+            )?;
             if phase.kind.is_stop() {
                 stop_recorder.begin(phase.start, &y, solver.system());
                 // A belt already at or below the rest speed when the stop
@@ -199,7 +209,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     let mut y = solver.y().to_vec();
                     let model = solver.system_mut();
                     // The state at the root, before any event changes it.
-                    recorder.record_event_instant(t, &y, model)?;
+                    recorder.record_event_instant(t, &y, model, EventSide::AtRoot)?;
                     let mut pulley_roots_found = false;
                     for k in 0..model.drive_count() {
                         let r = model.drive_roots(k);
@@ -373,8 +383,8 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     {
                         // And the state the event left, which the outputs
                         // after it see only as the transient decays.
-                        if changed || take_up_changed || holdback_changed {
-                            recorder.record_event_instant(t, &y, model)?;
+                        if changed || take_up_changed || holdback_changed || brake_changed {
+                            recorder.record_event_instant(t, &y, model, EventSide::Judged)?;
                         }
                         restart(&mut solver, &mut stats, t, &y, phase.end).map_err(fail)?;
                     }

@@ -446,6 +446,20 @@ pub struct Recorder {
     stops: crate::take_up::StopRecorder,
 }
 
+/// Which side of an event a state recorded between outputs is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventSide {
+    /// The state at a root, before the event changes it. A loss rate that
+    /// changes sign there (a brake's or a clutch's slip speed crossing
+    /// zero) is zero only within the root's tolerance: a sliding brake at
+    /// its stick root read -7.3e-9 W. Its loss rates are not judged; the
+    /// outputs on either side and the state the event leaves are.
+    AtRoot,
+    /// A phase boundary's two sides and the state an event leaves: judged
+    /// as an output is.
+    Judged,
+}
+
 /// What a recorded state is: an output on the grid, or the state on one
 /// side of an event between outputs (`Recorder::record_event_instant`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -718,8 +732,12 @@ impl Recorder {
         t: f64,
         y: &[f64],
         model: &mut Model,
+        side: EventSide,
     ) -> Result<(), second_law::Violation> {
-        Self::observe_and_check(t, y, model)?;
+        match side {
+            EventSide::Judged => Self::observe_and_check(t, y, model)?,
+            EventSide::AtRoot => model.observe(t, y),
+        }
         self.add_extremes(t, y, model, Sample::EventInstant);
         Ok(())
     }
