@@ -68,6 +68,14 @@ pub struct Mode {
     pub locked: bool,
     /// +1 while the motor runs faster than the input shaft, -1 otherwise.
     pub slip_dir: f64,
+    /// The clutch has just started to slip from zero slip (a break-away, a
+    /// pass-through) and its slip has not yet grown past
+    /// `Model::slip_resolution` in `slip_dir`. The lock root
+    /// `slip_dir (w_m - w_i)` starts at zero then, which the solver sets
+    /// aside if it falls, so while this holds the lock root is shifted by
+    /// the resolution and the break-away root watches the slip leave it
+    /// (`Model::roots`, docs/model.md, "Lock-up and break-away").
+    pub leaving_lock: bool,
     /// Clutch torque at the start of a release, N*m.
     pub release_torque: f64,
     /// Factor on the programme's ramp acceleration (the TCU's re-plan from
@@ -81,6 +89,10 @@ pub struct Mode {
     /// speed moves during the hold): set at the hold's entry when a slip
     /// remains to be closed.
     pub closing_feedback: Option<SlipClosing>,
+    /// The TCU closes the slip of a motor without rotor inertia on the
+    /// motor's curve (`CurveClosing`): set at the run's entry when the
+    /// clutch still slips after the last hold.
+    pub closing_on_curve: Option<CurveClosing>,
     /// The drive's holdback is locked: its pulley (and every shaft geared to
     /// it) is held at rest (`Chain::drive_eval`, `holdback.rs`).
     pub holdback_locked: bool,
@@ -98,6 +110,28 @@ pub struct SlipClosing {
     pub shortest: f64,
     /// The slip the law aims beyond zero, rad/s (so that the slip crosses
     /// zero and the lock root fires, rather than approaching it).
+    pub bias: f64,
+}
+
+/// The TCU's slip-closing law in the run for a motor without rotor inertia
+/// whose clutch still slips after the last hold (docs/model.md, "Closing the
+/// slip"). Such a motor turns at the speed its curve gives for the torque
+/// the clutch draws, so the slip closes when the clutch draws the motor's
+/// torque at the input shaft's speed, `T_m(w_i)`, and not before; the
+/// constant output acceleration the hold planned only adds a fixed torque,
+/// which beside a further drive that holds the belt's speed leaves the motor
+/// a little faster than its input shaft for good (the generator's seed 7533).
+/// The request moves linearly over `time` from the hold's law to the
+/// motor's torque a `bias` below the input shaft's speed,
+/// `T_m(w_i - bias)`, at which the motor turns slower than the input shaft:
+/// the slip crosses zero and the lock root fires.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurveClosing {
+    /// When the run (and the blend) starts, s.
+    pub start: f64,
+    /// How long the blend takes, s (the hold's slip-closing time).
+    pub time: f64,
+    /// How far below the input shaft's speed the law aims the motor, rad/s.
     pub bias: f64,
 }
 
@@ -355,6 +389,10 @@ pub struct Model {
     /// the absolute tolerances of motor and input-shaft speed (set by the
     /// run; 0 until then).
     pub slip_resolution: f64,
+    /// The run's relative tolerance `simulate.rtol`: an ideal clutch's
+    /// release ramp starts this share of its capacity above the torque it
+    /// held (`run::enter_phase_of`).
+    pub relative_tolerance: f64,
     tension_buf: Vec<f64>,
     /// Every element's stretch at the state `fill_tensions` last saw (the
     /// slack recorder reads it rather than computing each stretch again).
@@ -591,10 +629,12 @@ impl Model {
             ratio: ratio0,
             locked,
             slip_dir: 1.0,
+            leaving_lock: false,
             release_torque: 0.0,
             accel_scale: 1.0,
             closing_accel: 0.0,
             closing_feedback: None,
+            closing_on_curve: None,
             holdback_locked: false,
         };
         // The linear slopes until the first evaluation; `pattern` reads only
@@ -644,10 +684,12 @@ impl Model {
                             ratio: params.gearbox.ratios[0],
                             locked: true,
                             slip_dir: 1.0,
+                            leaving_lock: false,
                             release_torque: 0.0,
                             accel_scale: 1.0,
                             closing_accel: 0.0,
                             closing_feedback: None,
+                            closing_on_curve: None,
                             holdback_locked: false,
                         }
                     };
@@ -693,6 +735,7 @@ impl Model {
             vfd_follows_curve,
             rho,
             slip_resolution: 0.0,
+            relative_tolerance: s.simulate.rtol.si,
             tension_buf: vec![0.0; n],
             stretch_buf: vec![0.0; n],
             slope_buf: initial_slopes,
@@ -1500,12 +1543,27 @@ impl OdeSystem for Model {
                 g[breakaway] = 1.0;
                 continue;
             }
+            // A slip that has just started from zero: the lock root is
+            // shifted by the slip resolution, so that a slip growing against
+            // its direction crosses it (the run then locks the clutch or
+            // turns the direction: `run::lock_clutch`), and the break-away
+            // root, unused while slipping, falls through zero when the slip
+            // has grown past the resolution in its direction (the run then
+            // goes back to the plain lock root).
+            let slip_roots = |slip: f64| {
+                let s = chain.mode.slip_dir * slip;
+                if chain.mode.leaving_lock {
+                    let r = self.slip_resolution;
+                    (s + r, r - s)
+                } else {
+                    (s, 1.0)
+                }
+            };
             if !chain.mode.locked && chain.drive.motor_inertia > 0.0 {
                 // A motor with rotor inertia behind a slipping clutch turns
                 // at its state's speed, which is all the lock root reads:
                 // the chain's evaluation is not needed for it.
-                g[lock] = chain.mode.slip_dir * (y[b.motor_speed] - y[b.input_speed]);
-                g[breakaway] = 1.0;
+                (g[lock], g[breakaway]) = slip_roots(y[b.motor_speed] - y[b.input_speed]);
                 continue;
             }
             let grip = chain.grip.grip(tight, loose, y[b.pulley_slip_speed]);
@@ -1518,8 +1576,7 @@ impl OdeSystem for Model {
                     1.0
                 };
             } else {
-                g[lock] = chain.mode.slip_dir * (d.motor_speed - y[b.input_speed]);
-                g[breakaway] = 1.0;
+                (g[lock], g[breakaway]) = slip_roots(d.motor_speed - y[b.input_speed]);
             }
         }
         g[ROOT_TAKE_UP] = crate::take_up::root(self, y);

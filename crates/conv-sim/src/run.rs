@@ -293,6 +293,13 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         } else if roots[breakaway] < 0 && model.mode_of(k).locked {
                             open_clutch(model, k, t, &y);
                             this = true;
+                        } else if roots[breakaway] < 0 && model.mode_of(k).leaving_lock {
+                            // The slip that started from zero has grown past
+                            // the resolution in its direction: the plain lock
+                            // root watches it from here (`Model::roots`). No
+                            // event, but the root functions changed.
+                            model.mode_mut(k).leaving_lock = false;
+                            rising = true;
                         }
                         if this {
                             // A pass-through or a break-away leaves the slip
@@ -620,6 +627,26 @@ fn enter_phase_of(model: &mut Model, k: usize, phase: &Phase, y: &mut [f64]) -> 
                 && old_phase == PhaseKind::Hold
                 && !mode.locked
                 && mode.closing_feedback.is_some();
+            mode.closing_on_curve = None;
+            if phase.kind == PhaseKind::Run
+                && old_phase == PhaseKind::Hold
+                && !mode.locked
+                && mode.gear.is_some()
+                && motor_inertia <= 0.0
+            {
+                // A motor without rotor inertia whose clutch still slips
+                // after the last hold: the run closes the slip on the
+                // motor's curve (`model::CurveClosing`), aiming a quarter of
+                // the slip below the input shaft's speed.
+                let slip = before.motor_speed - y[b.input_speed];
+                if slip > 0.0 {
+                    mode.closing_on_curve = Some(crate::model::CurveClosing {
+                        start: t,
+                        time: crate::model::slip_closing_time(&plan),
+                        bias: 0.25 * slip,
+                    });
+                }
+            }
             if !still_closing {
                 mode.closing_accel = 0.0;
                 mode.closing_feedback = None;
@@ -649,22 +676,32 @@ fn enter_phase_of(model: &mut Model, k: usize, phase: &Phase, y: &mut [f64]) -> 
             }
         }
         PhaseKind::Release => {
-            model.mode_mut(k).release_torque = before.clutch_torque.v.abs();
             // The ideal clutch's torque falls from the torque it held to
             // zero over the release (`Model::clutch_request`). Stuck, it
             // holds what the locked system needs within that ramp and breaks
             // away (the root) in the direction of that torque when it no
-            // longer can. It opened here at once before, in the direction of
-            // the torque it held; when the belt pulled the drive forward the
-            // torque needed was already falling through zero, the input
-            // shaft ran ahead of the motor against that direction, and the
-            // clutch heat rate was negative (tests/clutch.rs).
-            if model.mode_of(k).locked
-                && matches!(clutch, ClutchModel::TorqueControlled { .. })
-                && breaks_away_at_once(model, k, t, y)
-            {
-                open_clutch(model, k, t, y);
-            }
+            // longer can. The ramp starts the torque the run resolves,
+            // `rtol` of the capacity, above the torque held, so that the
+            // break-away root starts positive and the break-away is always a
+            // zero crossing the solver locates. Started at exactly the torque
+            // held, the root started at zero and its direction had to be
+            // guessed: a look-ahead of one explicit Euler step (a millionth of
+            // the phase) read the first 0.3 us, in which the belt's creep on
+            // the tail pulley of the generator's seed 7579 raised the needed
+            // torque 3e-7 N*m above the ramp, and opened the clutch forward,
+            // while over the next microsecond the needed torque fell below
+            // the ramp and the slip ran backwards (tests/generated). Before
+            // that the clutch opened here at once in the direction of the
+            // torque it held, which failed when the belt pulled the drive
+            // forward (tests/clutch.rs).
+            let held = before.clutch_torque.v.abs();
+            let margin = match clutch {
+                ClutchModel::TorqueControlled { capacity } if model.mode_of(k).locked => {
+                    model.relative_tolerance * capacity
+                }
+                _ => 0.0,
+            };
+            model.mode_mut(k).release_torque = held + margin;
         }
         _ => {}
     }
@@ -687,22 +724,6 @@ pub(crate) fn clutch_commanded_open(kind: PhaseKind) -> bool {
     )
 }
 
-/// Whether drive `k`'s locked clutch, whose break-away root is zero at `t`,
-/// breaks away at once: an ideal clutch entering the release holds exactly
-/// the ramp's first value. A root function that starts at zero and falls is
-/// no zero crossing CVODE can find, so the direction it takes is read from
-/// one explicit Euler step of the locked system, `h` a millionth of the
-/// phase (the root's change is first order in `h`, its error second order).
-fn breaks_away_at_once(model: &mut Model, k: usize, t: f64, y: &[f64]) -> bool {
-    let mode = model.mode_of(k);
-    let h = 1e-6 * (mode.phase_end - mode.phase_start).max(1e-3);
-    let mut ydot = vec![0.0; y.len()];
-    model.eval_rhs(t, y, &mut ydot);
-    let ahead: Vec<f64> = y.iter().zip(&ydot).map(|(v, rate)| v + h * rate).collect();
-    let d = model.drive_now_of(k, t + h, &ahead);
-    d.clutch_limit < d.clutch_torque.v.abs()
-}
-
 /// Ends drive `k`'s locked state. The slip that starts from zero takes the
 /// direction of the torque the clutch held: a positive torque (the motor
 /// driving the input shaft) lets the input shaft fall behind the motor.
@@ -711,6 +732,7 @@ fn open_clutch(model: &mut Model, k: usize, t: f64, y: &[f64]) {
     let mode = model.mode_mut(k);
     mode.locked = false;
     mode.slip_dir = if held < 0.0 { -1.0 } else { 1.0 };
+    mode.leaving_lock = true;
 }
 
 /// Makes drive `k`'s slip direction agree with the actual slip after a jump
@@ -741,11 +763,15 @@ fn align_slip_direction(model: &mut Model, k: usize, t: f64, y: &mut [f64]) -> (
         model.mode_mut(k).slip_dir = direction;
         direction * (model.drive_now_of(k, t, y).motor_speed - y[input])
     };
+    // A slip beyond the resolution in the direction chosen is a slip under
+    // way: the lock root is the plain one again.
     let kept = slip_with(model, current);
     if kept > resolution {
+        model.mode_mut(k).leaving_lock = false;
         return (0.0, false);
     }
     if slip_with(model, -current) > resolution {
+        model.mode_mut(k).leaving_lock = false;
         return (0.0, false);
     }
     model.mode_mut(k).slip_dir = current;
@@ -767,6 +793,7 @@ fn lock_clutch(model: &mut Model, k: usize, t: f64, y: &mut [f64]) -> (f64, bool
         // the clutch): they pass through and the slip changes sign.
         let mode = model.mode_mut(k);
         mode.slip_dir = -mode.slip_dir;
+        mode.leaving_lock = true;
         return (0.0, false);
     }
     let mut trial = y.to_vec();
@@ -801,8 +828,10 @@ fn lock_clutch(model: &mut Model, k: usize, t: f64, y: &mut [f64]) -> (f64, bool
         } else {
             1.0
         };
+        mode.leaving_lock = true;
         return (0.0, false);
     }
+    model.mode_mut(k).leaving_lock = false;
     let energy = 0.5 * jm * (wm * wm - common * common) + 0.5 * ji * (wi * wi - common * common);
     y.copy_from_slice(&trial);
     (energy, true)

@@ -21,10 +21,12 @@
 //!   speeds each known to its absolute tolerance, so a slip within
 //!   `Model::slip_resolution` of zero has no reliable sign. The bound is
 //!   `|T_c| * slip_resolution`. A slip that starts at zero and grows against
-//!   `slip_dir` is no root the solver can see, so the clutch must not open
-//!   into one: in the release the ideal clutch stays stuck under its falling
-//!   torque ramp and breaks away in the direction of the torque needed
-//!   (`run::breaks_away_at_once`);
+//!   `slip_dir` is no root the solver can see: in the release the ideal
+//!   clutch stays stuck under its falling torque ramp, which starts above
+//!   the torque held, and breaks away at a zero crossing in the direction of
+//!   the torque needed; and while a slip that started from zero is within the
+//!   resolution its lock root is shifted by the resolution
+//!   (`Mode::leaving_lock`), so a slip growing against `slip_dir` is a root;
 //! * the energy of an event is a kinetic-energy difference: a lock-up's
 //!   speed alignment `1/2 J (w_before^2 - w_after^2)`, whose bound is
 //!   `J |w| * slip_resolution` for the same reason, or the synchroniser's

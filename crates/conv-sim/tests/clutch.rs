@@ -158,3 +158,98 @@ fn ideal_clutch_released_while_the_belt_pulls_the_drive_stays_stuck_until_the_ra
     assert_heat_never_falls(&r);
     assert_reaches_command(&r, 0.02);
 }
+
+/// Drive `k`'s clutch heat never falls by more than the integration
+/// tolerance and ends non-negative.
+fn assert_drive_heat_never_falls(r: &conv_sim::SimResult, k: usize) {
+    let heat = &r.trace.drives[k].clutch_heat;
+    let scale = heat.iter().fold(1.0_f64, |m, &h| m.max(h.abs()));
+    assert!(
+        *heat.last().unwrap() >= 0.0,
+        "drive {k}'s clutch heat ends negative"
+    );
+    for (i, pair) in heat.windows(2).enumerate() {
+        assert!(
+            pair[1] >= pair[0] - 1e-6 * scale,
+            "drive {k}'s clutch heat falls from {} J to {} J at t = {} s",
+            pair[0],
+            pair[1],
+            r.trace.time[i + 1]
+        );
+    }
+}
+
+#[test]
+fn ideal_tail_clutch_released_at_a_near_zero_torque_stays_stuck_while_the_locked_system_allows() {
+    // The generator's seed 7579 (tests/generated): the tail's locked ideal
+    // clutch enters the release into gear 3 at 6.1764 s holding 0.112 N*m.
+    // A converged explicit integration of the locked system from that state
+    // (the fixture's header) has the needed torque below the falling ramp
+    // from 0.9 us on, 0.083 N*m against the ramp's 0.110 N*m at 2 ms, so the
+    // consistent state is stuck: the clutch may not slip at the first output
+    // of the release (6.18 s, 3.6 ms in). Before the fix it opened forward at
+    // once, the slip ran backwards, and the run failed its second-law check
+    // (clutch heat rate -7.4e-3 W at 6.22 s).
+    let s = common::load_scenario(
+        "../../tests/generated/seed_7579_tail_amt_clutch_heat_rate_negative_in_release.conv",
+    );
+    let r = run(&s);
+    let t = &r.trace;
+    let i = t
+        .time
+        .iter()
+        .position(|&x| (x - 6.18).abs() < 1e-9)
+        .expect("an output at 6.18 s");
+    assert_eq!(t.phase[i], PhaseKind::Release, "6.18 s is in the release");
+    assert_eq!(
+        t.drives[1].clutch_slip[i], 0.0,
+        "the tail's clutch is stuck"
+    );
+    for k in 0..2 {
+        assert_drive_heat_never_falls(&r, k);
+    }
+    let residual = r.summary.energy.relative_residual;
+    assert!(residual.abs() < 1e-3, "energy residual {residual}");
+}
+
+#[test]
+fn ideal_head_clutch_without_rotor_inertia_locks_in_the_run_beside_a_locked_tail() {
+    // The generator's seed 7533 (tests/generated): both Kloss motors without
+    // rotor inertia; the tail's clutch locks in gear 4's ramp and holds the
+    // belt's speed, and the head's clutch still slips after the last hold.
+    // A motor without inertia turns at its curve's speed for the torque the
+    // clutch draws, so the slip closes only when the clutch draws T_m(w_i);
+    // the run's law moves the request to T_m(w_i - b) over the hold's
+    // slip-closing time (half of gear 4's 5 s hold), at which the motor
+    // turns b below the input shaft: the slip must cross zero (the clutch
+    // locks) by end_of_start + 2.5 s, and stay locked. Before the fix it
+    // still slipped 5.73e-3 rad/s at the end of the run.
+    let s = common::load_scenario(
+        "../../tests/generated/seed_7533_head_clutch_without_rotor_inertia_does_not_lock_beside_a_locked_tail.conv",
+    );
+    let programme = conv_model::programme::Programme::from_scenario(&s).expect("a programme");
+    let run_start = programme
+        .phases
+        .iter()
+        .find(|p| p.kind == PhaseKind::Run)
+        .expect("a run phase")
+        .start;
+    let r = run(&s);
+    let t = &r.trace;
+    let slip = &t.drives[0].clutch_slip;
+    let locked_from = (0..t.len())
+        .rev()
+        .take_while(|&i| slip[i] == 0.0)
+        .last()
+        .expect("the head's clutch is locked at the end");
+    assert!(
+        t.time[locked_from] <= run_start + 2.5 + 1e-9,
+        "the head's clutch locks at {} s, the run starts at {run_start} s",
+        t.time[locked_from]
+    );
+    for k in 0..2 {
+        assert_drive_heat_never_falls(&r, k);
+    }
+    let residual = r.summary.energy.relative_residual;
+    assert!(residual.abs() < 1e-3, "energy residual {residual}");
+}

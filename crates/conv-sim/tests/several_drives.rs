@@ -833,7 +833,12 @@ fn a_slack_further_pulley_does_not_stop_the_solver() {
             .iter()
             .zip(&loose)
             .any(|(a, b)| *a == 0.0 && *b == 0.0),
-        "the scenario slackens both sides of the tail pulley"
+        "the scenario slackens both sides of the tail pulley: the least of the larger side's tension is {} N",
+        tight
+            .iter()
+            .zip(&loose)
+            .map(|(a, b)| a.max(*b))
+            .fold(f64::INFINITY, f64::min)
     );
     let e = &r.summary.energy;
     assert!(

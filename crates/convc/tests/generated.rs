@@ -384,18 +384,25 @@ fn generated_fixtures_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/generated")
 }
 
-/// Every fixture (`.conv`) in `dir` run through the invariants: the
-/// violations, one line each.
-fn fixture_violations(dir: &Path) -> Vec<String> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("the fixture folder exists")
+/// The fixtures (`.conv`) in `dir`, sorted; none if the folder is missing
+/// (the open findings' folder is, while every finding is fixed).
+fn fixture_paths(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut paths: Vec<PathBuf> = entries
         .map(|e| e.expect("directory entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "conv"))
         .collect();
     paths.sort();
-    assert!(!paths.is_empty(), "no fixtures in {}", dir.display());
+    paths
+}
+
+/// Every fixture in `paths` run through the invariants: the violations, one
+/// line each.
+fn fixture_violations(paths: &[PathBuf]) -> Vec<String> {
     let mut failures = Vec::new();
-    for path in &paths {
+    for path in paths {
         let text = std::fs::read_to_string(path).expect("readable fixture");
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let violations = match run_text(&name, &text) {
@@ -411,7 +418,10 @@ fn fixture_violations(dir: &Path) -> Vec<String> {
 
 #[test]
 fn generated_fixtures_satisfy_every_invariant() {
-    let failures = fixture_violations(&generated_fixtures_dir());
+    let dir = generated_fixtures_dir();
+    let paths = fixture_paths(&dir);
+    assert!(!paths.is_empty(), "no fixtures in {}", dir.display());
+    let failures = fixture_violations(&paths);
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 
@@ -421,9 +431,9 @@ fn generated_fixtures_satisfy_every_invariant() {
 /// fixed, move its fixture up to tests/generated, where
 /// `generated_fixtures_satisfy_every_invariant` keeps it fixed.
 #[test]
-#[ignore = "open model findings (an ideal clutch released at a near-zero torque, a clutch without rotor inertia beside a locked one), reported to the lead"]
+#[ignore = "open model findings, reported to the lead (none open: seeds 7533 and 7579 were fixed by s5-clutch)"]
 fn open_generated_findings_satisfy_every_invariant() {
-    let failures = fixture_violations(&generated_fixtures_dir().join("open"));
+    let failures = fixture_violations(&fixture_paths(&generated_fixtures_dir().join("open")));
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 

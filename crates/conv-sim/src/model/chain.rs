@@ -428,10 +428,18 @@ impl Chain<'_> {
 
         // Slipping: the clutch passes its torque in the direction of slip.
         let plant_accel = |tc: D| self.geared(tc, wo, load, ji).0;
+        let request_of = |law: D| match self.mode.closing_on_curve {
+            Some(c) if self.mode.phase == PhaseKind::Run => {
+                let share = ((t - c.start) / c.time.max(1e-12)).clamp(0.0, 1.0);
+                let on_curve = self.motor_torque(t, wi - c.bias, z).0;
+                law + (on_curve - law) * share
+            }
+            _ => law,
+        };
         let (clutch_torque, limit, actuator_dot) = match &p.clutch {
             ClutchModel::TorqueControlled { capacity } => {
                 let request = if in_gear {
-                    self.clutch_request(t, wo, slip, load, None)
+                    request_of(self.clutch_request(t, wo, slip, load, None))
                 } else {
                     zero
                 };
@@ -442,7 +450,7 @@ impl Chain<'_> {
                 let capacity = xa.map(d.torque_at(xa.v), d.torque_slope(xa.v));
                 let tc = capacity * self.mode.slip_dir;
                 let request = if in_gear {
-                    self.clutch_request(t, wo, slip, load, Some(plant_accel(tc)))
+                    request_of(self.clutch_request(t, wo, slip, load, Some(plant_accel(tc))))
                 } else {
                     zero
                 };
