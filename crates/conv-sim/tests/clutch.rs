@@ -253,3 +253,26 @@ fn ideal_head_clutch_without_rotor_inertia_locks_in_the_run_beside_a_locked_tail
     let residual = r.summary.energy.relative_residual;
     assert!(residual.abs() < 1e-3, "energy residual {residual}");
 }
+
+#[test]
+fn a_dry_clutch_asked_for_no_torque_waits_at_its_touch_point_and_the_newton_iteration_converges() {
+    // The generator's seed 7002 (tests/generated): the tail's dry clutch is
+    // asked for about no torque in its holds. Its travel command jumped from
+    // the touch point to fully open as the request passed zero, and the run
+    // took 41,443 steps with 35,109 nonlinear convergence failures. With a
+    // continuous right-hand side and its analytic Jacobian the Newton
+    // iteration converges in its few iterations nearly always: at most one
+    // failure per hundred steps (the fixed run has none).
+    let s = common::load_scenario(
+        "../../tests/generated/seed_7002_dry_clutch_command_jumps_at_a_zero_request.conv",
+    );
+    let r = run(&s);
+    let (steps, failures) = (r.stats.steps, r.stats.nonlin_conv_fails);
+    assert!(
+        failures * 100 <= steps,
+        "{failures} nonlinear convergence failures in {steps} steps"
+    );
+    for k in 0..2 {
+        assert_drive_heat_never_falls(&r, k);
+    }
+}

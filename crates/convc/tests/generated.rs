@@ -1,6 +1,7 @@
 //! Generated scenarios and mesh convergence (issue 7): at least 100 seeded
-//! cases in every `cargo test`, more with `CONVC_GENERATED_CASES=2000`; one
-//! seed replayed with `CONVC_GENERATED_SEED=123` (prints its text). Every
+//! cases in every `cargo test`, more with `CONVC_GENERATED_CASES=2000` (from
+//! seed `CONVC_GENERATED_FIRST`, 7000 unless given); one seed replayed with
+//! `CONVC_GENERATED_SEED=123` (prints its text). Every
 //! failure the generator found is a fixture under tests/fixtures/generated.
 //! docs/validation.md, "Generated scenarios", describes the invariants.
 
@@ -13,6 +14,15 @@ use std::path::{Path, PathBuf};
 /// The first seed of the CI set; case i uses seed FIRST_SEED + i.
 const FIRST_SEED: u64 = 7_000;
 const CI_CASES: u64 = 100;
+
+/// The first seed of a run: `CONVC_GENERATED_FIRST`, else the CI set's, so
+/// that a longer run can go on where an earlier one stopped.
+fn first_seed() -> u64 {
+    std::env::var("CONVC_GENERATED_FIRST")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(FIRST_SEED)
+}
 
 fn case_count() -> u64 {
     std::env::var("CONVC_GENERATED_CASES")
@@ -42,7 +52,7 @@ fn report(outcomes: &[generator::Outcome]) -> String {
 fn generated_scenarios_satisfy_every_invariant() {
     let seeds: Vec<u64> = match std::env::var("CONVC_GENERATED_SEED") {
         Ok(s) => vec![s.parse().expect("CONVC_GENERATED_SEED is a number")],
-        Err(_) => (FIRST_SEED..FIRST_SEED + case_count()).collect(),
+        Err(_) => (first_seed()..first_seed() + case_count()).collect(),
     };
     let mut outcomes = Vec::new();
     for &seed in &seeds {
@@ -58,14 +68,18 @@ fn generated_scenarios_satisfy_every_invariant() {
                     );
                 }
             }
-            // CONVC_GENERATED_OUT=DIR writes the case and its run (trace.csv,
-            // summary.json) for a closer look.
+            // CONVC_GENERATED_OUT=DIR writes the case (DIR/case.conv) and its
+            // run (the run directory DIR/run: trace.csv, summary.json) for a
+            // closer look. The run directory is its own folder: convc replaces
+            // a run directory as a whole and refuses one that holds other
+            // files, such as the case.
             if let (Ok(dir), Some(result)) = (std::env::var("CONVC_GENERATED_OUT"), &o.result) {
                 let dir = PathBuf::from(dir);
                 std::fs::create_dir_all(&dir).expect("output folder");
                 std::fs::write(dir.join("case.conv"), &o.text).expect("writable");
                 let (scenario, _) = run_text("case.conv", &o.text).expect("the case runs");
-                conv_sim::write_outputs(result, &scenario, &dir).expect("writable run");
+                conv_sim::write_outputs(result, &scenario, &dir.join("run"))
+                    .expect("writable run");
             }
         }
         let residual = o.result.as_ref().map_or(f64::NAN, |r| {

@@ -345,10 +345,18 @@ impl Chain<'_> {
                 _ => zero,
             }
         };
+        // The travel command for a requested torque. A request of no torque
+        // holds the clutch at its touch point, where eq. 7 transmits nothing,
+        // not fully open: `travel_for` jumps from 0 to the touch point as the
+        // request passes zero, and a slipping clutch whose request hovers
+        // there (the tail's of the generator's seed 7002, in its holds) made
+        // the actuator's rate jump by `x_0 / tau_a`, on which the Newton
+        // iteration failed 35,000 times. The clutch is fully open only where
+        // the programme opens it (`run::clutch_commanded_open`).
         let dry_travel_for = |torque: D| -> D {
             match &p.clutch {
                 ClutchModel::Dry(d) => {
-                    let x = d.travel_for(torque.v);
+                    let x = d.travel_for(torque.v).max(d.touch_point);
                     let slope = d.torque_slope(x);
                     let inside = torque.v > 0.0 && x < d.max_travel && slope > 0.0;
                     torque.map(x, if inside { 1.0 / slope } else { 0.0 })
