@@ -262,7 +262,7 @@ fn a_dry_clutch_asked_for_no_torque_waits_at_its_touch_point_and_the_newton_iter
     // took 41,443 steps with 35,109 nonlinear convergence failures. With a
     // continuous right-hand side and its analytic Jacobian the Newton
     // iteration converges in its few iterations nearly always: at most one
-    // failure per hundred steps (the fixed run has none).
+    // failure per hundred steps (the fixed run has one).
     let s = common::load_scenario(
         "../../tests/generated/seed_7002_dry_clutch_command_jumps_at_a_zero_request.conv",
     );

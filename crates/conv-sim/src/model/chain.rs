@@ -462,7 +462,14 @@ impl Chain<'_> {
                 } else {
                     zero
                 };
-                let command = dry_travel_for(request.clamp(0.0, f64::INFINITY));
+                // Fully open where the programme opens the clutch (out of
+                // gear the request is zero), at least at the touch point
+                // otherwise.
+                let command = if in_gear && !crate::run::clutch_commanded_open(self.mode.phase) {
+                    dry_travel_for(request.clamp(0.0, f64::INFINITY))
+                } else {
+                    zero
+                };
                 (tc, capacity.v, actuator(command))
             }
             ClutchModel::None => (zero, f64::INFINITY, zero),
