@@ -788,9 +788,22 @@ fn align_slip_direction(model: &mut Model, k: usize, t: f64, y: &mut [f64]) -> (
 fn lock_clutch(model: &mut Model, k: usize, t: f64, y: &mut [f64]) -> (f64, bool) {
     let b = model.layout.drives[k];
     let slipping = model.drive_now_of(k, t, y);
-    if slipping.clutch_limit <= 0.0 || clutch_commanded_open(model.mode_of(k).phase) {
+    // An ideal clutch transmits the commanded torque, which is zero while
+    // the programme opens it, so it cannot stick then. A dry clutch's
+    // friction is eq. 7 at its travel whatever the programme commands: while
+    // its actuator is still past the touch point it sticks like anywhere
+    // else (and breaks away when the opening travel can no longer hold the
+    // torque), as it may carry motor and input shaft through neutral when it
+    // was locked at the opening. Passed through instead, the light input
+    // shaft, dragged back by the friction, met the motor again at once: the
+    // slip ran against its direction with negative heat (-24 W at 4.32 s in
+    // the generator's seed 7677's neutral) or, with the lock root shifted
+    // for a slip leaving zero, chattered (50 events in 4.3 ms at 59.29 s).
+    let opening = clutch_commanded_open(model.mode_of(k).phase)
+        && !matches!(model.drive_params(k).clutch, ClutchModel::Dry(_));
+    if slipping.clutch_limit <= 0.0 || opening {
         // Nothing holds the bodies together (or the programme is opening
-        // the clutch): they pass through and the slip changes sign.
+        // an ideal clutch): they pass through and the slip changes sign.
         let mode = model.mode_mut(k);
         mode.slip_dir = -mode.slip_dir;
         mode.leaving_lock = true;

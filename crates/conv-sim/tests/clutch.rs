@@ -276,3 +276,50 @@ fn a_dry_clutch_asked_for_no_torque_waits_at_its_touch_point_and_the_newton_iter
         assert_drive_heat_never_falls(&r, k);
     }
 }
+
+#[test]
+fn a_slipping_dry_clutch_is_commanded_fully_open_out_of_gear() {
+    // The touch-point hold for a request of no torque (seed 7002) applies in
+    // gear only: in the phases in which the programme opens the clutch its
+    // command is travel 0, so the actuator relaxes towards 0 at
+    // x_dot = -x / tau_a. (Held at the touch point in neutral, 22 of the
+    // generator's 100 CI cases broke: negative clutch heat and chatter in
+    // the neutral phase.)
+    let s = common::load_scenario("tests/scenarios/level-450m-amt4-dry.conv");
+    let mut model = conv_sim::model::Model::new(&s).expect("model builds");
+    let conv_model::drive::ClutchModel::Dry(dry) = model.drive_params(0).clutch.clone() else {
+        panic!("the scenario's clutch is dry")
+    };
+    let actuator = model.layout.actuator.expect("an actuator state");
+    let mut y = model.initial_state();
+    y[actuator] = 0.5 * (dry.touch_point + dry.max_travel);
+    for kind in [PhaseKind::Open, PhaseKind::Neutral, PhaseKind::Select] {
+        model.mode.phase = kind;
+        model.mode.gear = None;
+        model.mode.locked = false;
+        let d = model.drive_now(1.0, &y);
+        let expected = -y[actuator] / dry.actuator_time;
+        assert!(
+            (d.actuator_dot.v - expected).abs() <= 1e-12 * expected.abs(),
+            "{kind:?}: actuator rate {} against {expected}",
+            d.actuator_dot.v
+        );
+    }
+}
+
+#[test]
+fn a_dry_clutch_still_past_its_touch_point_sticks_in_neutral() {
+    // The generator's seed 7677 (tests/generated): in neutral the dry
+    // clutch's actuator is still past the touch point, and its friction drags
+    // the light input shaft to the motor's speed. Not allowed to stick there,
+    // the clutch passed through and its slip ran against its direction (the
+    // run stopped on a clutch heat rate of -24.5 W at 4.32 s) or chattered.
+    // Sticking, the clutch heat never falls.
+    let s = common::load_scenario(
+        "../../tests/generated/seed_7677_dry_clutch_slips_against_its_direction_in_neutral.conv",
+    );
+    let r = run(&s);
+    assert_heat_never_falls(&r);
+    let residual = r.summary.energy.relative_residual;
+    assert!(residual.abs() < 1e-3, "energy residual {residual}");
+}

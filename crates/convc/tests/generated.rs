@@ -78,8 +78,7 @@ fn generated_scenarios_satisfy_every_invariant() {
                 std::fs::create_dir_all(&dir).expect("output folder");
                 std::fs::write(dir.join("case.conv"), &o.text).expect("writable");
                 let (scenario, _) = run_text("case.conv", &o.text).expect("the case runs");
-                conv_sim::write_outputs(result, &scenario, &dir.join("run"))
-                    .expect("writable run");
+                conv_sim::write_outputs(result, &scenario, &dir.join("run")).expect("writable run");
             }
         }
         let residual = o.result.as_ref().map_or(f64::NAN, |r| {
