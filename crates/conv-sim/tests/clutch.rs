@@ -323,3 +323,52 @@ fn a_dry_clutch_still_past_its_touch_point_sticks_in_neutral() {
     let residual = r.summary.energy.relative_residual;
     assert!(residual.abs() < 1e-3, "energy residual {residual}");
 }
+
+#[test]
+fn a_slipping_dry_clutchs_actuator_rate_is_continuous_where_its_request_passes_zero() {
+    // The right-hand side of seed 7002's failing Newton iterations: a
+    // slipping dry clutch in a hold whose request passes zero. On a level
+    // belt at rest (w_o = 0) with no closing acceleration eq. 23 gives no
+    // torque, so the request is the feedback alone, K (0 - w_o_dot), with
+    // w_o_dot the plant's at the clutch's torque, zero below the touch point:
+    // it has the sign of the belt's pull on the rim, which the belt's slip
+    // speed on the pulley sets (u = +-1e-3 creep speeds). Either way the
+    // command is at the touch point (a small positive request a little past
+    // it), x_dot = (x0 - x) / tau_a to within 1 % of x0 / tau_a; before, a
+    // negative request commanded travel 0, x_dot = -x / tau_a, a jump of
+    // x0 / tau_a between two states 2e-3 creep speeds apart.
+    let s = common::load_scenario("tests/scenarios/level-450m-amt4-dry.conv");
+    let mut model = conv_sim::model::Model::new(&s).expect("model builds");
+    let conv_model::drive::ClutchModel::Dry(dry) = model.drive_params(0).clutch.clone() else {
+        panic!("the scenario's clutch is dry")
+    };
+    model.mode.phase = PhaseKind::Hold;
+    model.mode.gear = Some(0);
+    model.mode.ratio = model.drive_params(0).gearbox.ratios[0];
+    model.mode.locked = false;
+    model.mode.closing_accel = 0.0;
+    model.mode.closing_feedback = None;
+    let l = model.layout.clone();
+    let actuator = l.actuator.expect("an actuator state");
+    let mut y = model.initial_state();
+    y[l.output_speed] = 0.0;
+    y[l.input_speed] = 0.0;
+    y[actuator] = 0.5 * dry.touch_point;
+    let creep = model.grip.pulley.creep_speed;
+    let mut accelerations = Vec::new();
+    for u in [1e-3 * creep, -1e-3 * creep] {
+        y[l.pulley_slip_speed] = u;
+        let d = model.drive_now(1.0, &y);
+        accelerations.push(d.output_dot.v);
+        let expected = (dry.touch_point - y[actuator]) / dry.actuator_time;
+        assert!(
+            (d.actuator_dot.v - expected).abs() <= 0.01 * dry.touch_point / dry.actuator_time,
+            "u = {u}: actuator rate {} against {expected}",
+            d.actuator_dot.v
+        );
+    }
+    assert!(
+        accelerations[0] * accelerations[1] < 0.0,
+        "the request changes sign between the two states: output accelerations {accelerations:?}"
+    );
+}
