@@ -158,3 +158,217 @@ fn ideal_clutch_released_while_the_belt_pulls_the_drive_stays_stuck_until_the_ra
     assert_heat_never_falls(&r);
     assert_reaches_command(&r, 0.02);
 }
+
+/// Drive `k`'s clutch heat never falls by more than the integration
+/// tolerance and ends non-negative.
+fn assert_drive_heat_never_falls(r: &conv_sim::SimResult, k: usize) {
+    let heat = &r.trace.drives[k].clutch_heat;
+    let scale = heat.iter().fold(1.0_f64, |m, &h| m.max(h.abs()));
+    assert!(
+        *heat.last().unwrap() >= 0.0,
+        "drive {k}'s clutch heat ends negative"
+    );
+    for (i, pair) in heat.windows(2).enumerate() {
+        assert!(
+            pair[1] >= pair[0] - 1e-6 * scale,
+            "drive {k}'s clutch heat falls from {} J to {} J at t = {} s",
+            pair[0],
+            pair[1],
+            r.trace.time[i + 1]
+        );
+    }
+}
+
+#[test]
+fn ideal_tail_clutch_released_at_a_near_zero_torque_stays_stuck_while_the_locked_system_allows() {
+    // The generator's seed 7579 (tests/generated): the tail's locked ideal
+    // clutch enters the release into gear 3 at 6.1764 s holding 0.112 N*m.
+    // A converged explicit integration of the locked system from that state
+    // (the fixture's header) has the needed torque below the falling ramp
+    // from 0.9 us on, 0.083 N*m against the ramp's 0.110 N*m at 2 ms, so the
+    // consistent state is stuck: the clutch may not slip at the first output
+    // of the release (6.18 s, 3.6 ms in). Before the fix it opened forward at
+    // once, the slip ran backwards, and the run failed its second-law check
+    // (clutch heat rate -7.4e-3 W at 6.22 s).
+    let s = common::load_scenario(
+        "../../tests/generated/seed_7579_tail_amt_clutch_heat_rate_negative_in_release.conv",
+    );
+    let r = run(&s);
+    let t = &r.trace;
+    let i = t
+        .time
+        .iter()
+        .position(|&x| (x - 6.18).abs() < 1e-9)
+        .expect("an output at 6.18 s");
+    assert_eq!(t.phase[i], PhaseKind::Release, "6.18 s is in the release");
+    assert_eq!(
+        t.drives[1].clutch_slip[i], 0.0,
+        "the tail's clutch is stuck"
+    );
+    for k in 0..2 {
+        assert_drive_heat_never_falls(&r, k);
+    }
+    let residual = r.summary.energy.relative_residual;
+    assert!(residual.abs() < 1e-3, "energy residual {residual}");
+}
+
+#[test]
+fn ideal_head_clutch_without_rotor_inertia_locks_in_the_run_beside_a_locked_tail() {
+    // The generator's seed 7533 (tests/generated): both Kloss motors without
+    // rotor inertia; the tail's clutch locks in gear 4's ramp and holds the
+    // belt's speed, and the head's clutch still slips after the last hold.
+    // A motor without inertia turns at its curve's speed for the torque the
+    // clutch draws, so the slip closes only when the clutch draws T_m(w_i);
+    // the run's law moves the request to T_m(w_i - b) over the hold's
+    // slip-closing time (half of gear 4's 5 s hold), at which the motor
+    // turns b below the input shaft: the slip must cross zero (the clutch
+    // locks) by end_of_start + 2.5 s, and stay locked. Before the fix it
+    // still slipped 5.73e-3 rad/s at the end of the run.
+    let s = common::load_scenario(
+        "../../tests/generated/seed_7533_head_clutch_without_rotor_inertia_does_not_lock_beside_a_locked_tail.conv",
+    );
+    let programme = conv_model::programme::Programme::from_scenario(&s).expect("a programme");
+    let run_start = programme
+        .phases
+        .iter()
+        .find(|p| p.kind == PhaseKind::Run)
+        .expect("a run phase")
+        .start;
+    let r = run(&s);
+    let t = &r.trace;
+    let slip = &t.drives[0].clutch_slip;
+    let locked_from = (0..t.len())
+        .rev()
+        .take_while(|&i| slip[i] == 0.0)
+        .last()
+        .expect("the head's clutch is locked at the end");
+    assert!(
+        t.time[locked_from] <= run_start + 2.5 + 1e-9,
+        "the head's clutch locks at {} s, the run starts at {run_start} s",
+        t.time[locked_from]
+    );
+    for k in 0..2 {
+        assert_drive_heat_never_falls(&r, k);
+    }
+    let residual = r.summary.energy.relative_residual;
+    assert!(residual.abs() < 1e-3, "energy residual {residual}");
+}
+
+#[test]
+fn a_dry_clutch_asked_for_no_torque_waits_at_its_touch_point_and_the_newton_iteration_converges() {
+    // The generator's seed 7002 (tests/generated): the tail's dry clutch is
+    // asked for about no torque in its holds. Its travel command jumped from
+    // the touch point to fully open as the request passed zero, and the run
+    // took 41,443 steps with 35,109 nonlinear convergence failures. With a
+    // continuous right-hand side and its analytic Jacobian the Newton
+    // iteration converges in its few iterations nearly always: at most one
+    // failure per hundred steps (the fixed run has one).
+    let s = common::load_scenario(
+        "../../tests/generated/seed_7002_dry_clutch_command_jumps_at_a_zero_request.conv",
+    );
+    let r = run(&s);
+    let (steps, failures) = (r.stats.steps, r.stats.nonlin_conv_fails);
+    assert!(
+        failures * 100 <= steps,
+        "{failures} nonlinear convergence failures in {steps} steps"
+    );
+    for k in 0..2 {
+        assert_drive_heat_never_falls(&r, k);
+    }
+}
+
+#[test]
+fn a_slipping_dry_clutch_is_commanded_fully_open_out_of_gear() {
+    // The touch-point hold for a request of no torque (seed 7002) applies in
+    // gear only: in the phases in which the programme opens the clutch its
+    // command is travel 0, so the actuator relaxes towards 0 at
+    // x_dot = -x / tau_a. (Held at the touch point in neutral, 22 of the
+    // generator's 100 CI cases broke: negative clutch heat and chatter in
+    // the neutral phase.)
+    let s = common::load_scenario("tests/scenarios/level-450m-amt4-dry.conv");
+    let mut model = conv_sim::model::Model::new(&s).expect("model builds");
+    let conv_model::drive::ClutchModel::Dry(dry) = model.drive_params(0).clutch.clone() else {
+        panic!("the scenario's clutch is dry")
+    };
+    let actuator = model.layout.actuator.expect("an actuator state");
+    let mut y = model.initial_state();
+    y[actuator] = 0.5 * (dry.touch_point + dry.max_travel);
+    for kind in [PhaseKind::Open, PhaseKind::Neutral, PhaseKind::Select] {
+        model.mode.phase = kind;
+        model.mode.gear = None;
+        model.mode.locked = false;
+        let d = model.drive_now(1.0, &y);
+        let expected = -y[actuator] / dry.actuator_time;
+        assert!(
+            (d.actuator_dot.v - expected).abs() <= 1e-12 * expected.abs(),
+            "{kind:?}: actuator rate {} against {expected}",
+            d.actuator_dot.v
+        );
+    }
+}
+
+#[test]
+fn a_dry_clutch_still_past_its_touch_point_sticks_in_neutral() {
+    // The generator's seed 7677 (tests/generated): in neutral the dry
+    // clutch's actuator is still past the touch point, and its friction drags
+    // the light input shaft to the motor's speed. Not allowed to stick there,
+    // the clutch passed through and its slip ran against its direction (the
+    // run stopped on a clutch heat rate of -24.5 W at 4.32 s) or chattered.
+    // Sticking, the clutch heat never falls.
+    let s = common::load_scenario(
+        "../../tests/generated/seed_7677_dry_clutch_slips_against_its_direction_in_neutral.conv",
+    );
+    let r = run(&s);
+    assert_heat_never_falls(&r);
+    let residual = r.summary.energy.relative_residual;
+    assert!(residual.abs() < 1e-3, "energy residual {residual}");
+}
+
+#[test]
+fn a_slipping_dry_clutchs_actuator_rate_is_continuous_where_its_request_passes_zero() {
+    // The right-hand side of seed 7002's failing Newton iterations: a
+    // slipping dry clutch in a hold whose request passes zero. On a level
+    // belt at rest (w_o = 0) with no closing acceleration eq. 23 gives no
+    // torque, so the request is the feedback alone, K (0 - w_o_dot), with
+    // w_o_dot the plant's at the clutch's torque, zero below the touch point:
+    // it has the sign of the belt's pull on the rim, which the belt's slip
+    // speed on the pulley sets (u = +-1e-3 creep speeds). Either way the
+    // command is at the touch point (a small positive request a little past
+    // it), x_dot = (x0 - x) / tau_a to within 1 % of x0 / tau_a; before, a
+    // negative request commanded travel 0, x_dot = -x / tau_a, a jump of
+    // x0 / tau_a between two states 2e-3 creep speeds apart.
+    let s = common::load_scenario("tests/scenarios/level-450m-amt4-dry.conv");
+    let mut model = conv_sim::model::Model::new(&s).expect("model builds");
+    let conv_model::drive::ClutchModel::Dry(dry) = model.drive_params(0).clutch.clone() else {
+        panic!("the scenario's clutch is dry")
+    };
+    model.mode.phase = PhaseKind::Hold;
+    model.mode.gear = Some(0);
+    model.mode.ratio = model.drive_params(0).gearbox.ratios[0];
+    model.mode.locked = false;
+    model.mode.closing_accel = 0.0;
+    model.mode.closing_feedback = None;
+    let l = model.layout.clone();
+    let actuator = l.actuator.expect("an actuator state");
+    let mut y = model.initial_state();
+    y[l.output_speed] = 0.0;
+    y[l.input_speed] = 0.0;
+    y[actuator] = 0.5 * dry.touch_point;
+    let creep = model.grip.pulley.creep_speed;
+    let mut accelerations = Vec::new();
+    for u in [1e-3 * creep, -1e-3 * creep] {
+        y[l.pulley_slip_speed] = u;
+        let d = model.drive_now(1.0, &y);
+        accelerations.push(d.output_dot.v);
+        let expected = (dry.touch_point - y[actuator]) / dry.actuator_time;
+        assert!(
+            (d.actuator_dot.v - expected).abs() <= 0.01 * dry.touch_point / dry.actuator_time,
+            "u = {u}: actuator rate {} against {expected}",
+            d.actuator_dot.v
+        );
+    }
+    assert!(
+        accelerations[0] * accelerations[1] < 0.0,
+        "the request changes sign between the two states: output accelerations {accelerations:?}"
+    );
+}

@@ -402,10 +402,18 @@ impl Chain<'_> {
                 rate
             }
         };
+        // The travel command for a requested torque. A request of no torque
+        // holds the clutch at its touch point, where eq. 7 transmits nothing,
+        // not fully open: `travel_for` jumps from 0 to the touch point as the
+        // request passes zero, and a slipping clutch whose request hovers
+        // there (the tail's of the generator's seed 7002, in its holds) made
+        // the actuator's rate jump by `x_0 / tau_a`, on which the Newton
+        // iteration failed 35,000 times. The clutch is fully open only where
+        // the programme opens it (`run::clutch_commanded_open`).
         let dry_travel_for = |torque: D| -> D {
             match &p.clutch {
                 ClutchModel::Dry(d) => {
-                    let x = d.travel_for(torque.v);
+                    let x = d.travel_for(torque.v).max(d.touch_point);
                     let slope = d.torque_slope(x);
                     let inside = torque.v > 0.0 && x < d.max_travel && slope > 0.0;
                     torque.map(x, if inside { 1.0 / slope } else { 0.0 })
@@ -491,12 +499,20 @@ impl Chain<'_> {
 
         // Slipping: the clutch passes its torque in the direction of slip.
         let plant_accel = |tc: D| self.geared(tc, wo, load, ji).0;
+        let request_of = |law: D| match self.mode.closing_on_curve {
+            Some(c) if self.mode.phase == PhaseKind::Run => {
+                let share = ((t - c.start) / c.time.max(1e-12)).clamp(0.0, 1.0);
+                let on_curve = self.motor_torque(t, wi - c.bias, z).0;
+                law + (on_curve - law) * share
+            }
+            _ => law,
+        };
         let (clutch_torque, limit, actuator_dot) = match &p.clutch {
             ClutchModel::TorqueControlled { capacity } => {
                 let request = if self.mode.phase.is_stop() {
                     D::c(self.mode.stop_clutch_torque)
                 } else if in_gear {
-                    self.clutch_request(t, wo, slip, load, None)
+                    request_of(self.clutch_request(t, wo, slip, load, None))
                 } else {
                     zero
                 };
@@ -507,11 +523,18 @@ impl Chain<'_> {
                 let capacity = xa.map(d.torque_at(xa.v), d.torque_slope(xa.v));
                 let tc = capacity * self.mode.slip_dir;
                 let request = if in_gear {
-                    self.clutch_request(t, wo, slip, load, Some(plant_accel(tc)))
+                    request_of(self.clutch_request(t, wo, slip, load, Some(plant_accel(tc))))
                 } else {
                     zero
                 };
-                let command = dry_travel_for(request.clamp(0.0, f64::INFINITY));
+                // Fully open where the programme opens the clutch (out of
+                // gear the request is zero), at least at the touch point
+                // otherwise.
+                let command = if in_gear && !crate::run::clutch_commanded_open(self.mode.phase) {
+                    dry_travel_for(request.clamp(0.0, f64::INFINITY))
+                } else {
+                    zero
+                };
                 (tc, capacity.v, held_actuator(actuator(command)))
             }
             ClutchModel::None => (zero, f64::INFINITY, zero),
