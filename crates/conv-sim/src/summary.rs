@@ -446,6 +446,35 @@ pub struct Recorder {
     stops: crate::take_up::StopRecorder,
 }
 
+/// The programme drive's readings a trace row and the extremes both take
+/// from the observed state.
+struct HeadReadings {
+    tight: f64,
+    loose: f64,
+    margin: f64,
+    heat: f64,
+    slip_speed: f64,
+    slip_distance: f64,
+    slip_heat: f64,
+}
+
+impl HeadReadings {
+    fn at(model: &Model, y: &[f64]) -> HeadReadings {
+        let tensions = model.tensions();
+        let l = &model.layout;
+        let (tight, loose) = (tensions[0], tensions[l.nodes - 1]);
+        HeadReadings {
+            tight,
+            loose,
+            margin: model.drive.pulley.slip_margin(tight, loose),
+            heat: y[l.clutch_heat(0)],
+            slip_speed: model.pulley_slip_speed(y),
+            slip_distance: y[l.pulley_slip_distance],
+            slip_heat: y[l.slip_heat(0)],
+        }
+    }
+}
+
 /// Which side of an event a state recorded between outputs is on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EventSide {
@@ -804,13 +833,15 @@ impl Recorder {
                 ProbeQuantity::Position => node_pos(i),
             });
         }
-        let tight = tensions[0];
-        let loose = tensions[n - 1];
-        let margin = model.drive.pulley.slip_margin(tight, loose);
-        let heat = y[l.clutch_heat(0)];
-        let slip_speed = model.pulley_slip_speed(y);
-        let slip_distance = y[l.pulley_slip_distance];
-        let slip_heat = y[l.slip_heat(0)];
+        let HeadReadings {
+            tight,
+            loose,
+            margin,
+            heat,
+            slip_speed,
+            slip_distance,
+            slip_heat,
+        } = HeadReadings::at(model, y);
         {
             let d = &mut tr.drives[0];
             d.tight_tension.push(tight);
@@ -883,12 +914,15 @@ impl Recorder {
         let tensions = model.tensions();
         let l = &model.layout;
         let n = l.nodes;
-        let tight = tensions[0];
-        let loose = tensions[n - 1];
-        let margin = model.drive.pulley.slip_margin(tight, loose);
-        let heat = y[l.clutch_heat(0)];
-        let slip_speed = model.pulley_slip_speed(y);
-        let slip_distance = y[l.pulley_slip_distance];
+        let HeadReadings {
+            tight,
+            loose,
+            margin,
+            heat,
+            slip_speed,
+            slip_distance,
+            slip_heat,
+        } = HeadReadings::at(model, y);
         bigger(&mut self.slip.max_slip_speed, slip_speed.abs(), t);
         bigger(
             &mut self.slip.max_slip_power,
@@ -898,7 +932,7 @@ impl Recorder {
         bigger(&mut self.slip.max_slip_distance, slip_distance.abs(), t);
         if output {
             self.slip.final_slip_distance = slip_distance;
-            self.slip.slip_heat = y[l.slip_heat(0)];
+            self.slip.slip_heat = slip_heat;
             if model.grip.slipping(slip_speed) {
                 self.slip.samples_belt_slipping += 1;
                 self.slip.first_belt_slip_time.get_or_insert(t);
