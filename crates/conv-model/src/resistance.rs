@@ -168,14 +168,39 @@ pub fn saturating_tanh(x: f64) -> f64 {
     }
 }
 
-#[cfg(test)]
-mod saturating_tanh_tests {
-    use super::saturating_tanh;
+/// `tanh(x)` for an argument that is mostly small: below `|x| = 1/32` the
+/// Taylor series to `x^9`, whose first dropped term is below
+/// `9e-3 |x|^11`, a relative `8e-18` at the bound, far below half an ulp
+/// (`1.1e-16`), so the result is within an ulp of the true `tanh` as the
+/// library's is; above, the library. A shortening belt element's damper
+/// saturates through `tanh(c psi |r| / E)`, whose argument is of the order
+/// of 1e-3 and less in a taut belt; the library's `tanh` there was 6 % of
+/// the paper run's instructions (docs/performance.md). Kept apart from
+/// `saturating_tanh`, whose arguments are large: one more branch there
+/// stops the resistance law from being inlined into the right-hand side.
+#[inline(always)]
+pub fn small_argument_tanh(x: f64) -> f64 {
+    if x.abs() < 1.0 / 32.0 {
+        let x2 = x * x;
+        // 1 - x^2/3 + 2x^4/15 - 17x^6/315 + 62x^8/2835
+        let p = 62.0 / 2835.0;
+        let p = p * x2 - 17.0 / 315.0;
+        let p = p * x2 + 2.0 / 15.0;
+        let p = p * x2 - 1.0 / 3.0;
+        x + x * x2 * p
+    } else {
+        x.tanh()
+    }
+}
 
-    /// The shortcut gives the library's value on both sides of the
-    /// threshold, so no run changes by a bit.
+#[cfg(test)]
+mod tanh_tests {
+    use super::{saturating_tanh, small_argument_tanh};
+
+    /// The saturated shortcut gives the library's value on both sides of
+    /// its threshold, bit for bit.
     #[test]
-    fn agrees_with_the_library_bit_for_bit() {
+    fn agrees_with_the_library_bit_for_bit_where_saturated() {
         let mut x = 15.0_f64;
         while x < 40.0 {
             for v in [x, -x] {
@@ -196,5 +221,25 @@ mod saturating_tanh_tests {
             assert_eq!(saturating_tanh(v).to_bits(), v.tanh().to_bits(), "x = {v}");
         }
         assert!(saturating_tanh(f64::NAN).is_nan());
+    }
+
+    /// Below 1/32 the series is within an ulp of the library (both within
+    /// an ulp of the true value), on a dense grid over both signs and right
+    /// up to the bound; it and the library agree across the bound.
+    #[test]
+    fn the_series_agrees_with_the_library_within_an_ulp() {
+        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).abs();
+        let mut worst = 0;
+        for k in 1..=20_000 {
+            let x = (k as f64) / 20_000.0 / 32.0 * (1.0 - 1e-15);
+            for v in [x, -x, x * 1e-4, x * 1e-9] {
+                worst = worst.max(ulps(small_argument_tanh(v), v.tanh()));
+            }
+        }
+        assert!(worst <= 1, "{worst} ulps");
+        let below = 1.0 / 32.0 - 1e-17;
+        let above = 1.0 / 32.0;
+        assert!(ulps(small_argument_tanh(below), below.tanh()) <= 1);
+        assert_eq!(small_argument_tanh(above).to_bits(), above.tanh().to_bits());
     }
 }

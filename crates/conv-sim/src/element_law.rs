@@ -109,7 +109,7 @@ pub struct ElementForce {
 
 /// The law at stretch `s` and stretch rate `r` for stiffness `k`, damping
 /// `c` and smoothing stretch `delta`.
-#[inline]
+#[inline(always)]
 pub fn force(s: f64, r: f64, k: f64, c: f64, delta: f64) -> ElementForce {
     let (phi, psi, dpsi) = elastic(s, delta);
     let e = k * phi;
@@ -133,7 +133,7 @@ pub fn force(s: f64, r: f64, k: f64, c: f64, delta: f64) -> ElementForce {
     }
     // Shortening: V = -E tanh(z), z = -c psi r / E >= 0.
     let z = -c * psi * r / e;
-    let th = z.tanh();
+    let th = conv_model::resistance::small_argument_tanh(z);
     let sech2 = 1.0 - th * th;
     let v = -e * th;
     // dz/ds = -c r (psi' E - psi E') / E^2.
