@@ -376,6 +376,29 @@ impl Cx<'_> {
             self.diags
                 .extend(crate::timeline::stop_beyond_run(stop, &simulate.until));
         }
+        // A trip may be written from the start's end too
+        // (`at = end_of_start + 20 s`); it is attached to its drive here,
+        // once the drives, the stop and the run's end are known.
+        let trips: Vec<(Option<String>, Span, Option<Trip>)> = of(matched, "trip")
+            .map(|(spec, b)| {
+                self.ev.in_simulate = true;
+                let trip = self.trip(spec, b);
+                self.ev.in_simulate = false;
+                trip
+            })
+            .collect();
+        let mut lowered_drives = lowered_drives;
+        if let Some(drives) = lowered_drives.as_mut() {
+            let ok = self.attach_trips(
+                drives,
+                trips,
+                stop.as_ref().and_then(|s| s.as_ref()),
+                simulate.as_ref(),
+            );
+            if !ok {
+                lowered_drives = None;
+            }
+        }
         let limits = match of(matched, "limits").next() {
             Some((spec, b)) => self.limits(spec, b),
             None => self.limits_default(),
@@ -742,6 +765,7 @@ impl Cx<'_> {
             follows,
             flywheels,
             holdback,
+            trip: None,
             at: at?,
             motor: motor?,
             clutch,
@@ -1425,6 +1449,154 @@ impl Cx<'_> {
             at: f.num("at")?,
             brake,
         })
+    }
+
+    /// A `trip` block: the drive's name as written (with its span) and the
+    /// trip's times; `None` for the trip when a field failed.
+    fn trip(
+        &mut self,
+        spec: &'static BlockSpec,
+        b: &MBlock,
+    ) -> (Option<String>, Span, Option<Trip>) {
+        let f = self.read(spec, b, "trip");
+        let (name, name_span) = match f.loc("drive") {
+            None => (None, b.header_span),
+            Some(expr) => {
+                let name = expr
+                    .dotted()
+                    .filter(|p| p.len() == 1)
+                    .map(|p| p[0].name.clone());
+                if name.is_none() {
+                    self.diags.push(
+                        Diagnostic::error(
+                            codes::SCHEMA_WRONG_KIND,
+                            "`drive` expects the name of a drive",
+                        )
+                        .with_primary(expr.span, "not a drive name")
+                        .with_help("write the tripping drive's name: `drive = tail`"),
+                    );
+                }
+                (name, expr.span)
+            }
+        };
+        let trip = (|| {
+            Some(Trip {
+                span: b.header_span,
+                at: f.num("at")?,
+                time_constant: f.num("time_constant")?,
+            })
+        })();
+        (name, name_span, trip)
+    }
+
+    /// Attaches each trip to the drive it names. Refused (false): a name that
+    /// is no drive (`conv::name::unknown`), and as programmes the model
+    /// cannot run as written (`conv::design::programme`): a trip of the only
+    /// drive (that is a stop), a second trip of one drive, a trip not before
+    /// the run's end or the stop (the stop turns every motor off, so the trip
+    /// would be silently ignored).
+    fn attach_trips(
+        &mut self,
+        drives: &mut [Drive],
+        trips: Vec<(Option<String>, Span, Option<Trip>)>,
+        stop: Option<&Stop>,
+        simulate: Option<&Simulate>,
+    ) -> bool {
+        let mut ok = true;
+        let names: Vec<String> = drives.iter().map(|d| d.name.clone()).collect();
+        for (name, name_span, trip) in trips {
+            let Some(name) = name else {
+                ok = false;
+                continue;
+            };
+            let Some(index) = names.iter().position(|n| *n == name) else {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::NAME_UNKNOWN,
+                        format!("the trip names `{name}`, which is not a drive"),
+                    )
+                    .with_primary(name_span, "no drive of this name")
+                    .with_help(format!(
+                        "name the drive that trips; the drives are: {}",
+                        names.join(", ")
+                    )),
+                );
+                ok = false;
+                continue;
+            };
+            let Some(trip) = trip else {
+                ok = false;
+                continue;
+            };
+            if drives.len() == 1 {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::DESIGN_PROGRAMME,
+                        format!("`{name}` is the only drive: a trip of it is a stop"),
+                    )
+                    .with_primary(name_span, "the scenario's only drive")
+                    .with_help(format!(
+                        "write the loss of its torque as a stop, `stop coast {{ at = {} }}`; a trip is for one drive of several, the others going on",
+                        crate::timeline::secs(trip.at.si)
+                    )),
+                );
+                ok = false;
+                continue;
+            }
+            if let Some(earlier) = &drives[index].trip {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::DESIGN_PROGRAMME,
+                        format!("drive `{name}` trips twice"),
+                    )
+                    .with_primary(name_span, "a second trip of this drive")
+                    .with_secondary(earlier.span, "its first trip")
+                    .with_help("a tripped drive stays off; keep one trip per drive"),
+                );
+                ok = false;
+                continue;
+            }
+            if let Some(stop) = stop {
+                if trip.at.si >= stop.at.si {
+                    self.diags.push(
+                        Diagnostic::error(
+                            codes::DESIGN_PROGRAMME,
+                            format!(
+                                "the trip of `{name}` at {} is not before the stop at {}",
+                                crate::timeline::secs(trip.at.si),
+                                crate::timeline::secs(stop.at.si)
+                            ),
+                        )
+                        .with_primary(trip.at.span, "the trip")
+                        .with_secondary(stop.at.span, "the stop turns every motor off here")
+                        .with_help("trip the drive before the stop, or leave the trip out: at the stop every motor is off anyway"),
+                    );
+                    ok = false;
+                    continue;
+                }
+            }
+            if let Some(simulate) = simulate {
+                if trip.at.si >= simulate.until.si {
+                    self.diags.push(
+                        Diagnostic::error(
+                            codes::DESIGN_PROGRAMME,
+                            format!(
+                                "the trip of `{name}` at {} is not before the run ends at {}",
+                                crate::timeline::secs(trip.at.si),
+                                crate::timeline::secs(simulate.until.si)
+                            ),
+                        )
+                        .with_primary(trip.at.span, "the trip")
+                        .with_secondary(simulate.until.span, "the run ends here")
+                        .with_help("end the run well after the trip, so that the belt settles on the remaining drives (e.g. `until = end_of_start + 120 s`)"),
+                    );
+                    ok = false;
+                    continue;
+                }
+            }
+            drives[index].trip = Some(trip);
+        }
+        ok
     }
 
     /// A shaft field (`on = motor`), `default` when not written; an unknown

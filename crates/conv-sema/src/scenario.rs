@@ -106,6 +106,38 @@ pub struct Drive {
     pub flywheels: Vec<Flywheel>,
     /// A holdback (backstop) on the drive's pulley shaft, if it has one.
     pub holdback: Option<Holdback>,
+    /// A `trip` of this drive, if the programme has one.
+    pub trip: Option<Trip>,
+}
+
+/// A drive trip (`trip { drive = tail  at = 60 s  time_constant = 0.5 s }`):
+/// from `at` the drive's motor torque is multiplied by
+/// `exp(-(t - at) / tau)` (docs/model.md, "A drive trip").
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trip {
+    /// The `trip` block's header.
+    pub span: Span,
+    /// When the drive trips, s from the run's start (t = 0).
+    pub at: Val,
+    /// tau, s (0: the torque falls to zero at once).
+    pub time_constant: Val,
+}
+
+impl Trip {
+    /// The factor on the drive's motor torque at `t`, with its rate in
+    /// time: 1 before `at`, `exp(-(t - at) / tau)` from it (0 from `at` on
+    /// for `tau = 0`).
+    pub fn torque_factor(&self, t: f64) -> (f64, f64) {
+        let (at, tau) = (self.at.si, self.time_constant.si);
+        if t < at {
+            (1.0, 0.0)
+        } else if tau > 0.0 {
+            let factor = (-(t - at) / tau).exp();
+            (factor, -factor / tau)
+        } else {
+            (0.0, 0.0)
+        }
+    }
 }
 
 /// A holdback (backstop): a one-way clutch on the drive pulley's shaft that

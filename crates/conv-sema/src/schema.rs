@@ -1288,6 +1288,39 @@ pub static STOP_BRAKE: BlockSpec = block(
     "A braked stop after the start (an emergency stop): at `at` every drive's motor torque falls to zero, and after `delay` a brake on a shaft of the programme drive (`on`) applies its torque, rising over `ramp`. It is a Coulomb brake: sliding, it passes its torque against the rotation, and once the shaft has stopped it holds it at rest as long as the torque holding needs is within its torque, slipping again beyond. The brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
 );
 
+/// A drive trip: one drive of several loses its torque with a time constant
+/// while the others go on (docs/language.md, "`trip`").
+pub static TRIP: BlockSpec = repeated(block(
+    "trip",
+    None,
+    LabelRule::None,
+    &[
+        field(
+            "drive",
+            FieldType::DriveName,
+            Required,
+            Range::ANY,
+            "The drive that trips: the name of one drive of several (a trip of the only drive is a stop: `stop coast`).",
+        ),
+        field(
+            "at",
+            q(&["s"]),
+            Required,
+            Range::NON_NEGATIVE,
+            "When the drive trips, from the run's start (t = 0); `end_of_start` may be used. Before `simulate.until`, and before a `stop`.",
+        ),
+        field(
+            "time_constant",
+            q(&["s"]),
+            Required,
+            Range::NON_NEGATIVE,
+            "tau: from `at` the drive's motor torque is multiplied by exp(-(t - at) / tau); 0 s: it falls to zero at once.",
+        ),
+    ],
+    &[],
+    "A drive trip: from `at` one drive's motor torque falls with a time constant (its followers' with it), while the other drives go on under the programme; the belt runs on with them.",
+));
+
 pub static SIMULATE: BlockSpec = required(block(
     "simulate",
     None,
@@ -1455,6 +1488,7 @@ pub static TOP_LEVEL: &[&BlockSpec] = &[
     &START_PARABOLIC,
     &STOP_COAST,
     &STOP_BRAKE,
+    &TRIP,
     &SIMULATE,
     &LIMITS,
     &EXPECT,

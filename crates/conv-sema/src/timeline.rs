@@ -663,7 +663,7 @@ fn non_negative(x: f64) -> bool {
 }
 
 /// s, three significant digits.
-fn secs(t: f64) -> String {
+pub(crate) fn secs(t: f64) -> String {
     format!("{} s", sig(t, 3))
 }
 

@@ -340,6 +340,8 @@ pub struct Chain<'a> {
     /// A `stop brake`'s brake on a shaft of this drive (the programme
     /// drive's only).
     pub brake: Option<conv_model::programme::TimedBrake>,
+    /// This drive's `trip`, if it has one (`Model::trips`).
+    pub trip: Option<&'a conv_sema::scenario::Trip>,
 }
 
 impl std::ops::Deref for Chain<'_> {
@@ -364,6 +366,10 @@ pub struct Model {
     pub further: Vec<FurtherDrive>,
     /// Per model drive, its index into `Scenario::drives`.
     pub scenario_drives: Vec<usize>,
+    /// Per model drive, its `trip` if the programme has one: from the trip
+    /// its motor torque falls with the trip's time constant
+    /// (`Chain::motor_torque`).
+    pub trips: Vec<Option<conv_sema::scenario::Trip>>,
     pub ring: Ring,
     pub layout: Layout,
     pub programme: Programme,
@@ -731,10 +737,15 @@ impl Model {
                 },
             )
             .collect();
+        let trips = scenario_drives
+            .iter()
+            .map(|&index| s.drives[index].trip.clone())
+            .collect();
         let mut model = Model {
             further,
             share,
             scenario_drives,
+            trips,
             grip,
             total_resistance: ring.total_resistance(),
             total_gravity: gravity.iter().sum(),
@@ -868,6 +879,7 @@ impl Model {
                 follows: None,
                 share: self.share,
                 brake: self.programme.stop.and_then(|s| s.brake),
+                trip: self.trips[0].as_ref(),
             },
             Some(f) => Chain {
                 model: self,
@@ -883,6 +895,7 @@ impl Model {
                     .map(|ratio| (ratio, master.unwrap_or(D::c(0.0)))),
                 share: f.share,
                 brake: None,
+                trip: self.trips[k].as_ref(),
             },
         }
     }

@@ -91,14 +91,18 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     })?;
     let mut next_output = 1usize;
     let mut clutch_event_times: Vec<f64> = Vec::new();
-    // When the further drives are switched on, in time order.
-    let mut switch_ons: Vec<f64> = solver
-        .system()
-        .further
-        .iter()
-        .map(|f| f.start_delay)
-        .filter(|&t| t > 0.0)
-        .collect();
+    // When the further drives are switched on and when a drive trips (its
+    // torque's rate jumps there: `Chain::motor_torque`), in time order.
+    let mut switch_ons: Vec<f64> = {
+        let model = solver.system();
+        model
+            .further
+            .iter()
+            .map(|f| f.start_delay)
+            .chain(model.trips.iter().flatten().map(|trip| trip.at.si))
+            .filter(|&t| t > 0.0)
+            .collect()
+    };
     switch_ons.sort_by(f64::total_cmp);
 
     // When a stopping belt came to rest and stays there (`stop::at_rest`):
@@ -161,9 +165,10 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
             if t_now >= phase.end || close(t_now, phase.end) {
                 break;
             }
-            // A further drive switched on inside this phase: its torque
-            // starts there, so the solver stops and starts afresh at that
-            // time instead of stepping over the jump.
+            // A further drive switched on, or a drive tripping, inside this
+            // phase: its torque starts (or starts to fall) there, so the
+            // solver stops and starts afresh at that time instead of
+            // stepping over the jump.
             if let Some(&at) = switch_ons.first() {
                 if close(t_now, at) || t_now > at {
                     switch_ons.remove(0);

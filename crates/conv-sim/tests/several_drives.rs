@@ -866,3 +866,141 @@ fn same_belt_response(one: &SimResult, two: &SimResult, target: f64, tension_fra
         "front tension differs by {tension_gap} N of {peak_tension} N"
     );
 }
+
+#[test]
+fn after_a_tail_drive_trips_the_head_carries_the_whole_resistance() {
+    // head-tail-trip.conv is head-tail-statics.conv with the tail drive
+    // tripping at t_trip = 40 s (20 s after the 20 s start), tau = 1 s, and
+    // the run 60 s beyond. From the trip the follower's torque is its ratio
+    // times the master's command times exp(-(t - t_trip) / tau), exactly
+    // (docs/model.md, "A drive trip"); 60 tau later it is e^-60 of it, so
+    // the settled belt is driven by the head alone: across the head pulley
+    // the tension falls by the whole resistance R = R_carry + R_return, the
+    // tail pulley (no drag in its chain: no gearbox, and a reducer passing
+    // no torque loses nothing) passes the tension through, and the take-up
+    // holds the head's loose side at F_t / 2.
+    let (take_up, r_carry, r_return, ratio, t_trip, tau) = (80e3, 30e3, 10e3, 0.5, 40.0, 1.0);
+    let resistance = r_carry + r_return;
+    let r = run("tests/scenarios/head-tail-trip.conv");
+    let time = r.trace.time.clone();
+    let master = series(&r, "head.motor_torque");
+    let follower = series(&r, "tail.motor_torque");
+    let mut after_trip = 0;
+    for (i, ((t, m), f)) in time.iter().zip(&master).zip(&follower).enumerate() {
+        let factor = if *t < t_trip {
+            1.0
+        } else {
+            after_trip += 1;
+            (-(t - t_trip) / tau).exp()
+        };
+        let hand = ratio * m * factor;
+        assert!(
+            (f - hand).abs() <= 1e-9 * m.abs().max(1.0),
+            "output {i} at {t} s: follower {f} N*m, ratio x master x exp(-(t - t_trip)/tau) = {hand} N*m"
+        );
+    }
+    assert!(after_trip > 500, "only {after_trip} outputs after the trip");
+    // Before the trip the tail carried its third (the statics of
+    // `a_tail_drives_settled_tensions_are_the_loops_statics`); just before
+    // the trip the tail's pulley passes r R / (1 + r).
+    let before = time
+        .iter()
+        .position(|&t| t >= t_trip - 1e-9)
+        .expect("the trip is in the run")
+        - 1;
+    let tail_force_before =
+        series(&r, "tail.tight_tension")[before] - series(&r, "tail.loose_tension")[before];
+    let hand_before = ratio * resistance / (1.0 + ratio);
+    assert!(
+        (tail_force_before - hand_before).abs() <= 0.005 * hand_before,
+        "tail force before the trip {tail_force_before} N, hand {hand_before} N"
+    );
+    let head_loose = take_up / 2.0;
+    let tail_tight = head_loose + r_return;
+    let tail_loose = tail_tight;
+    let head_tight = tail_loose + r_carry;
+    for (name, hand) in [
+        ("head.loose_tension", head_loose),
+        ("tail.tight_tension", tail_tight),
+        ("tail.loose_tension", tail_loose),
+        ("head.tight_tension", head_tight),
+    ] {
+        let value = settled(&series(&r, name), 20);
+        assert!(
+            (value - hand).abs() <= 0.005 * hand,
+            "{name}: settled {value} N, hand statics {hand} N"
+        );
+    }
+    let head_force = settled(&series(&r, "head.tight_tension"), 20)
+        - settled(&series(&r, "head.loose_tension"), 20);
+    assert!(
+        (head_force - resistance).abs() <= 0.005 * resistance,
+        "head tight - loose {head_force} N, the whole resistance {resistance} N"
+    );
+    let e = &r.summary.energy;
+    assert!(
+        e.relative_residual.abs() <= 1e-3,
+        "energy balance residual {} of the motor work",
+        e.relative_residual
+    );
+    for (name, loss) in [
+        ("drive losses", e.drive_losses),
+        ("belt damping", e.belt_damping),
+        ("resistance", e.resistance_work),
+        ("pulley slip heat", e.pulley_slip_heat),
+    ] {
+        assert!(loss >= 0.0, "{name} {loss} J");
+    }
+}
+
+#[test]
+fn a_tripping_master_takes_its_followers_torque_down_with_it() {
+    // The master (head) trips instead: its followers' command is its
+    // torque, so the follower's torque stays ratio x the master's, both
+    // falling as exp(-(t - t_trip) / tau) times what the loop asks. With no
+    // drive left the belt runs down; the model's outputs still close the
+    // energy balance with no negative loss.
+    let mut s = common::load_scenario("tests/scenarios/head-tail-trip.conv");
+    let tail = s
+        .drives
+        .iter()
+        .position(|d| d.name == "tail")
+        .expect("a tail drive");
+    let head = s
+        .drives
+        .iter()
+        .position(|d| d.name == "head")
+        .expect("a head drive");
+    let trip = s.drives[tail].trip.take().expect("the tail trips");
+    s.drives[head].trip = Some(trip);
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
+    let time = r.trace.time.clone();
+    let master = series(&r, "head.motor_torque");
+    let follower = series(&r, "tail.motor_torque");
+    for (i, (m, f)) in master.iter().zip(&follower).enumerate() {
+        assert!(
+            (f - 0.5 * m).abs() <= 1e-9 * m.abs().max(1.0),
+            "output {i}: follower {f} N*m, master {m} N*m"
+        );
+    }
+    let last = *master.last().expect("outputs");
+    assert!(
+        last.abs() <= 1e-12 * 4000.0,
+        "the tripped master's torque 60 tau after the trip is {last} N*m at {} s",
+        time.last().unwrap()
+    );
+    let e = &r.summary.energy;
+    assert!(
+        e.relative_residual.abs() <= 1e-3,
+        "residual {}",
+        e.relative_residual
+    );
+    for loss in [
+        e.drive_losses,
+        e.belt_damping,
+        e.resistance_work,
+        e.pulley_slip_heat,
+    ] {
+        assert!(loss >= 0.0, "loss {loss} J");
+    }
+}

@@ -150,6 +150,7 @@ pub fn paper(damping: f64, mu: f64) -> Fixture {
         follows: None,
         flywheels: Vec::new(),
         holdback: None,
+        trip: None,
     };
     let segment = |sp: &mut Spanner, name: &str, mass: f64, load: f64| Segment {
         name: name.to_string(),

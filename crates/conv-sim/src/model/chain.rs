@@ -87,6 +87,27 @@ impl Chain<'_> {
     /// `T = K_p (w_ref - c T - w) + z` is solved for `T` (docs/model.md,
     /// "Load sharing"); `d = 0` is the plain PI loop.
     fn motor_torque(&self, t: D, wm: D, z: D) -> (D, D) {
+        let (torque, integral_dot) = self.powered_motor_torque(t, wm, z);
+        // A tripped drive's torque falls as exp(-(t - t_trip) / tau) from
+        // its trip (docs/model.md, "A drive trip"); the run restarts the
+        // solver there (`run::simulate`), where the factor's rate jumps. A
+        // follower of a tripped master has the master's falling command
+        // already; its own trip multiplies its own torque. A tripped VFD's
+        // loop integral is frozen, as at a stop: its converter has tripped,
+        // and an integral running on against the falling torque would only
+        // wind up.
+        match self.trip {
+            Some(trip) if t.v >= trip.at.si => {
+                let (factor, rate) = trip.torque_factor(t.v);
+                (torque * t.map(factor, rate), D::c(0.0))
+            }
+            _ => (torque, integral_dot),
+        }
+    }
+
+    /// The motor torque with the power on (before any trip), and the VFD
+    /// loop integral's rate: see `motor_torque`.
+    fn powered_motor_torque(&self, t: D, wm: D, z: D) -> (D, D) {
         // After a stop the power is off at every drive (the programme
         // drive's phase is the one timeline's): no torque, and a VFD's loop
         // integral frozen, since its converter no longer runs.

@@ -91,6 +91,7 @@ pub fn drive(
         follows: None,
         flywheels: Vec::new(),
         holdback: None,
+        trip: None,
     }
 }
 
