@@ -1004,3 +1004,26 @@ fn a_tripping_master_takes_its_followers_torque_down_with_it() {
         assert!(loss >= 0.0, "loss {loss} J");
     }
 }
+
+/// The Jacobian at t = 5 s, 0.5 s after a trip of model drive `k` (the
+/// trip of head-tail-trip.conv's tail moved there): the falling factor
+/// scales every partial of the tripped torque, and a tripped VFD's frozen
+/// integral has no partials.
+fn trip_jacobian_matches_differences(k: usize) {
+    jacobian_matches_differences_with("tests/scenarios/head-tail-trip.conv", &|model| {
+        let mut trip = model.trips[1].clone().expect("the tail trips");
+        trip.at.si = 4.5;
+        model.trips[1] = None;
+        model.trips[k] = Some(trip);
+    });
+}
+
+#[test]
+fn a_tripped_followers_jacobian_matches_differences() {
+    trip_jacobian_matches_differences(1);
+}
+
+#[test]
+fn a_tripped_masters_jacobian_matches_differences() {
+    trip_jacobian_matches_differences(0);
+}
