@@ -951,6 +951,26 @@ fn after_a_tail_drive_trips_the_head_carries_the_whole_resistance() {
     ] {
         assert!(loss >= 0.0, "{name} {loss} J");
     }
+    // Per-drive verdicts go on through the trip, and pass by hand: the head
+    // alone needs R r_d / (i_r eta) = 40 kN x 0.5 m / (25.92 x 0.95) = 812
+    // N*m of its 4000 N*m, and its pulley holds F_2 (e^(mu alpha) - 1) =
+    // 40 kN x (e^(0.35 x 200 deg) - 1) = 95.7 kN against the 40 kN it passes
+    // (margin 2.4 >= 1); the tripped tail passes no force.
+    for drive in ["head", "tail"] {
+        assert!(
+            r.verdicts
+                .iter()
+                .any(|v| v.text.contains(drive) || v.series.contains(drive)),
+            "no verdict judges drive {drive}"
+        );
+    }
+    let failed: Vec<&str> = r
+        .verdicts
+        .iter()
+        .filter(|v| !v.passed)
+        .map(|v| v.text.as_str())
+        .collect();
+    assert!(failed.is_empty(), "verdicts failed: {failed:?}");
 }
 
 #[test]
