@@ -1556,43 +1556,46 @@ impl Cx<'_> {
                 ok = false;
                 continue;
             }
-            if let Some(stop) = stop {
-                if trip.at.si >= stop.at.si {
-                    self.diags.push(
-                        Diagnostic::error(
-                            codes::DESIGN_PROGRAMME,
-                            format!(
-                                "the trip of `{name}` at {} is not before the stop at {}",
-                                crate::timeline::secs(trip.at.si),
-                                crate::timeline::secs(stop.at.si)
-                            ),
-                        )
-                        .with_primary(trip.at.span, "the trip")
-                        .with_secondary(stop.at.span, "the stop turns every motor off here")
-                        .with_help("trip the drive before the stop, or leave the trip out: at the stop every motor is off anyway"),
-                    );
-                    ok = false;
-                    continue;
-                }
-            }
-            if let Some(simulate) = simulate {
-                if trip.at.si >= simulate.until.si {
-                    self.diags.push(
-                        Diagnostic::error(
-                            codes::DESIGN_PROGRAMME,
-                            format!(
-                                "the trip of `{name}` at {} is not before the run ends at {}",
-                                crate::timeline::secs(trip.at.si),
-                                crate::timeline::secs(simulate.until.si)
-                            ),
-                        )
-                        .with_primary(trip.at.span, "the trip")
-                        .with_secondary(simulate.until.span, "the run ends here")
-                        .with_help("end the run well after the trip, so that the belt settles on the remaining drives (e.g. `until = end_of_start + 120 s`)"),
-                    );
-                    ok = false;
-                    continue;
-                }
+            // The trip must come before every later end of the motors'
+            // torque: the stop (every motor off) and the run's end.
+            let ends = [
+                stop.map(|stop| {
+                    (
+                        &stop.at,
+                        "the stop",
+                        "the stop turns every motor off here",
+                        "trip the drive before the stop, or leave the trip out: at the stop every motor is off anyway",
+                    )
+                }),
+                simulate.map(|simulate| {
+                    (
+                        &simulate.until,
+                        "the run ends",
+                        "the run ends here",
+                        "end the run well after the trip, so that the belt settles on the remaining drives (e.g. `until = end_of_start + 120 s`)",
+                    )
+                }),
+            ];
+            let late = ends
+                .into_iter()
+                .flatten()
+                .find(|(end, ..)| trip.at.si >= end.si);
+            if let Some((end, what, label, help)) = late {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::DESIGN_PROGRAMME,
+                        format!(
+                            "the trip of `{name}` at {} is not before {what} at {}",
+                            crate::timeline::secs(trip.at.si),
+                            crate::timeline::secs(end.si)
+                        ),
+                    )
+                    .with_primary(trip.at.span, "the trip")
+                    .with_secondary(end.span, label)
+                    .with_help(help),
+                );
+                ok = false;
+                continue;
             }
             drives[index].trip = Some(trip);
         }

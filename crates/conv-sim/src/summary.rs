@@ -447,7 +447,7 @@ pub struct Recorder {
 }
 
 /// The programme drive's readings a trace row and the extremes both take
-/// from the observed state.
+/// from the observed state, read once per recorded state.
 struct HeadReadings {
     tight: f64,
     loose: f64,
@@ -742,8 +742,9 @@ impl Recorder {
     ) -> Result<(), second_law::Violation> {
         Self::observe_and_check(t, y, model)?;
         let model: &Model = model;
-        self.push_trace_row(t, y, model);
-        self.add_extremes(t, y, model, Sample::Output);
+        let head = HeadReadings::at(model, y);
+        self.push_trace_row(t, y, model, &head);
+        self.add_extremes(t, y, model, &head, Sample::Output);
         Ok(())
     }
 
@@ -767,7 +768,8 @@ impl Recorder {
             EventSide::Judged => Self::observe_and_check(t, y, model)?,
             EventSide::AtRoot => model.observe(t, y),
         }
-        self.add_extremes(t, y, model, Sample::EventInstant);
+        let head = HeadReadings::at(model, y);
+        self.add_extremes(t, y, model, &head, Sample::EventInstant);
         Ok(())
     }
 
@@ -801,7 +803,7 @@ impl Recorder {
     }
 
     /// One trace row from the observation `observe_and_check` made.
-    fn push_trace_row(&mut self, t: f64, y: &[f64], model: &Model) {
+    fn push_trace_row(&mut self, t: f64, y: &[f64], model: &Model, head: &HeadReadings) {
         let obs = model.observation();
         let tensions = model.tensions();
         // The rest only reads the model: borrowing its layout instead of
@@ -833,32 +835,23 @@ impl Recorder {
                 ProbeQuantity::Position => node_pos(i),
             });
         }
-        let HeadReadings {
-            tight,
-            loose,
-            margin,
-            heat,
-            slip_speed,
-            slip_distance,
-            slip_heat,
-        } = HeadReadings::at(model, y);
         {
             let d = &mut tr.drives[0];
-            d.tight_tension.push(tight);
-            d.loose_tension.push(loose);
-            d.slip_margin.push(margin);
+            d.tight_tension.push(head.tight);
+            d.loose_tension.push(head.loose);
+            d.slip_margin.push(head.margin);
             d.motor_speed.push(obs.motor_speed);
             d.motor_torque.push(obs.motor_torque);
             d.clutch_torque.push(obs.clutch_torque);
             d.clutch_slip.push(obs.motor_speed - y[l.input_speed]);
-            d.clutch_heat.push(heat);
+            d.clutch_heat.push(head.heat);
             d.output_speed.push(y[l.output_speed]);
             d.output_acceleration.push(obs.output_accel);
             d.output_jerk.push(obs.output_jerk);
             d.belt_speed.push(model.pulley_belt_speed(y));
-            d.pulley_slip_speed.push(slip_speed);
-            d.pulley_slip_distance.push(slip_distance);
-            d.pulley_slip_heat.push(slip_heat);
+            d.pulley_slip_speed.push(head.slip_speed);
+            d.pulley_slip_distance.push(head.slip_distance);
+            d.pulley_slip_heat.push(head.slip_heat);
         }
         // The further drives: the belt on each pulley from the rim less the
         // slip, its slip heat and (with a clutch) its clutch heat its own
@@ -908,32 +901,34 @@ impl Recorder {
     /// outputs (slack, slipping), first and final values come from outputs
     /// only (`Sample::Output`); an event instant adds only to maxima and
     /// minima.
-    fn add_extremes(&mut self, t: f64, y: &[f64], model: &Model, sample: Sample) {
+    fn add_extremes(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        model: &Model,
+        head: &HeadReadings,
+        sample: Sample,
+    ) {
         let output = sample == Sample::Output;
         let obs = model.observation();
         let tensions = model.tensions();
         let l = &model.layout;
         let n = l.nodes;
-        let HeadReadings {
-            tight,
-            loose,
-            margin,
-            heat,
-            slip_speed,
-            slip_distance,
-            slip_heat,
-        } = HeadReadings::at(model, y);
-        bigger(&mut self.slip.max_slip_speed, slip_speed.abs(), t);
+        bigger(&mut self.slip.max_slip_speed, head.slip_speed.abs(), t);
         bigger(
             &mut self.slip.max_slip_power,
             obs.losses.pulley_slip_heat,
             t,
         );
-        bigger(&mut self.slip.max_slip_distance, slip_distance.abs(), t);
+        bigger(
+            &mut self.slip.max_slip_distance,
+            head.slip_distance.abs(),
+            t,
+        );
         if output {
-            self.slip.final_slip_distance = slip_distance;
-            self.slip.slip_heat = slip_heat;
-            if model.grip.slipping(slip_speed) {
+            self.slip.final_slip_distance = head.slip_distance;
+            self.slip.slip_heat = head.slip_heat;
+            if model.grip.slipping(head.slip_speed) {
                 self.slip.samples_belt_slipping += 1;
                 self.slip.first_belt_slip_time.get_or_insert(t);
             }
@@ -969,15 +964,16 @@ impl Recorder {
                 element.final_value = tension;
             }
         }
-        smaller(&mut self.slip.least_margin, margin, t);
-        if output && margin < 1.0 {
+        smaller(&mut self.slip.least_margin, head.margin, t);
+        if output && head.margin < 1.0 {
             self.slip.samples_slipping += 1;
             if self.slip.first_slip_time.is_none() {
                 self.slip.first_slip_time = Some(t);
             }
         }
-        if tight > 0.0 && loose > 0.0 {
-            let required = (tight.max(loose) / tight.min(loose)).ln() / model.drive.pulley.wrap;
+        if head.tight > 0.0 && head.loose > 0.0 {
+            let required = (head.tight.max(head.loose) / head.tight.min(head.loose)).ln()
+                / model.drive.pulley.wrap;
             self.slip.required_friction = self.slip.required_friction.max(required);
         }
 
@@ -989,9 +985,9 @@ impl Recorder {
                     s.achieved_speed = model.pulley_belt_speed(y);
                 }
                 let probes = &self.trace.probes;
-                let head = [0usize];
+                let head_node = [0usize];
                 let probe_nodes = probes.iter().map(|p| p.node);
-                let probe_nodes = head
+                let probe_nodes = head_node
                     .iter()
                     .copied()
                     .filter(|_| probes.is_empty())
@@ -1013,7 +1009,7 @@ impl Recorder {
                     }
                 }
                 bigger(&mut s.peak_output_jerk, obs.output_jerk.abs(), t);
-                let tensions = std::iter::once(tight)
+                let tensions = std::iter::once(head.tight)
                     .chain(probes.iter().map(|p| tensions[(p.node + n - 1) % n]));
                 for (peak, value) in s.peak_tensions.iter_mut().zip(tensions) {
                     if value > peak.value {
@@ -1021,11 +1017,11 @@ impl Recorder {
                         peak.time = t;
                     }
                 }
-                smaller(&mut s.least_slip_margin, margin, t);
+                smaller(&mut s.least_slip_margin, head.margin, t);
                 bigger(&mut s.motor_peak_torque, obs.motor_torque.abs(), t);
                 if output {
-                    g.heat_start.get_or_insert(heat);
-                    g.heat_end = heat;
+                    g.heat_start.get_or_insert(head.heat);
+                    g.heat_end = head.heat;
                 }
             }
         }

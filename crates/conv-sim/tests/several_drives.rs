@@ -198,11 +198,7 @@ fn the_two_drive_examples_energy_balance_closes() {
 #[test]
 fn a_delayed_drive_gives_no_torque_before_its_start_delay() {
     let mut s = common::load_scenario("tests/scenarios/head-tail-statics.conv");
-    let tail = s
-        .drives
-        .iter()
-        .position(|d| d.name == "tail")
-        .expect("a tail drive");
+    let tail = drive_index(&s, "tail");
     let delay = 5.0;
     s.drives[tail].start_delay.si = delay;
     let r = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
@@ -981,16 +977,8 @@ fn a_tripping_master_takes_its_followers_torque_down_with_it() {
     // drive left the belt runs down; the model's outputs still close the
     // energy balance with no negative loss.
     let mut s = common::load_scenario("tests/scenarios/head-tail-trip.conv");
-    let tail = s
-        .drives
-        .iter()
-        .position(|d| d.name == "tail")
-        .expect("a tail drive");
-    let head = s
-        .drives
-        .iter()
-        .position(|d| d.name == "head")
-        .expect("a head drive");
+    let tail = drive_index(&s, "tail");
+    let head = drive_index(&s, "head");
     let trip = s.drives[tail].trip.take().expect("the tail trips");
     s.drives[head].trip = Some(trip);
     let r = conv_sim::simulate(&s, &mut |_| {}).expect("simulation runs");
@@ -1046,4 +1034,12 @@ fn a_tripped_followers_jacobian_matches_differences() {
 #[test]
 fn a_tripped_masters_jacobian_matches_differences() {
     trip_jacobian_matches_differences(0);
+}
+
+/// The index of the scenario's drive `name`.
+fn drive_index(s: &conv_sema::scenario::Scenario, name: &str) -> usize {
+    s.drives
+        .iter()
+        .position(|d| d.name == name)
+        .unwrap_or_else(|| panic!("a drive `{name}`"))
 }
