@@ -311,4 +311,25 @@ impl Programme {
     pub fn final_speed(&self) -> f64 {
         self.steps.last().map_or(0.0, |s| s.designed_speed)
     }
+
+    /// The TCU's ramp re-plan (docs/model.md, "Ramp re-plan"): the factor
+    /// on step `step`'s trapezoid when its ramp starts at belt speed `speed`
+    /// (m/s), `(v_design,k - v) / (0.75 a_kmax T_k)`, so that the ramp ends
+    /// at the designed speed in spite of the speed a shift lost. 1 for a
+    /// written `a_max` (never scaled) and for a curve start. The simulator
+    /// applies it at each ramp's start from the measured speed; the design
+    /// checks from the speed a shift can leave (`conv::design::pulley_slip`).
+    pub fn ramp_scale(&self, step: usize, speed: f64) -> f64 {
+        let Some(plan) = self.steps.get(step) else {
+            return 1.0;
+        };
+        if plan.a_max_given || !matches!(self.command, Command::Segmented(_)) {
+            return 1.0;
+        }
+        let gain = 0.75 * plan.a_max * plan.ramp;
+        if gain <= 0.0 {
+            return 1.0;
+        }
+        ((plan.designed_speed - speed) / gain).max(0.0)
+    }
 }

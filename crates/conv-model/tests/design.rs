@@ -198,6 +198,7 @@ fn slip_margin_of_the_papers_own_parameters() {
         friction: 0.35,
         wrap: PI,
         share: 1.0,
+        fast_rise: None,
     };
     // By hand: m_b a = 44,922.78 N, so F_1 - F_2 = 95,741.78 N and
     // F_1 = 129,011.78 N. e^(0.35 pi) = e^1.099557 = 3.002837, so the capacity
@@ -239,6 +240,7 @@ fn a_pulley_holding_a_downhill_belt_back_is_judged_on_its_arriving_side() {
         friction: 0.35,
         wrap,
         share: 1.0,
+        fast_rise: None,
     };
     assert!(close(b.drive_force(), -52_760.0, 1e-12));
     assert!(close(b.slack_side(), 7_240.0, 1e-9));

@@ -88,9 +88,34 @@ fn a_tail_drive_that_cannot_hold_its_share_is_named() {
         .iter()
         .find(|d| s.drives[d.drive].name == "tail")
         .expect("the tail is judged");
-    assert!(close(tail.budget.loose, tail_loose, 1e-9));
+    // The sine's force rises to its peak in 15 s, far slower than the
+    // take-up answers, so the loose side is nearly the quasi-static one
+    // (`loose_side_drop`), by hand: the loop has no lengths, so each unit is
+    // one notional unit and `per loop` K = 1e6 N/m gives a unit-to-unit
+    // element 8 K = 8e6 N/m and a pulley-to-unit one 1.6e7 N/m; a carry unit
+    // is 5 t, a return unit 2 t. The tail's loose side is the carry strand:
+    // Z_l^2 = (1.6e7 / 2) 5000, Z_t^2 = (1.6e7 / 2) 2000, so Z_l / (Z_l +
+    // Z_t) = 1 / (1 + sqrt(0.4)). The wave runs along the carry strand to
+    // the head and the take-up's element beyond it: sqrt(2500 / 1.6e7) + 3
+    // sqrt(5000 / 8e6) + sqrt(2500 / 1.6e7) = 0.1 s, answered after 0.2 s,
+    // w = 0.2 / 15. Before the rise the loop is at rest: 30 kN.
+    let fast = tail.budget.fast_rise.expect("a curve's rise");
+    let loose_part = 1.0 / (1.0 + 0.4f64.sqrt());
+    assert!(close(fast.quasi_static, tail_loose, 1e-9));
+    assert!(close(fast.loose_part, loose_part, 1e-9));
+    assert!(close(fast.relief_time, 0.2, 1e-9));
+    assert!(close(fast.before, STRAND, 1e-9));
+    let wave = STRAND - loose_part * share;
+    let judged = tail_loose - 0.2 / 15.0 * (tail_loose - wave);
+    // 24,057.5 - 0.01333 x 1,530.4 = 24,037.1 N.
+    assert!(close(judged, 24_037.1, 1e-5), "{judged}");
+    assert!(close(tail.budget.loose, judged, 1e-9));
     assert!(close(tail.budget.drive_force(), share, 1e-9));
-    assert!(close(tail.budget.margin(), margin, 1e-9));
+    assert!(close(
+        tail.budget.margin(),
+        judged * ((0.12 * PI).exp() - 1.0) / share,
+        1e-9
+    ));
     assert_eq!(tail.law, ShareLaw::Follower { ratio: 1.0 });
     // The head: loose side the take-up's strand, the same share.
     let head = slips
@@ -308,7 +333,7 @@ fn a_delayed_follower_leaves_the_head_everything_until_it_starts() {
     // The moments around the tail's switch-on are judged too: just before
     // 20 s (tail off) and at 20 s (tail on), besides the peak and steady
     // running after the start (where a downhill belt is held back hardest).
-    let points = pulley_slip::judged_points(&s);
+    let points = pulley_slip::judged_points(&s, &conv_model::load_sharing::BeltLoad::of(&s));
     assert_eq!(points.len(), 4);
     assert!(points[1].0.accel == 0.0 && points[1].0.time.is_infinite());
     assert!(points[2].0.time < 20.0 && points[3].0.time == 20.0);

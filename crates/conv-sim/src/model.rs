@@ -5,7 +5,7 @@
 
 use conv_cvode::{JacobianMut, OdeSystem, RhsError};
 use conv_model::drive::{ClutchModel, DriveParams, FeedForward, MotorModel};
-use conv_model::programme::{head_drive_index, Command, PhaseKind, Programme};
+use conv_model::programme::{head_drive_index, PhaseKind, Programme};
 use conv_model::ring::{self, Ring};
 use conv_sema::scenario::{Motor, Scenario, Shaft, Start, TakeUp};
 
@@ -1680,23 +1680,6 @@ pub fn slip_closing_time(plan: &conv_model::programme::StepPlan) -> f64 {
     } else {
         plan.ramp / 4.0
     }
-}
-
-/// The designed accel scale for a ramp that starts at measured belt speed
-/// `speed`: the TCU re-plans the plateau so that the ramp ends at the
-/// designed speed in spite of the speed lost during the shift.
-pub fn ramp_scale(programme: &Programme, step: usize, speed: f64) -> f64 {
-    let Some(plan) = programme.steps.get(step) else {
-        return 1.0;
-    };
-    if plan.a_max_given || !matches!(programme.command, Command::Segmented(_)) {
-        return 1.0;
-    }
-    let gain = 0.75 * plan.a_max * plan.ramp;
-    if gain <= 0.0 {
-        return 1.0;
-    }
-    ((plan.designed_speed - speed) / gain).max(0.0)
 }
 
 #[cfg(test)]

@@ -10,7 +10,7 @@ use conv_model::drive::{ClutchModel, MotorModel};
 use conv_model::programme::{Phase, PhaseKind};
 use conv_sema::scenario::Scenario;
 
-use crate::model::{ramp_scale, DriveRoots, Model, TakeUpModel, ROOT_TAKE_UP};
+use crate::model::{DriveRoots, Model, TakeUpModel, ROOT_TAKE_UP};
 use crate::summary::{EventSide, Recorder};
 use crate::{second_law, verdict, SimError, SimResult, SolverStats};
 
@@ -654,7 +654,7 @@ fn enter_phase_of(model: &mut Model, k: usize, phase: &Phase, y: &mut [f64]) -> 
         PhaseKind::Ramp => {
             let scale = if k == 0 {
                 let speed = rho * y[b.output_speed];
-                ramp_scale(&model.programme, phase.step, speed)
+                model.programme.ramp_scale(phase.step, speed)
             } else {
                 model.mode.accel_scale
             };

@@ -28,6 +28,7 @@ pub mod clutch_capacity;
 pub mod holdback;
 pub mod horizon;
 pub mod implausible_drag;
+pub mod loose_side_drop;
 pub mod motor_nameplate;
 pub mod programme;
 pub mod pulley_slip;

@@ -34,6 +34,7 @@
 //! carry its share) and as it starts, and reports each drive at its least
 //! margin. One drive keeps the peak alone, with `F_k` the whole force.
 
+use super::loose_side_drop::{self, Before, ForceRise, LooseSideDrop};
 use super::{accel, gear_plan, kn, num, BeltLoad};
 use crate::curves::peak_accel_at;
 use crate::drive::euler_eytelwein_capacity;
@@ -74,6 +75,9 @@ pub struct SlipBudget {
     /// The part of the belt's drive force this drive's pulley transmits,
     /// `F_k / (F_f + F_lift + m_b a)` (`load_sharing`): 1 for the only drive.
     pub share: f64,
+    /// At a moment whose force rises faster than the take-up answers: the
+    /// bound `loose` is (`loose_side_drop`), with its inputs.
+    pub fast_rise: Option<LooseSideDrop>,
 }
 
 impl SlipBudget {
@@ -194,6 +198,27 @@ pub struct PeakSource {
     pub span: Span,
     /// The designed peak (false for a moment at a start delay).
     pub is_peak: bool,
+    /// How fast the drives' forces rise to this moment's (a gear's plateau,
+    /// a curve's peak); `None` where the check keeps the statics.
+    pub rise: Option<ForceRise>,
+    /// A gear's plateau the TCU re-plans after a shift.
+    pub replan: Option<Replan>,
+}
+
+/// The TCU's re-plan of a gear's ramp as the check expects it
+/// (`Programme::ramp_scale`): the shift before the ramp interrupts every
+/// drive's torque, so the belt coasts at `-(F_f + F_lift) / m_b` from the
+/// end of the previous hold to the ramp's start, and the TCU scales the
+/// trapezoid to make up the speed lost. The coast without any drive's torque
+/// is the most a shift can lose (torque in the release and touch phases, or a
+/// drive that does not shift, only loses less), so the re-planned plateau is
+/// the largest the run can ask.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Replan {
+    /// The gear's designed plateau a_kmax, m/s^2.
+    pub designed_accel: f64,
+    /// The belt speed the shift leaves at the ramp's start, m/s.
+    pub entry_speed: f64,
 }
 
 impl PeakSource {
@@ -207,35 +232,67 @@ impl PeakSource {
     }
 }
 
-/// The moments of the start at which the drives' pulleys are judged: the
-/// designed peak acceleration (the largest plateau of a segmented start,
-/// the peak of a curve) and, with several drives, each further drive's
+/// The moments of the start at which the drives' pulleys are judged: each
+/// gear's plateau as the TCU re-plans it after its shift (`Replan`; the
+/// designed plateau for gear 1 and a written `a_max`), a curve's peak, steady
+/// running after the start and, with several drives, each further drive's
 /// `start_delay` inside the start, just before and as it switches on.
-pub fn judged_points(s: &Scenario) -> Vec<(OperatingPoint, PeakSource)> {
+pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, PeakSource)> {
     let mut points = Vec::new();
     match &s.start {
         Start::Segmented(seg) => {
             let plan = gear_plan(s);
-            let best = plan
+            let programme = crate::programme::Programme::from_scenario(s).ok();
+            // Coasting with every drive's torque interrupted.
+            let coast = if load.mass > 0.0 {
+                -(load.resistance + load.lift) / load.mass
+            } else {
+                0.0
+            };
+            let mut previous_hold_end: Option<f64> = None;
+            for (p, planned) in plan
                 .iter()
-                .filter(|p| p.ramp.si > 0.0 && p.a_max.is_finite())
-                .max_by(|a, b| a.a_max.total_cmp(&b.a_max));
-            match best {
+                .zip(programme.iter().flat_map(|pr| pr.steps_begun()))
+            {
+                let hold_end = previous_hold_end.replace(planned.hold_end);
+                if !(p.ramp.si > 0.0 && p.a_max.is_finite()) {
+                    continue;
+                }
+                let (a, replan, before) = match (hold_end, &programme) {
+                    (Some(end), Some(pr)) => {
+                        let entry = (p.v_start + coast * (p.start - end)).max(0.0);
+                        let a = p.a_max * pr.ramp_scale(p.step, entry);
+                        let replan = (a != p.a_max).then_some(Replan {
+                            designed_accel: p.a_max,
+                            entry_speed: entry,
+                        });
+                        (a, replan, Before::Coasting { accel: coast })
+                    }
+                    _ => (p.a_max, None, Before::Rest),
+                };
+                let entry = replan.map_or(p.v_start, |r| r.entry_speed);
                 // The plateau runs from a quarter to three quarters of the
                 // ramp (eq. 5, N = 4); the drives on at its start carry it.
-                Some(p) => points.push((
+                points.push((
                     OperatingPoint {
                         time: p.start + 0.25 * p.ramp.si,
-                        accel: p.a_max,
-                        speed: p.v_start + 0.125 * p.a_max * p.ramp.si,
+                        accel: a,
+                        speed: entry + 0.125 * a * p.ramp.si,
                     },
                     PeakSource {
                         what: format!("gear {}", p.gear),
                         span: p.ramp.span,
                         is_peak: true,
+                        rise: Some(ForceRise {
+                            rise_time: 0.25 * p.ramp.si,
+                            before,
+                        }),
+                        replan,
                     },
-                )),
-                None => points.push((
+                ));
+            }
+            if points.is_empty() {
+                points.push((
                     OperatingPoint {
                         time: 0.0,
                         accel: 0.0,
@@ -245,8 +302,10 @@ pub fn judged_points(s: &Scenario) -> Vec<(OperatingPoint, PeakSource)> {
                         what: "no ramp".to_string(),
                         span: seg.span,
                         is_peak: true,
+                        rise: None,
+                        replan: None,
                     },
-                )),
+                ));
             }
         }
         Start::Curve(c) => {
@@ -271,6 +330,11 @@ pub fn judged_points(s: &Scenario) -> Vec<(OperatingPoint, PeakSource)> {
                     what: format!("{} curve", c.kind.name()),
                     span: c.time.span,
                     is_peak: true,
+                    rise: (at > 0.0).then_some(ForceRise {
+                        rise_time: at,
+                        before: Before::Rest,
+                    }),
+                    replan: None,
                 },
             ));
         }
@@ -290,6 +354,8 @@ pub fn judged_points(s: &Scenario) -> Vec<(OperatingPoint, PeakSource)> {
                 what: "steady running after the start".to_string(),
                 span,
                 is_peak: false,
+                rise: None,
+                replan: None,
             },
         ));
     }
@@ -317,6 +383,8 @@ pub fn judged_points(s: &Scenario) -> Vec<(OperatingPoint, PeakSource)> {
                     what: format!("{when} drive `{}` starts (t = {})", d.name, super::secs(t)),
                     span: d.start_delay.span,
                     is_peak: false,
+                    rise: None,
+                    replan: None,
                 },
             ));
         }
@@ -324,16 +392,38 @@ pub fn judged_points(s: &Scenario) -> Vec<(OperatingPoint, PeakSource)> {
     points
 }
 
-/// Drive `drive`'s slip budget at one operating point of `split`.
+/// Drive `drive`'s slip budget at one operating point of `split`, reached
+/// by `rise` (`None`: quasi-statically).
 fn budget_at(
     s: &Scenario,
     ring: &Ring,
     load: &BeltLoad,
     split: &LoadSplit,
     drive: usize,
+    rise: Option<&ForceRise>,
 ) -> Option<SlipBudget> {
     let d = s.drives.get(drive)?;
-    let (_, loose) = pulley_sides(s, ring, split, drive)?;
+    let (_, quasi_static) = pulley_sides(s, ring, split, drive)?;
+    let node = ring.drive_node(drive)?;
+    let force = split.fraction(drive) * split.belt_force;
+    let fast_rise = rise.filter(|_| force > 0.0).map(|rise| {
+        let before = match rise.before {
+            Before::Rest => statics::rest_tensions(ring, &s.take_up),
+            Before::Coasting { accel } => statics::running_tensions(ring, &s.take_up, accel),
+        };
+        let n = before.len();
+        LooseSideDrop {
+            quasi_static,
+            before: before[(node + n - 1) % n],
+            // Before the rise the drive's torque is interrupted (a shift) or
+            // the belt is at rest: the whole force is the rise.
+            force_rise: force,
+            loose_part: loose_side_drop::loose_part(ring, node),
+            relief_time: loose_side_drop::relief_time(ring, node, &s.take_up),
+            rise_time: rise.rise_time,
+        }
+    });
+    let loose = fast_rise.map_or(quasi_static, |f| f.loose());
     Some(SlipBudget {
         loose,
         strand: s.take_up.strand_tension(),
@@ -344,6 +434,7 @@ fn budget_at(
         friction: d.pulley.friction.si,
         wrap: d.pulley.wrap.si,
         share: split.fraction(drive),
+        fast_rise,
     })
 }
 
@@ -364,7 +455,7 @@ pub struct DriveSlip {
 pub fn drive_slips(s: &Scenario) -> Vec<DriveSlip> {
     let ring = ring::discretise(s);
     let load = BeltLoad::of_ring(s, &ring);
-    let points: Vec<(Vec<LoadSplit>, PeakSource)> = judged_points(s)
+    let points: Vec<(Vec<LoadSplit>, PeakSource)> = judged_points(s, &load)
         .into_iter()
         .map(|(point, source)| (load_sharing::splits(s, &load, point), source))
         .collect();
@@ -375,7 +466,9 @@ pub fn drive_slips(s: &Scenario) -> Vec<DriveSlip> {
             let Some(split) = load_sharing::judging_split(splits, placed.index) else {
                 continue;
             };
-            let Some(budget) = budget_at(s, &ring, &load, split, placed.index) else {
+            let Some(budget) =
+                budget_at(s, &ring, &load, split, placed.index, source.rise.as_ref())
+            else {
                 continue;
             };
             let law = split.share(placed.index).map_or(ShareLaw::Alone, |d| d.law);
@@ -415,7 +508,7 @@ pub fn settled_budget(s: &Scenario, drive: usize) -> Option<SlipBudget> {
     let point = load_sharing::settled_point(s)?;
     let splits = load_sharing::splits(s, &load, point);
     let split = load_sharing::judging_split(&splits, drive)?;
-    budget_at(s, &ring, &load, split, drive)
+    budget_at(s, &ring, &load, split, drive, None)
 }
 
 /// The spans that set the belt's resistance: the total, or the segments'
@@ -615,6 +708,26 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
     } else {
         "capacity F_2 (e^(mu alpha) - 1)"
     };
+    if let Some(r) = source.replan {
+        note.push_str(&format!(
+            "a re-planned by the TCU after the shift (designed {}; coasting without torque the shift leaves the belt at {}), ",
+            accel(r.designed_accel),
+            super::speed(r.entry_speed)
+        ));
+    }
+    if let Some(f) = b.fast_rise.filter(|f| f.loose() < f.quasi_static) {
+        note.push_str(&format!(
+            "the force rises by dF = {} in {} and the take-up's answer takes {} to reach the pulley: F_2 = F_2,qs - w (F_2,qs - (F_2,before - dF Z_l / (Z_l + Z_t))) = {} with F_2,qs = {}, F_2,before = {}, Z_l / (Z_l + Z_t) = {}, w = {}, ",
+            kn(f.force_rise),
+            super::secs(f.rise_time),
+            super::secs(f.relief_time),
+            kn(f.loose()),
+            kn(f.quasi_static),
+            kn(f.before),
+            num(f.loose_part, 3),
+            num(f.weight(), 3)
+        ));
+    }
     note.push_str(&format!(
         "F_1 = {}, mu = {}, alpha = {} rad; {capacity_text} = {}, margin = {}, mu_min = {}",
         kn(b.tight()),

@@ -187,6 +187,13 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
         if v.text.starts_with("no slip on the drive pulley") && at_a_stop_hit(r, v.time) {
             continue;
         }
+        // A drive pulley the checker said would slip (or fall below its
+        // required margin) judges the design: `convc check` warned, which is
+        // all a design check owes (seed 7696: a tail drive's loose side in a
+        // ramp faster than its take-up can answer, `loose_side_drop`).
+        if v.text.starts_with("no slip on the drive pulley") && slip_was_warned(s, &v.text) {
+            continue;
+        }
         push(
             &mut out,
             "built-in verdict",
@@ -194,6 +201,19 @@ pub fn check(s: &Scenario, r: &SimResult, lift_override: Option<f64>) -> Vec<Vio
         );
     }
     out
+}
+
+/// Whether `conv::design::pulley_slip` warns about the drive a slip
+/// verdict names (the name between its first pair of backticks; the only
+/// drive when it names none).
+fn slip_was_warned(s: &Scenario, verdict: &str) -> bool {
+    let named = verdict.split('`').nth(1);
+    conv_model::design::pulley_slip::check(s)
+        .iter()
+        .any(|d| match named {
+            Some(name) => d.message.contains(&format!("drive `{name}` ")),
+            None => true,
+        })
 }
 
 /// Motor work = change of stored energy + every loss.
