@@ -35,6 +35,12 @@
 //! - an induction motor on a further drive: its Kloss torque at the motor
 //!   speed the commanded belt speed gives;
 //! - a drive before its `start_delay`: off, `T_k = 0` (its chain is dragged);
+//! - a further drive from its `trip`'s `at`: off the same way (`Tripped`;
+//!   its torque falls as `exp(-(t - at) / tau)`, and the others must carry
+//!   the belt without it, which judging it off from `at` asks of them at
+//!   once). The programme drive is never judged off: a trip of it takes its
+//!   followers and its TCU's control down, and only the run shows where the
+//!   belt goes then;
 //! - the drive that closes the balance (`Closing`): the programme drive
 //!   unless it droops (its TCU or speed loop makes the belt follow the
 //!   programme, taking whatever the other drives leave), or a further VFD
@@ -167,6 +173,8 @@ pub enum ShareLaw {
     BeltShare { share: f64 },
     /// Before its `start_delay`.
     Off,
+    /// A further drive from its `trip` at `at` (s) on.
+    Tripped { at: f64 },
     /// A speed loop without droop beside another: in this split it holds its
     /// pulley force at zero (another split lets it close the balance).
     Undetermined,
@@ -193,6 +201,7 @@ impl ShareLaw {
                 conv_units::sig(100.0 * share, 3)
             ),
             ShareLaw::Off => "off before its start_delay".to_string(),
+            ShareLaw::Tripped { at } => format!("tripped at {} s", conv_units::sig(*at, 3)),
             ShareLaw::Undetermined => {
                 "speed loop without droop beside another (split undetermined)".to_string()
             }
@@ -342,6 +351,11 @@ pub fn splits(s: &Scenario, load: &BeltLoad, point: OperatingPoint) -> Vec<LoadS
             ShareLaw::Alone
         } else if !is_programme && point.time < p.drive.start_delay.si {
             ShareLaw::Off
+        } else if let (false, Some(trip)) = (
+            is_programme,
+            p.drive.trip.as_ref().filter(|t| point.time >= t.at.si),
+        ) {
+            ShareLaw::Tripped { at: trip.at.si }
         } else if let (false, true, Some(shares)) = (is_programme, has_clutch, &belt_shares) {
             ShareLaw::BeltShare { share: shares[k] }
         } else if let (false, Some(f)) = (is_programme, &p.drive.follows) {
@@ -458,7 +472,7 @@ fn solve(
                 per_unknown: 1.0,
                 constant: 0.0,
             },
-            ShareLaw::Off => Affine::constant(0.0),
+            ShareLaw::Off | ShareLaw::Tripped { .. } => Affine::constant(0.0),
             ShareLaw::BeltShare { share } if line.per_torque > 0.0 => {
                 Affine::constant((share * belt_force + line.own) / line.per_torque)
             }
@@ -543,7 +557,9 @@ pub fn judging_split(splits: &[LoadSplit], drive: usize) -> Option<&LoadSplit> {
 }
 
 /// The settled running point of a scenario: the programme's final speed,
-/// no acceleration, every drive switched on. `None` when a stop during the
+/// no acceleration, every drive switched on but those that trip (at `t =
+/// infinity`, after every `start_delay` and every `trip`: the state the run
+/// ends in). `None` when a stop during the
 /// start cuts it: the belt never runs settled, and no check judges it there.
 pub fn settled_point(s: &Scenario) -> Option<OperatingPoint> {
     let programme = Programme::from_scenario(s).ok()?;

@@ -12,6 +12,9 @@ use std::f64::consts::PI;
 /// The head-tail pair whose tail pulley (mu = 0.12) cannot hold its half.
 const TAIL_SLIPS: &str =
     include_str!("../../../tests/fixtures/design/pulley_slip_tail_drive_share.conv");
+/// A head-tail pair whose tail trips, leaving the head too little grip.
+const HEAD_SLIPS_AFTER_TRIP: &str =
+    include_str!("../../../tests/fixtures/design/pulley_slip_after_a_trip.conv");
 /// The pair whose head (mu = 0.1) holds its third but not the whole force.
 const SHARES_HOLD: &str =
     include_str!("../../../tests/fixtures/ok/two_drives_each_pulley_holds_its_share.conv");
@@ -451,4 +454,36 @@ fn a_further_amt_drive_carries_the_share_the_tcu_gives_it() {
         "{} of {total}",
         share.force
     );
+}
+
+#[test]
+fn the_drive_left_after_a_trip_is_judged_carrying_the_belt_alone() {
+    let (s, diags) = checked(HEAD_SLIPS_AFTER_TRIP);
+    // By hand (the fixture's header): after the tail trips, the head's speed
+    // loop pulls the whole resistance, F_f = 30 kN + 10 kN, in steady running
+    // on a level belt; its loose side is the take-up's element, 120 kN / 2.
+    let strand = 60_000.0;
+    let need = 40_000.0;
+    let capacity = strand * ((0.12 * 200f64.to_radians()).exp() - 1.0);
+    let margin = capacity / need;
+    // 60 kN x 0.5203 = 31.22 kN of 40 kN: margin 0.780.
+    assert!(close(margin, 0.780, 1e-3), "{margin}");
+    let slips = pulley_slip::drive_slips(&s);
+    let head = slips
+        .iter()
+        .find(|d| s.drives[d.drive].name == "head")
+        .expect("the head is judged");
+    assert!(head.source.after_trip, "{:?}", head.source);
+    assert!(close(head.budget.loose, strand, 1e-9));
+    assert!(close(head.budget.drive_force(), need, 1e-9));
+    assert!(close(head.budget.margin(), margin, 1e-9));
+    let tail = head.split.share(1).expect("the tail's share");
+    assert_eq!(tail.law, ShareLaw::Tripped { at: 80.0 });
+    assert_eq!(tail.force, 0.0);
+    // Before the trip the head carried a third: at the sine's peak a third
+    // of 40 kN + 140 t x pi/2 x 3/60 m/s^2 = 17.00 kN, margin 1.84; the
+    // check names the trip.
+    assert!(diags
+        .iter()
+        .any(|d| d.code == pulley_slip::CODE && d.message.contains("after the trip of `tail`")));
 }

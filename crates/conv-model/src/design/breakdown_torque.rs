@@ -111,7 +111,7 @@ pub fn drive_load(
     let splits = load_sharing::splits(s, load, point);
     let split = load_sharing::judging_split(&splits, drive)?;
     match split.share(drive)?.law {
-        ShareLaw::Off | ShareLaw::Kloss => None,
+        ShareLaw::Off | ShareLaw::Tripped { .. } | ShareLaw::Kloss => None,
         law => {
             let fraction = split.fraction(drive);
             Some((load.scaled(fraction), fraction, law))

@@ -203,6 +203,8 @@ pub struct PeakSource {
     pub rise: Option<ForceRise>,
     /// A gear's plateau the TCU re-plans after a shift.
     pub replan: Option<Replan>,
+    /// Steady running after a `trip`: the tripped drives are off.
+    pub after_trip: bool,
 }
 
 /// The TCU's re-plan of a gear's ramp as the check expects it
@@ -288,6 +290,7 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
                             before,
                         }),
                         replan,
+                        after_trip: false,
                     },
                 ));
             }
@@ -304,6 +307,7 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
                         is_peak: true,
                         rise: None,
                         replan: None,
+                        after_trip: false,
                     },
                 ));
             }
@@ -335,6 +339,7 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
                         before: Before::Rest,
                     }),
                     replan: None,
+                    after_trip: false,
                 },
             ));
         }
@@ -343,21 +348,53 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
     // needs the most holding back (no acceleration helps the pulley), and
     // for a driving belt never the least margin, so the peak stays the
     // judged moment there.
+    // With a trip the belt runs settled twice: with every drive on, up to
+    // the first trip after the start, and without the tripped drives, whose
+    // load the others take (`load_sharing`, `ShareLaw::Tripped`).
     if let Some(point) = load_sharing::settled_point(s) {
         let span = match &s.start {
             Start::Segmented(seg) => seg.span,
             Start::Curve(c) => c.target_speed.span,
         };
-        points.push((
-            point,
-            PeakSource {
-                what: "steady running after the start".to_string(),
-                span,
-                is_peak: false,
-                rise: None,
-                replan: None,
-            },
-        ));
+        let end_of_start =
+            crate::programme::Programme::from_scenario(s).map_or(0.0, |p| p.start_ends());
+        let trips: Vec<(&str, &conv_sema::scenario::Trip)> = s
+            .drives
+            .iter()
+            .filter_map(|d| Some((d.name.as_str(), d.trip.as_ref()?)))
+            .collect();
+        let first_trip = trips.iter().map(|(_, t)| t.at.si).reduce(f64::min);
+        if first_trip.is_none_or(|at| at > end_of_start) {
+            let time = first_trip.map_or(point.time, |at| at - 1e-9 * at.max(1.0));
+            points.push((
+                OperatingPoint { time, ..point },
+                PeakSource {
+                    what: "steady running after the start".to_string(),
+                    span,
+                    is_peak: false,
+                    rise: None,
+                    replan: None,
+                    after_trip: false,
+                },
+            ));
+        }
+        if let Some((_, last)) = trips.iter().max_by(|a, b| a.1.at.si.total_cmp(&b.1.at.si)) {
+            let tripped: Vec<String> = trips
+                .iter()
+                .map(|(name, t)| format!("`{name}` at {}", super::secs(t.at.si)))
+                .collect();
+            points.push((
+                point,
+                PeakSource {
+                    what: format!("steady running after the trip of {}", tripped.join(", ")),
+                    span: last.span,
+                    is_peak: false,
+                    rise: None,
+                    replan: None,
+                    after_trip: true,
+                },
+            ));
+        }
     }
     if s.drives.len() < 2 {
         return points;
@@ -385,6 +422,7 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
                     is_peak: false,
                     rise: None,
                     replan: None,
+                    after_trip: false,
                 },
             ));
         }
@@ -620,6 +658,7 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
         "no friction coefficient holds without loose-side tension".to_string()
     };
     let lengthen = match &s.start {
+        _ if source.after_trip => "have another drive take the tripped drive's share".to_string(),
         _ if holding_back => "share the holding back with a further drive".to_string(),
         Start::Segmented(_) if source.is_peak => format!("lengthen {}'s ramp", source.what),
         _ => "lengthen the start".to_string(),
@@ -676,6 +715,8 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
             source.span,
             if source.is_peak {
                 format!("{} sets the peak {}", source.what, accel(b.accel))
+            } else if source.after_trip {
+                "the trip leaves the belt to the other drives".to_string()
             } else if b.accel == 0.0 && holding_back {
                 format!(
                     "{}: the belt runs at its final speed, held back",
