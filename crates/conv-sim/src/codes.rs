@@ -10,6 +10,9 @@ pub const SIM_INVALID: &str = "conv::sim::invalid";
 pub const SIM_SOLVER: &str = "conv::sim::solver";
 /// The clutch locked and broke away again and again without progress.
 pub const SIM_CLUTCH_CHATTER: &str = "conv::sim::clutch_chatter";
+/// A brake or holdback stuck and let go, or the take-up carriage met its
+/// stop and left it, again and again without progress.
+pub const SIM_EVENT_CHATTER: &str = "conv::sim::event_chatter";
 /// A loss rate came out negative beyond roundoff: an internal error.
 pub const SIM_SECOND_LAW: &str = "conv::sim::second_law";
 /// A belt element went slack (warning: a fact of the run, which the
@@ -21,6 +24,7 @@ pub const ALL: &[&str] = &[
     SIM_INVALID,
     SIM_SOLVER,
     SIM_CLUTCH_CHATTER,
+    SIM_EVENT_CHATTER,
     SIM_SECOND_LAW,
     SIM_SLACK,
 ];

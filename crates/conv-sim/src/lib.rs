@@ -6,6 +6,7 @@
 //! the scenario's expectations. The model is described in `docs/model.md`.
 
 pub mod brake;
+mod chatter;
 pub mod codes;
 mod dual;
 pub mod element_law;
@@ -102,6 +103,18 @@ pub enum SimError {
         events: usize,
         window: f64,
     },
+    /// A brake or holdback stuck and let go, or the take-up carriage met
+    /// its end stop and left it, again and again without the solver making
+    /// progress (`chatter.rs`).
+    #[error("{what} again and again at t = {t:.4} s in the {phase} phase: {events} events within {window:.3e} s")]
+    EventChatter {
+        /// What repeats: "the brake sticks and breaks away".
+        what: String,
+        t: f64,
+        phase: &'static str,
+        events: usize,
+        window: f64,
+    },
     /// A loss came out negative beyond roundoff: an internal error of the
     /// model (`second_law`), never a property of the scenario.
     #[error(
@@ -135,6 +148,7 @@ impl SimError {
             SimError::Invalid(_) => codes::SIM_INVALID,
             SimError::Solver { .. } => codes::SIM_SOLVER,
             SimError::ClutchChatter { .. } => codes::SIM_CLUTCH_CHATTER,
+            SimError::EventChatter { .. } => codes::SIM_EVENT_CHATTER,
             SimError::SecondLaw { .. } => codes::SIM_SECOND_LAW,
         }
     }
@@ -150,6 +164,12 @@ impl SimError {
                 source: CvodeError::Callback { message, .. },
                 ..
             } => Some(message),
+            SimError::ClutchChatter { .. } => Some(
+                "give the clutch a capacity clearly above (or below) the torque the locked drive needs in that phase, or a longer hold so that the slip closes more gently",
+            ),
+            SimError::EventChatter { .. } => Some(
+                "give the brake or holdback a torque clearly above what holding the belt needs, a `ramp` that applies it more gently, or more belt damping; for a take-up, more travel",
+            ),
             _ => None,
         }
     }

@@ -10,13 +10,10 @@ use conv_model::drive::{ClutchModel, MotorModel};
 use conv_model::programme::{Phase, PhaseKind};
 use conv_sema::scenario::Scenario;
 
+use crate::chatter::{self, Chatter};
 use crate::model::{DriveRoots, Model, TakeUpModel, ROOT_TAKE_UP};
 use crate::summary::{EventSide, Recorder};
 use crate::{second_law, verdict, SimError, SimResult, SolverStats};
-
-/// How many clutch events may fall within one output interval before the
-/// run is declared to chatter.
-const CHATTER_EVENTS: usize = 50;
 
 /// The highest BDF order CVODE may use (see the comment at its use).
 const MAX_BDF_ORDER: i32 = 2;
@@ -90,7 +87,11 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         source,
     })?;
     let mut next_output = 1usize;
-    let mut clutch_event_times: Vec<f64> = Vec::new();
+    // Events that must not repeat without progress (`chatter.rs`).
+    let mut clutch_chatter = Chatter::default();
+    let mut holdback_chatter = Chatter::default();
+    let mut brake_chatter = Chatter::default();
+    let mut take_up_chatter = Chatter::default();
     // When the further drives are switched on and when a drive trips (its
     // torque's rate jumps there: `Chain::motor_torque`), in time order.
     let mut switch_ons: Vec<f64> = {
@@ -283,11 +284,34 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                             holdback_locked_at = Some(t);
                         }
                         holdback_changed = true;
+                        if let Some(window) = holdback_chatter.note(t, dt) {
+                            return Err(SimError::EventChatter {
+                                what: format!(
+                                    "the holdback of `{}` locks and lets go",
+                                    model.drive_params(k).name
+                                ),
+                                t,
+                                phase: phase.kind.name(),
+                                events: chatter::LIMIT,
+                                window,
+                            });
+                        }
                     }
                     // The brake stopping its shaft and sticking, or breaking
                     // away (`brake.rs`).
                     let brake_root = model.brake_root();
                     let brake_changed = roots[brake_root] != 0;
+                    if brake_changed {
+                        if let Some(window) = brake_chatter.note(t, dt) {
+                            return Err(SimError::EventChatter {
+                                what: "the brake sticks and breaks away".to_string(),
+                                t,
+                                phase: phase.kind.name(),
+                                events: chatter::LIMIT,
+                                window,
+                            });
+                        }
+                    }
                     if roots[brake_root] < 0 {
                         if model.mode.brake_locked {
                             crate::brake::release(model, t, &y);
@@ -306,6 +330,16 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                             add_event_energy(&mut event_energy, energy, model, &y, t)?;
                             recorder.note_take_up(t, event);
                             take_up_changed = true;
+                            if let Some(window) = take_up_chatter.note(t, dt) {
+                                return Err(SimError::EventChatter {
+                                    what: "the take-up carriage meets its end stop and leaves it"
+                                        .to_string(),
+                                    t,
+                                    phase: phase.kind.name(),
+                                    events: chatter::LIMIT,
+                                    window,
+                                });
+                            }
                         }
                     } else {
                         // A carriage let go at its stop and now inside its
@@ -362,19 +396,14 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         }
                     }
                     if changed {
-                        clutch_event_times.push(t);
                         stats.clutch_events += 1;
-                        if clutch_event_times.len() > CHATTER_EVENTS {
-                            let first =
-                                clutch_event_times[clutch_event_times.len() - CHATTER_EVENTS];
-                            if t - first < dt {
-                                return Err(SimError::ClutchChatter {
-                                    t,
-                                    phase: phase.kind.name(),
-                                    events: CHATTER_EVENTS,
-                                    window: t - first,
-                                });
-                            }
+                        if let Some(window) = clutch_chatter.note(t, dt) {
+                            return Err(SimError::ClutchChatter {
+                                t,
+                                phase: phase.kind.name(),
+                                events: chatter::LIMIT,
+                                window,
+                            });
                         }
                     }
                     // A clutch event or a take-up stop changes the right-hand
