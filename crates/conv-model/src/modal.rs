@@ -86,6 +86,62 @@ impl Modes {
     }
 }
 
+/// The largest force a drive pulley that imposes the acceleration
+/// `shape(t)` (peak 1, zero after `duration`, s) puts on a belt whose lowest
+/// mode, with the pulley held, has (undamped) period `period` (s) and
+/// damping ratio `zeta`, over the quasi-static force: the belt's stretch
+/// behind the pulley `s` obeys `s'' + 2 zeta w s' + w^2 s = a(t)` (the belt's
+/// mass lags the pulley), and the pulley pulls `m (w^2 s + 2 zeta w s')`,
+/// where quasi-statics has `m a`. Integrated from rest (classical
+/// Runge-Kutta, 200 steps per period or per `duration`, whichever is
+/// shorter) over the shape and two periods after it; the largest value is
+/// returned. A slow shape gives 1, a step 2 (undamped), a pulse short
+/// against the period less than 1; a heavily damped belt passes the force
+/// through its dampers (near 1). 1 without an elastic mode.
+pub fn peak_force_ratio(shape: &dyn Fn(f64) -> f64, duration: f64, period: f64, zeta: f64) -> f64 {
+    if !(period > 0.0 && period.is_finite() && duration > 0.0 && duration.is_finite()) {
+        return 1.0;
+    }
+    let zeta = zeta.max(0.0);
+    let w = 2.0 * std::f64::consts::PI / period;
+    let end = duration + 2.0 * period;
+    let steps = ((end / (period.min(duration) / 200.0)).ceil() as usize).clamp(1, 2_000_000);
+    let dt = end / steps as f64;
+    let input = |t: f64| if t <= duration { shape(t) } else { 0.0 };
+    let rate = |t: f64, s: f64, v: f64| (v, input(t) - 2.0 * zeta * w * v - w * w * s);
+    let (mut s, mut v) = (0.0, 0.0);
+    let mut best = 0.0f64;
+    for i in 0..steps {
+        let t = i as f64 * dt;
+        let k1 = rate(t, s, v);
+        let k2 = rate(t + dt / 2.0, s + dt / 2.0 * k1.0, v + dt / 2.0 * k1.1);
+        let k3 = rate(t + dt / 2.0, s + dt / 2.0 * k2.0, v + dt / 2.0 * k2.1);
+        let k4 = rate(t + dt, s + dt * k3.0, v + dt * k3.1);
+        s += dt / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        v += dt / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        best = best.max(w * w * s + 2.0 * zeta * w * v);
+    }
+    best
+}
+
+/// The acceleration of a segmented gear's ramp over its duration `ramp`,
+/// peak 1: it rises over the first quarter, holds for the half, falls over
+/// the last quarter (eq. 5, N = 4).
+pub fn trapezoid_shape(ramp: f64) -> impl Fn(f64) -> f64 {
+    let quarter = ramp / 4.0;
+    move |t: f64| {
+        if t <= 0.0 || t >= ramp {
+            0.0
+        } else if t < quarter {
+            t / quarter
+        } else if t <= 3.0 * quarter {
+            1.0
+        } else {
+            (ramp - t) / quarter
+        }
+    }
+}
+
 /// A linear spring-damper acting on a combination of degrees of freedom: its
 /// extension is `sum(coefficient * x[dof])`, its tension
 /// `stiffness * extension + damping * d(extension)/dt`.
@@ -734,5 +790,51 @@ mod tests {
             ));
         }
         assert!(modes.omegas.windows(2).all(|w| w[0] <= w[1]));
+    }
+}
+
+#[cfg(test)]
+mod peak_force_ratio_tests {
+    use super::{peak_force_ratio, trapezoid_shape};
+    use std::f64::consts::PI;
+
+    #[test]
+    fn an_undamped_ramp_that_holds_has_the_closed_form_factor() {
+        // Undamped, a load rising linearly over t_r and then held: after the
+        // rise s / s_st = 1 - (sin w t - sin w (t - t_r)) / (w t_r), whose
+        // peak is 1 + |sin x| / x with x = pi t_r / T.
+        for (rise, period) in [(1.0, 5.85), (0.3, 2.0), (2.5, 3.0)] {
+            let hold = move |t: f64| (t / rise).min(1.0);
+            let x = PI * rise / period;
+            let closed = 1.0 + x.sin().abs() / x;
+            let f = peak_force_ratio(&hold, rise + 3.0 * period, period, 0.0);
+            assert!(
+                (f - closed).abs() < 1e-4,
+                "{rise} {period}: {f} against {closed}"
+            );
+        }
+    }
+
+    #[test]
+    fn slow_ramps_are_quasi_static_and_short_pulses_pass_little() {
+        // Twenty periods: the rise's two kinks leave a transient of at most
+        // 2 / (w t_r) (each a ramp's |sin x| / x, x = w t_r / 2, at most
+        // 1 / x), and the damper adds 2 zeta / (w t_r) while the stretch
+        // grows: with w = 2 pi / 5 and t_r = 25 s, at most 1.070.
+        let f = peak_force_ratio(&trapezoid_shape(100.0), 100.0, 5.0, 0.1);
+        let w = 2.0 * PI / 5.0;
+        assert!(f >= 1.0 && f <= 1.0 + (2.0 + 0.2) / (w * 25.0), "{f}");
+        // A ramp of 0.04 periods: an impulse m dv, whose answer is about
+        // w dv = w 0.75 T_r (undamped): 2 pi 0.04 x 0.75 = 0.19.
+        let f = peak_force_ratio(&trapezoid_shape(0.32), 0.32, 8.0, 0.0);
+        assert!((f - 2.0 * PI * 0.04 * 0.75).abs() < 0.01, "{f}");
+    }
+
+    #[test]
+    fn a_heavily_damped_belt_passes_the_force_through_its_dampers() {
+        // zeta = 20: the damper ties the mass to the pulley, force ~ m a.
+        let f = peak_force_ratio(&trapezoid_shape(0.8), 0.8, 3.4, 20.0);
+        assert!((f - 1.0).abs() < 0.05, "{f}");
+        assert_eq!(peak_force_ratio(&trapezoid_shape(1.0), 1.0, 0.0, 0.1), 1.0);
     }
 }

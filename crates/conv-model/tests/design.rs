@@ -47,6 +47,50 @@ fn well_formed(diags: &[Diagnostic]) {
 const V1: f64 = 0.544_499;
 const A1: f64 = 0.181_500;
 
+/// The pulley's peak force over the quasi-static one when a segmented
+/// gear's trapezoid (a ramp of `ramp` s: a quarter rising, a half held, a
+/// quarter falling) drives the belt's lowest mode (period `period`, damping
+/// ratio `zeta`), by superposing the mode's answers to a ramp input instead
+/// of integrating (the check's way, `modal::peak_force_ratio`): for `u = t`
+/// the stretch answers `r(t) / w^2` with `r(t) = t - 2 zeta / w + e^(-zeta w
+/// t) (A cos w_d t + B sin w_d t)`, `A = 2 zeta / w`, `B = (2 zeta^2 - 1) /
+/// w_d`, and the pulley pulls `m (r + (2 zeta / w) r')`; the trapezoid is
+/// `(u(t) - u(t - t_r) - u(t - 3 t_r) + u(t - 4 t_r)) / t_r`, `t_r` = ramp / 4.
+fn mode_factor(ramp: f64, period: f64, zeta: f64) -> f64 {
+    let w = 2.0 * PI / period;
+    let wd = w * (1.0 - zeta * zeta).sqrt();
+    let (a, b) = (2.0 * zeta / w, (2.0 * zeta * zeta - 1.0) / wd);
+    let pull = |t: f64| {
+        if t <= 0.0 {
+            return 0.0;
+        }
+        let e = (-zeta * w * t).exp();
+        let (c, s) = ((wd * t).cos(), (wd * t).sin());
+        let r = t - a + e * (a * c + b * s);
+        let r_rate = 1.0 + e * ((-zeta * w * a + wd * b) * c + (-zeta * w * b - wd * a) * s);
+        r + 2.0 * zeta / w * r_rate
+    };
+    let rise = ramp / 4.0;
+    let n = 200_000;
+    (0..=n)
+        .map(|i| {
+            let t = (ramp + 2.0 * period) * i as f64 / n as f64;
+            (pull(t) - pull(t - rise) - pull(t - 3.0 * rise) + pull(t - ramp)) / rise
+        })
+        .fold(1.0, f64::max)
+}
+
+/// The paper's gear-1 factor (its 4 s ramp on the held belt's lowest mode,
+/// `belt_modes_held`: T_1 = 5.85 s, zeta_1 = 0.0789): 1.744.
+fn paper_mode_factor(f: &Fixture) -> f64 {
+    let modes = belt_modes_held(&f.s, &discretise(&f.s));
+    mode_factor(
+        4.0,
+        modes.fundamental_period().expect("an elastic mode"),
+        modes.fundamental_damping().expect("an elastic mode"),
+    )
+}
+
 #[test]
 fn gear_plan_reproduces_the_papers_designed_speeds() {
     let f = paper_resolved();
@@ -75,6 +119,8 @@ fn gear_plan_reproduces_the_papers_designed_speeds() {
 
 #[test]
 fn the_papers_programme_passes_its_own_checks() {
+    // All but the pulley's grip: at mu = 0.5 the quasi-static margin is 1.32,
+    // but gear 1's ramp rings the belt's lowest mode (below).
     let f = paper_holding();
     let diags = design::check(&f.s);
     for code in [
@@ -82,7 +128,6 @@ fn the_papers_programme_passes_its_own_checks() {
         design::horizon::CODE,
         design::acceleration_limit::CODE,
         design::a_max_mismatch::CODE,
-        pulley_slip::CODE,
         breakdown_torque::CODE,
         implausible_drag::CODE,
     ] {
@@ -278,51 +323,74 @@ fn pulley_slip_warns_of_the_resolved_scenario_at_mu_035() {
     ] {
         assert!(has_secondary(d, f.span(input)), "{input}");
     }
-    // By hand with the programme's a_1 = 0.181500: m_b a = 45,297.1 N,
-    // F_1 - F_2 = 96,116.1 N, F_1 = 129,386.1 N; capacity 66,634.4 N;
-    // margin 0.69327; mu_min = ln(3.888972) / pi = 0.43231.
-    assert!(d.message.contains("slip margin 0.693"), "{}", d.message);
+    // By hand with the programme's a_1 = 0.181500: m_b a = 45,297.1 N, and
+    // quasi-statically F_1 - F_2 = 96,116.1 N (margin 0.69327, the paper's
+    // section 4.2 numbers give 0.696). The 4 s ramp rings the belt's lowest
+    // mode: the pulley pulls the belt's inertia times the mode factor,
+    // 1.74425, so F_1 - F_2 = 50,819 + 1.74425 x 45,297.1 = 129,829 N, F_1 =
+    // 163,099 N; capacity 66,634.4 N; margin 0.51325; mu_min = ln(163,099 /
+    // 33,270) / pi = 0.50603.
+    let factor = paper_mode_factor(&f);
+    assert!(close(factor, 1.744, 1e-3), "{factor}");
+    let (b, _) = pulley_slip::slip_budget(&f.s).expect("a head drive");
+    assert!(close(b.accel, factor * A1, 1e-4), "{}", b.accel);
+    assert!(d.message.contains("slip margin 0.513"), "{}", d.message);
     assert!(
-        d.message.contains("66.63 kN of the 96.12 kN"),
+        d.message.contains("66.63 kN of the 129.8 kN"),
         "{}",
         d.message
     );
     let help = d.help.as_deref().unwrap_or("");
-    assert!(help.contains("mu = 0.432"), "{help}");
-    // Loose side for margin 1: 96,116.1 / 2.002837 = 47,990 N, take-up 95.98 kN.
+    assert!(help.contains("mu = 0.506"), "{help}");
+    // Loose side for margin 1: 129,829 / 2.002837 = 64,823 N, take-up 129.6 kN.
     assert!(
-        help.contains("47.99 kN") && help.contains("95.98 kN"),
+        help.contains("64.82 kN") && help.contains("129.6 kN"),
         "{help}"
     );
-    assert!(d.notes[0].contains("F_1 = 129.4 kN"), "{:?}", d.notes);
+    assert!(d.notes[0].contains("F_1 = 163.1 kN"), "{:?}", d.notes);
+    assert!(d.notes[0].contains("x 1.74"), "{:?}", d.notes);
     well_formed(&diags);
 }
 
 #[test]
-fn pulley_slip_passes_at_mu_05() {
+fn pulley_slip_at_mu_05_holds_the_statics_but_not_the_belts_mode() {
     // e^(0.5 pi) = 4.810477; capacity 33,270 * 3.810477 = 126,775 N over
-    // 96,116 N needed: margin 1.319.
+    // the 96,116 N quasi-statics needs: margin 1.319. But the ramp rings the
+    // belt's lowest mode (factor 1.74425): 129,829 N needed, margin 0.97648
+    // (the simulated start slips: examples/li2022/amt-8-gear.conv, mu 0.45).
     let f = paper_holding();
-    assert!(pulley_slip::check(&f.s).is_empty());
+    let factor = paper_mode_factor(&f);
     let (b, _) = pulley_slip::slip_budget(&f.s).expect("a head drive");
-    assert!(close(b.margin(), 1.3190, 1e-4));
-    // Requiring margin 1.5 makes the same pulley an error.
+    let quasi_static = pulley_slip::SlipBudget { accel: A1, ..b };
+    assert!(close(quasi_static.margin(), 1.3190, 1e-4));
+    let need = 50_819.0 + factor * 249_571.0 * A1;
+    assert!(close(b.margin(), 126_775.0 / need, 1e-4), "{}", b.margin());
+    assert!(close(b.margin(), 0.97648, 1e-4), "{}", b.margin());
+    let diags = pulley_slip::check(&f.s);
+    assert_eq!(diags.len(), 1);
+    assert!(
+        diags[0].message.contains("slip margin 0.976"),
+        "{}",
+        diags[0].message
+    );
+    // Requiring margin 1.5 names the limit.
     let mut f = paper_holding();
     set_limit(&mut f, "min_slip_margin", 1.5);
     let diags = pulley_slip::check(&f.s);
     assert_eq!(diags.len(), 1);
     assert!(has_secondary(&diags[0], f.span("limits.min_slip_margin")));
-    assert!(diags[0].message.contains("below the required 1.50"));
 }
 
 #[test]
 fn pulley_slip_at_the_printed_mu_suggests_a_misplaced_factor() {
-    // mu = 0.02: e^(0.02 pi) - 1 = 0.064847, capacity 2,157.5 N, margin 0.0224.
+    // mu = 0.02: e^(0.02 pi) - 1 = 0.064847, capacity 2,157.5 N, margin
+    // 0.0224 quasi-statically; over the 129,829 N the belt's mode asks for
+    // (factor 1.74425), 0.0166.
     let f = paper_printed();
     let diags = pulley_slip::check(&f.s);
     assert_eq!(diags.len(), 1);
     assert!(
-        diags[0].message.contains("slip margin 0.0224"),
+        diags[0].message.contains("slip margin 0.0166"),
         "{}",
         diags[0].message
     );
@@ -353,40 +421,51 @@ fn a_fixed_take_up_loses_loose_side_tension_at_the_peak() {
     // then the tail's W_t = m_t a, then the carry strand's R_c. The 20 units
     // are equally long (no lengths given), so with the units at the centres
     // of their lengths the mean over the loop is 0.75 R_r + 0.5 W_t +
-    // 0.25 R_c, and F_2 = P - that.
+    // 0.25 R_c, and F_2 = P - that. The ramp rings the belt's lowest mode
+    // (without the carriage a mode of its own: factor 1.609 here), so the
+    // belt's inertia is taken at that factor times a_1.
     let pretension = 100_000.0;
     let f = fixed_take_up(pretension);
+    let a = paper_mode_factor(&f) * A1;
     let (m_c, m_r, m_t) = (79_695.0 + 109_368.0, 57_876.0, 2_632.0);
     let f_f = 50_819.0;
-    let r_c = f_f * m_c / (m_c + m_r) + m_c * A1;
-    let r_r = f_f * m_r / (m_c + m_r) + m_r * A1;
-    let w_t = m_t * A1;
+    let r_c = f_f * m_c / (m_c + m_r) + m_c * a;
+    let r_r = f_f * m_r / (m_c + m_r) + m_r * a;
+    let w_t = m_t * a;
     let loose = pretension - 0.75 * r_r - 0.5 * w_t - 0.25 * r_c;
     let (b, _) = pulley_slip::slip_budget(&f.s).expect("a head drive");
-    assert!(close(b.accel, A1, 1e-5));
+    assert!(close(b.accel, a, 1e-4), "{} vs {a}", b.accel);
     assert!(close(b.loose, loose, 1e-4), "F_2 = {} vs {loose}", b.loose);
     assert_eq!(b.strand, pretension);
     // The tight side is F_2 + F_f + m_b a, and the margin follows from it:
-    // 100 kN - 35.36 kN = 64.64 kN, capacity 64.64 kN * (e^(0.5 pi) - 1) =
-    // 246.3 kN for 96.12 kN: margin 2.56 (the pretension alone would give
-    // 3.96).
-    assert!(close(b.tight(), loose + f_f + (m_c + m_r + m_t) * A1, 1e-4));
-    assert!(close(b.margin(), 2.562, 1e-3), "margin {}", b.margin());
+    // 100 kN - 45.52 kN = 54.48 kN, capacity 54.48 kN * (e^(0.5 pi) - 1) =
+    // 207.6 kN for 123.7 kN: margin 1.68 (the pretension alone would give
+    // 3.08, the statics without the belt's mode 2.56).
+    let need = f_f + (m_c + m_r + m_t) * a;
+    assert!(close(b.tight(), loose + need, 1e-4));
+    assert!(
+        close(b.margin(), loose * 3.810_477 / need, 1e-4),
+        "margin {}",
+        b.margin()
+    );
+    assert!(close(b.margin(), 1.678, 1e-3), "margin {}", b.margin());
     assert!(pulley_slip::check(&f.s).is_empty());
 }
 
 #[test]
 fn a_low_fixed_pretension_slips_and_says_what_holds() {
-    // 40 kN of pretension leaves 40 - 35.36 = 4.64 kN on the loose side at
-    // the peak: margin 4.64 * 3.8105 / 96.12 = 0.18. The pretension that
-    // gives margin 1 is 96.12 / 3.8105 + 35.36 = 60.59 kN.
+    // 40 kN of pretension leaves 40 - 45.52 kN on the loose side at the
+    // peak (the previous test's loop, the belt's mode included): nothing, so
+    // nothing holds (margin 0). The pretension that gives margin 1 is
+    // 123.69 / 3.8105 + 45.52 = 77.98 kN (without the belt's mode it was
+    // 60.59 kN).
     let f = fixed_take_up(40_000.0);
     let diags = pulley_slip::check(&f.s);
     assert_eq!(diags.len(), 1);
     let d = &diags[0];
-    assert!(d.message.contains("slip margin 0.18"), "{}", d.message);
+    assert!(d.message.contains("slip margin 0 "), "{}", d.message);
     let help = d.help.as_deref().unwrap_or("");
-    assert!(help.contains("(pretension 60.5"), "{help}");
+    assert!(help.contains("(pretension 77.9"), "{help}");
     assert!(has_secondary(d, f.span("take_up.force")));
     well_formed(&diags);
 }
@@ -792,9 +871,13 @@ fn check_runs_every_check_on_the_printed_and_resolved_scenarios() {
         codes,
         vec!["conv::design::pulley_slip", "conv::design::belt_waves"]
     );
+    // At mu = 0.5 the statics hold, the belt's ringing lowest mode does not.
     let holding = design::check(&paper_holding().s);
     let codes: Vec<&str> = holding.iter().map(|d| d.code).collect();
-    assert_eq!(codes, vec!["conv::design::belt_waves"]);
+    assert_eq!(
+        codes,
+        vec!["conv::design::pulley_slip", "conv::design::belt_waves"]
+    );
 }
 
 /// The paper's belt driven directly by a VFD through the reducer (no clutch,

@@ -59,6 +59,12 @@ fn offset(text: &str, needle: &str) -> u32 {
 // pull. The take-up holds the head's loose side at 60 kN / 2; the return
 // strand (8 t, 5 kN) lies between it and the tail pulley.
 const A_PEAK: f64 = PI / 2.0 * 3.0 / 30.0;
+/// How closely the check's pulley forces at the sine's peak follow the
+/// quasi-static ones: the check takes the belt's inertia at the peak force
+/// the start drives its lowest mode to (`modal::peak_force_ratio`), and a
+/// smooth 30 s sine, many times the belt's lowest period, rings it by far
+/// less than this fraction of the belt's inertia.
+const RINGING: f64 = 1e-4;
 const M_B: f64 = 28_000.0;
 const F_F: f64 = 20_000.0;
 const CHAIN_OWN: f64 = 400.0 * A_PEAK;
@@ -104,7 +110,7 @@ fn a_tail_drive_that_cannot_hold_its_share_is_named() {
     // w = 0.2 / 15. Before the rise the loop is at rest: 30 kN.
     let fast = tail.budget.fast_rise.expect("a curve's rise");
     let loose_part = 1.0 / (1.0 + 0.4f64.sqrt());
-    assert!(close(fast.quasi_static, tail_loose, 1e-9));
+    assert!(close(fast.quasi_static, tail_loose, RINGING));
     assert!(close(fast.loose_part, loose_part, 1e-9));
     assert!(close(fast.relief_time, 0.2, 1e-9));
     assert!(close(fast.before, STRAND, 1e-9));
@@ -112,12 +118,12 @@ fn a_tail_drive_that_cannot_hold_its_share_is_named() {
     let judged = tail_loose - 0.2 / 15.0 * (tail_loose - wave);
     // 24,057.5 - 0.01333 x 1,530.4 = 24,037.1 N.
     assert!(close(judged, 24_037.1, 1e-5), "{judged}");
-    assert!(close(tail.budget.loose, judged, 1e-9));
-    assert!(close(tail.budget.drive_force(), share, 1e-9));
+    assert!(close(tail.budget.loose, judged, RINGING));
+    assert!(close(tail.budget.drive_force(), share, RINGING));
     assert!(close(
         tail.budget.margin(),
         judged * ((0.12 * PI).exp() - 1.0) / share,
-        1e-9
+        RINGING
     ));
     assert_eq!(tail.law, ShareLaw::Follower { ratio: 1.0 });
     // The head: loose side the take-up's strand, the same share.
@@ -127,7 +133,7 @@ fn a_tail_drive_that_cannot_hold_its_share_is_named() {
         .expect("the head is judged");
     assert!(close(head.budget.loose, STRAND, 1e-9));
     let head_margin = STRAND * ((0.35 * PI).exp() - 1.0) / share;
-    assert!(close(head.budget.margin(), head_margin, 1e-9));
+    assert!(close(head.budget.margin(), head_margin, RINGING));
 
     // One warning, on the tail drive's own friction, naming it.
     let slip: Vec<&Diagnostic> = diags
@@ -176,15 +182,15 @@ fn a_head_that_holds_its_share_passes_though_it_could_not_hold_everything() {
             .expect("judged")
     };
     let head = by_name("head");
-    assert!(close(head.budget.drive_force(), f_head, 1e-9));
-    assert!(close(head.budget.margin(), head_capacity / f_head, 1e-9));
+    assert!(close(head.budget.drive_force(), f_head, RINGING));
+    assert!(close(head.budget.margin(), head_capacity / f_head, RINGING));
     // The tail: loose side T_s + return strand - F_t = 19.97 kN, margin 2.46
     // (the simulator's: 2.4558).
     let tail = by_name("tail");
     let tail_loose = STRAND + return_strand() - f_tail;
-    assert!(close(tail.budget.loose, tail_loose, 1e-9));
+    assert!(close(tail.budget.loose, tail_loose, RINGING));
     let tail_margin = tail_loose * ((0.35 * PI).exp() - 1.0) / f_tail;
-    assert!(close(tail.budget.margin(), tail_margin, 1e-9));
+    assert!(close(tail.budget.margin(), tail_margin, RINGING));
     assert!(close(tail_margin, 2.456, 1e-3));
 }
 
@@ -309,7 +315,7 @@ fn two_speed_loops_without_droop_are_each_judged_carrying_everything() {
     let slips = pulley_slip::drive_slips(&s);
     let head = slips.iter().find(|d| d.drive == 0).expect("judged");
     let whole = STRAND * ((0.1 * PI).exp() - 1.0) / belt_force();
-    assert!(close(head.budget.margin(), whole, 1e-9));
+    assert!(close(head.budget.margin(), whole, RINGING));
 }
 
 #[test]
@@ -332,7 +338,7 @@ fn a_delayed_follower_leaves_the_head_everything_until_it_starts() {
     let slips = pulley_slip::drive_slips(&s);
     let head = slips.iter().find(|d| d.drive == 0).expect("judged");
     let expected = STRAND * ((0.1 * PI).exp() - 1.0) / (belt_force() + CHAIN_OWN);
-    assert!(close(head.budget.margin(), expected, 1e-9));
+    assert!(close(head.budget.margin(), expected, RINGING));
     // The moments around the tail's switch-on are judged too: just before
     // 20 s (tail off) and at 20 s (tail on), besides the peak and steady
     // running after the start (where a downhill belt is held back hardest).

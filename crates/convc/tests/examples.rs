@@ -56,10 +56,17 @@ fn the_paper_as_printed_is_rejected_for_slip_and_drag_only() {
 }
 
 #[test]
-fn the_reproduction_checks_clean_apart_from_the_explained_wave_warning() {
+fn the_reproduction_checks_clean_apart_from_the_explained_warnings() {
+    // The belt's waves (its ramps are shorter than three periods of the
+    // lowest mode) and what they do to the pulley's grip: the ringing mode
+    // asks 1.74 times the belt's inertia of the pulley in gear 1, more than
+    // mu = 0.45 holds, and the run slips (the example's header).
     let (errors, warnings) = codes("examples/li2022/amt-8-gear.conv");
     assert!(errors.is_empty(), "{errors:?}");
-    assert_eq!(warnings, ["conv::design::belt_waves"]);
+    assert_eq!(
+        warnings,
+        ["conv::design::pulley_slip", "conv::design::belt_waves"]
+    );
 }
 
 #[test]

@@ -61,6 +61,12 @@ pub struct ForceRise {
     /// acceleration (curve).
     pub rise_time: f64,
     pub before: Before,
+    /// The factor on the belt's inertia (`modal::peak_force_ratio`, at
+    /// least 1): the judged point's acceleration is `load_factor` times the
+    /// commanded `accel`.
+    pub load_factor: f64,
+    /// The commanded acceleration at the moment, m/s^2.
+    pub accel: f64,
 }
 
 /// A fast rise's bound on one drive's loose side, with its inputs.

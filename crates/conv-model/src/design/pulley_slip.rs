@@ -40,7 +40,7 @@ use crate::curves::peak_accel_at;
 use crate::drive::euler_eytelwein_capacity;
 use crate::load_sharing::{self, LoadSplit, OperatingPoint, ShareLaw};
 use crate::ring::Ring;
-use crate::{ring, statics};
+use crate::{modal, ring, statics};
 use conv_sema::scenario::{BeltElement, Drive, Scenario, Start, TakeUp};
 use conv_syntax::{Diagnostic, Span};
 use conv_units::sig;
@@ -241,6 +241,19 @@ impl PeakSource {
 /// `start_delay` inside the start, just before and as it switches on.
 pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, PeakSource)> {
     let mut points = Vec::new();
+    // The belt's lowest mode with the drive pulleys held, the condition of a
+    // start (`conv::design::belt_waves`): a rise shorter than a few of its
+    // periods overshoots (`modal::ramp_load_factor`).
+    let held = modal::belt_modes_held(s, &ring::discretise(s));
+    let (period, zeta) = (held.fundamental_period(), held.fundamental_damping());
+    // Only ever raised: a pulse short against the period pulls less than
+    // statics in this one-mode picture, but the higher modes answer it
+    // more fully, so statics stays the floor.
+    let load_factor = |shape: &dyn Fn(f64) -> f64, duration: f64| {
+        period.map_or(1.0, |t| {
+            modal::peak_force_ratio(shape, duration, t, zeta.unwrap_or(0.0)).max(1.0)
+        })
+    };
     match &s.start {
         Start::Segmented(seg) => {
             let plan = gear_plan(s);
@@ -273,12 +286,14 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
                     _ => (p.a_max, None, Before::Rest),
                 };
                 let entry = replan.map_or(p.v_start, |r| r.entry_speed);
+                let factor = load_factor(&modal::trapezoid_shape(p.ramp.si), p.ramp.si);
                 // The plateau runs from a quarter to three quarters of the
-                // ramp (eq. 5, N = 4); the drives on at its start carry it.
+                // ramp (eq. 5, N = 4); the drives on at its start carry it,
+                // and the belt's inertia as its lowest mode overshoots.
                 points.push((
                     OperatingPoint {
                         time: p.start + 0.25 * p.ramp.si,
-                        accel: a,
+                        accel: factor * a,
                         speed: entry + 0.125 * a * p.ramp.si,
                     },
                     PeakSource {
@@ -288,6 +303,8 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
                         rise: Some(ForceRise {
                             rise_time: 0.25 * p.ramp.si,
                             before,
+                            load_factor: factor,
+                            accel: a,
                         }),
                         replan,
                         after_trip: false,
@@ -324,10 +341,17 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
             } else {
                 0.0
             };
+            let factor = if c.time.si > 0.0 {
+                let (kind, target, time) = (c.kind, c.target_speed.si, c.time.si);
+                let shape = move |t: f64| crate::curves::classical_accel(kind, target, time, t) / a;
+                load_factor(&shape, time)
+            } else {
+                1.0
+            };
             points.push((
                 OperatingPoint {
                     time: at,
-                    accel: a,
+                    accel: factor * a,
                     speed: v,
                 },
                 PeakSource {
@@ -337,6 +361,8 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
                     rise: (at > 0.0).then_some(ForceRise {
                         rise_time: at,
                         before: Before::Rest,
+                        load_factor: factor,
+                        accel: a,
                     }),
                     replan: None,
                     after_trip: false,
@@ -714,7 +740,15 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
         .with_secondary(
             source.span,
             if source.is_peak {
-                format!("{} sets the peak {}", source.what, accel(b.accel))
+                match source.rise.filter(|r| r.load_factor >= 1.005) {
+                    Some(r) => format!(
+                        "{} sets the peak {}, x {} as the belt's lowest mode overshoots",
+                        source.what,
+                        accel(r.accel),
+                        num(r.load_factor, 3)
+                    ),
+                    None => format!("{} sets the peak {}", source.what, accel(b.accel)),
+                }
             } else if source.after_trip {
                 "the trip leaves the belt to the other drives".to_string()
             } else if b.accel == 0.0 && holding_back {
@@ -749,6 +783,13 @@ fn report(s: &Scenario, d: &Drive, slip: &DriveSlip) -> Option<Diagnostic> {
     } else {
         "capacity F_2 (e^(mu alpha) - 1)"
     };
+    if let Some(r) = source.rise.filter(|r| r.load_factor >= 1.005) {
+        note.push_str(&format!(
+            "the belt's inertia taken at a = {} x {} (the peak pulley force over the quasi-static one of the belt's lowest mode with the drive held, its period and damping as conv::design::belt_waves has them, driven by the ramp's acceleration), ",
+            accel(r.accel),
+            num(r.load_factor, 3)
+        ));
+    }
     if let Some(r) = source.replan {
         note.push_str(&format!(
             "a re-planned by the TCU after the shift (designed {}; coasting without torque the shift leaves the belt at {}), ",
