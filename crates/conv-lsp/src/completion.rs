@@ -192,6 +192,7 @@ pub fn complete(cx: &Context<'_>, pos: Position) -> Vec<CompletionItem> {
             Some(FieldType::DriveName) => drive_names(&model),
             Some(FieldType::Segments) => segment_items(&model),
             Some(FieldType::Shaft) => shaft_items(),
+            Some(FieldType::Curve) => curve_items(),
             Some(FieldType::Quantity(units)) => {
                 if after_number(value) {
                     unit_items(units)
@@ -362,6 +363,21 @@ fn drive_names(model: &Model) -> Vec<CompletionItem> {
                 &name,
                 CompletionItemKind::VALUE,
                 format!("drive `{name}`"),
+                None,
+            )
+        })
+        .collect()
+}
+
+/// The start curves a `stop ramp` can follow (`CurveKind::NAMES`).
+fn curve_items() -> Vec<CompletionItem> {
+    conv_sema::scenario::CurveKind::NAMES
+        .into_iter()
+        .map(|name| {
+            item(
+                name,
+                CompletionItemKind::VALUE,
+                format!("the {name} curve"),
                 None,
             )
         })

@@ -158,6 +158,10 @@ pub fn type_text(fs: &FieldSpec) -> String {
         FieldType::DriveName => "name of a drive".into(),
         FieldType::Segments => "list of segment names".into(),
         FieldType::Shaft => "shaft of the drive (motor, reducer_input, pulley)".into(),
+        FieldType::Curve => format!(
+            "start curve ({})",
+            conv_sema::scenario::CurveKind::NAMES.join(", ")
+        ),
     }
 }
 

@@ -10,7 +10,7 @@
 use conv_sema::scenario::{CurveKind, Drive, Scenario, Start};
 use conv_sema::timeline::Timeline;
 pub use conv_sema::timeline::{PhaseKind, SHIFT_SEQUENCE};
-pub use conv_sema::timeline::{TimedBrake, TimedStop};
+pub use conv_sema::timeline::{TimedBrake, TimedRamp, TimedStop};
 
 use crate::curves::{self, SegmentedCurve, TrapezoidSegment};
 use crate::drive::{DriveError, DriveParams};
@@ -271,32 +271,55 @@ impl Programme {
         &self.phases[self.phase_index_at(t)]
     }
 
-    /// Commanded belt acceleration, m/s^2.
+    /// Commanded belt acceleration, m/s^2: the start curve's, and in a ramp
+    /// stop the ramp's (`ramp_share`'s rate times the start's commanded
+    /// speed at the stop).
     pub fn accel(&self, t: f64) -> f64 {
-        match &self.command {
-            Command::Segmented(c) => c.accel(t),
-            Command::Curve {
-                kind,
-                target_speed,
-                time,
-            } => curves::classical_accel(*kind, *target_speed, *time, t),
+        match self.stop_ramp_share(t) {
+            Some((_, rate)) => self.start_speed(self.ramp_start()) * rate,
+            None => match &self.command {
+                Command::Segmented(c) => c.accel(t),
+                Command::Curve {
+                    kind,
+                    target_speed,
+                    time,
+                } => curves::classical_accel(*kind, *target_speed, *time, t),
+            },
         }
     }
 
-    /// Commanded belt jerk, m/s^3.
+    /// Commanded belt jerk, m/s^3 (in a ramp stop the ramp's).
     pub fn jerk(&self, t: f64) -> f64 {
-        match &self.command {
-            Command::Segmented(c) => c.jerk(t),
-            Command::Curve {
-                kind,
-                target_speed,
-                time,
-            } => curves::classical_jerk(*kind, *target_speed, *time, t),
+        match self.stop.and_then(|s| s.ramp).filter(|r| t >= r.start) {
+            Some(r) => {
+                -self.start_speed(r.start)
+                    * curves::classical_jerk(r.curve, 1.0, r.time, t - r.start)
+            }
+            None => match &self.command {
+                Command::Segmented(c) => c.jerk(t),
+                Command::Curve {
+                    kind,
+                    target_speed,
+                    time,
+                } => curves::classical_jerk(*kind, *target_speed, *time, t),
+            },
         }
     }
 
-    /// Commanded (designed) belt speed, m/s.
+    /// Commanded (designed) belt speed, m/s: the start curve's, and from a
+    /// ramp stop on the start's commanded speed at the stop times the
+    /// ramp's share (`ramp_share`), falling to zero. The one command the
+    /// VFDs' speed references, the trace's `command` columns and the ramp's
+    /// verdict read.
     pub fn speed(&self, t: f64) -> f64 {
+        match self.stop_ramp_share(t) {
+            Some((share, _)) => self.start_speed(self.ramp_start()) * share,
+            None => self.start_speed(t),
+        }
+    }
+
+    /// The start curve's commanded belt speed, m/s, without a ramp stop.
+    fn start_speed(&self, t: f64) -> f64 {
         match &self.command {
             Command::Segmented(c) => c.speed(t),
             Command::Curve {
@@ -307,8 +330,45 @@ impl Programme {
         }
     }
 
+    /// When a ramp stop begins, s (infinite without one).
+    fn ramp_start(&self) -> f64 {
+        self.stop
+            .and_then(|s| s.ramp)
+            .map_or(f64::INFINITY, |r| r.start)
+    }
+
+    /// A ramp stop's share of the speed reference at `t` and its rate,
+    /// 1/s (`ramp_share`), from the stop on; `None` before it and without a
+    /// ramp stop.
+    pub fn stop_ramp_share(&self, t: f64) -> Option<(f64, f64)> {
+        self.stop
+            .and_then(|s| s.ramp)
+            .filter(|r| t >= r.start)
+            .map(|r| ramp_share(&r, t))
+    }
+
     /// The belt speed the start ends at, m/s.
     pub fn final_speed(&self) -> f64 {
         self.steps.last().map_or(0.0, |s| s.designed_speed)
+    }
+}
+
+/// The share of its value at the stop that a ramp stop's speed reference
+/// keeps at `t`, and its rate, 1/s: the start curve of unit target speed
+/// read backwards, `r(t) = 1 - S_1(t - t_stop)` with `S_1` the curve's speed
+/// for `v_b = 1` over the ramp's `T` (eq. 1-4), and `r_dot = -a_1(t -
+/// t_stop)`. 1 before the ramp, 0 from its end on (docs/model.md, "The
+/// ramp stop").
+pub fn ramp_share(ramp: &TimedRamp, t: f64) -> (f64, f64) {
+    let tau = t - ramp.start;
+    if tau < 0.0 {
+        (1.0, 0.0)
+    } else if tau >= ramp.time {
+        (0.0, 0.0)
+    } else {
+        (
+            1.0 - curves::classical_speed(ramp.curve, 1.0, ramp.time, tau),
+            -curves::classical_accel(ramp.curve, 1.0, ramp.time, tau),
+        )
     }
 }

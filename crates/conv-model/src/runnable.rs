@@ -43,7 +43,54 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     drive_inertia(s, &mut out);
     belt_nodes(s, &mut out);
     brake_shaft(s, &mut out);
+    stop_ramp_drives(s, &mut out);
     out
+}
+
+/// A `stop ramp` is a speed reference, which only a drive with a speed loop
+/// follows: a VFD straight on the belt (motor, reducer, pulley). A follower
+/// follows its master's torque, as in the start, whatever its motor. An
+/// induction motor on its Kloss curve has no speed control: with the power
+/// on it drives the belt at its curve's speed, with the power off it coasts,
+/// and either would be simulated as something other than the ramp written.
+/// A drive with a clutch has its torque set by the TCU's clutch law, which
+/// knows the start's curves but no ramp down; the VFD behind it runs at its
+/// rated speed. Both are refused rather than silently coasted.
+fn stop_ramp_drives(s: &Scenario, out: &mut Vec<Diagnostic>) {
+    let Some(stop) = s.stop.as_ref().filter(|stop| stop.ramp.is_some()) else {
+        return;
+    };
+    for d in &s.drives {
+        let why = if d.clutch.is_some() {
+            Some((
+                "it has a clutch, whose torque the TCU sets by the start's law, which has no ramp down",
+                "a drive with a clutch",
+            ))
+        } else if d.follows.is_some() {
+            None
+        } else if matches!(d.motor, conv_sema::scenario::Motor::Induction(_)) {
+            Some((
+                "its induction motor runs on its torque-speed curve and has no speed control to follow the ramp",
+                "an induction motor without speed control",
+            ))
+        } else {
+            None
+        };
+        if let Some((why, label)) = why {
+            out.push(
+                Diagnostic::error(
+                    CODE_UNSUPPORTED,
+                    format!(
+                        "a `stop ramp` cannot be followed by drive `{}`: {why}",
+                        d.name
+                    ),
+                )
+                .with_primary(d.span, label)
+                .with_secondary(stop.kind_span, "a speed-controlled stop")
+                .with_help("a ramp stop needs a speed loop on every drive that does not follow another: a `motor vfd` straight on the reducer; otherwise stop with `stop coast` or `stop brake`"),
+            );
+        }
+    }
 }
 
 /// A `stop brake` on the motor shaft holds the belt only through the

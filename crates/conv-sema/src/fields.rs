@@ -262,6 +262,7 @@ fn example_value(fs: &FieldSpec) -> String {
         FieldType::DriveName => "DRIVE".into(),
         FieldType::Segments => "[SEGMENT, ...]".into(),
         FieldType::Shaft => "pulley".into(),
+        FieldType::Curve => "sine".into(),
     }
 }
 
@@ -326,7 +327,11 @@ fn read_value(
     // the lowering resolves them (`Fields::loc`).
     if matches!(
         fs.ty,
-        FieldType::Location | FieldType::Segments | FieldType::DriveName | FieldType::Shaft
+        FieldType::Location
+            | FieldType::Segments
+            | FieldType::DriveName
+            | FieldType::Shaft
+            | FieldType::Curve
     ) {
         return Some(FieldVal::Loc {
             expr: f.value.clone(),
@@ -442,7 +447,11 @@ fn read_value(
             }
             Some(FieldVal::List { items: out, span })
         }
-        FieldType::Location | FieldType::Segments | FieldType::DriveName | FieldType::Shaft => {
+        FieldType::Location
+        | FieldType::Segments
+        | FieldType::DriveName
+        | FieldType::Shaft
+        | FieldType::Curve => {
             unreachable!("handled above")
         }
     }

@@ -235,6 +235,7 @@ fn index_fields(
                         schema::FieldType::Location
                             | schema::FieldType::Segments
                             | schema::FieldType::Shaft
+                            | schema::FieldType::Curve
                             | schema::FieldType::DriveName
                     )
                 }) =>
@@ -429,6 +430,7 @@ impl Cx<'_> {
                 .and_then(|(spec, _)| spec.type_name),
             has_stop: of(matched, "stop").next().is_some(),
             has_brake: of(matched, "stop").any(|(spec, _)| spec.type_name == Some("brake")),
+            has_ramp: of(matched, "stop").any(|(spec, _)| spec.type_name == Some("ramp")),
         };
         let expectations = self.expectations(
             of(matched, "expect").map(|(_, b)| b).collect(),
@@ -1442,12 +1444,71 @@ impl Cx<'_> {
             ),
             _ => (StopKind::Coast, None),
         };
+        let ramp = match spec.type_name {
+            Some("ramp") => Some(self.stop_ramp(&f)?),
+            _ => None,
+        };
+        let kind = if ramp.is_some() { StopKind::Ramp } else { kind };
         Some(Stop {
             span: b.header_span,
             kind,
             kind_span,
             at: f.num("at")?,
             brake,
+            ramp,
+        })
+    }
+
+    /// A `stop ramp`'s curve: `curve` by name (an unknown one is a
+    /// `conv::schema::wrong_kind` error listing the curves), its `n` (4 when
+    /// not written; written for another curve than the trapezoid it would
+    /// be ignored, so it is refused) and `time`.
+    fn stop_ramp(&mut self, f: &Fields) -> Option<StopRamp> {
+        let expr = f.loc("curve")?;
+        let written = expr
+            .dotted()
+            .filter(|p| p.len() == 1)
+            .map(|p| p[0].name.clone());
+        let n = f.count("n");
+        let curve = match written.as_deref() {
+            Some("sine") => Some(CurveKind::Sine),
+            Some("triangular") => Some(CurveKind::Triangular),
+            Some("parabolic") => Some(CurveKind::Parabolic),
+            Some("trapezoid") => Some(CurveKind::Trapezoid {
+                n: n.map_or(4, |(n, _)| n.min(u64::from(u32::MAX)) as u32),
+            }),
+            _ => None,
+        };
+        let Some(curve) = curve else {
+            self.diags.push(
+                Diagnostic::error(
+                    codes::SCHEMA_WRONG_KIND,
+                    "`curve` expects a start curve's name",
+                )
+                .with_primary(expr.span, "not a curve")
+                .with_help(format!("write one of {}", CurveKind::NAMES.join(", "))),
+            );
+            return None;
+        };
+        if let (Some((_, span)), false) = (n, matches!(curve, CurveKind::Trapezoid { .. })) {
+            self.diags.push(
+                Diagnostic::error(
+                    codes::SCHEMA_WRONG_KIND,
+                    format!(
+                        "`n` is the trapezoid's N; the ramp's curve is `{}`",
+                        curve.name()
+                    ),
+                )
+                .with_primary(span, "only with `curve = trapezoid`")
+                .with_secondary(expr.span, format!("curve = {}", curve.name()))
+                .with_help("remove `n`, or use `curve = trapezoid`"),
+            );
+            return None;
+        }
+        Some(StopRamp {
+            curve,
+            curve_span: expr.span,
+            time: f.num("time")?,
         })
     }
 
@@ -1986,6 +2047,7 @@ impl Cx<'_> {
             take_up_type: owners.take_up_type,
             has_stop: owners.has_stop,
             has_brake: owners.has_brake,
+            has_ramp: owners.has_ramp,
         };
         let (value, unit) = self.standard_value(owner, name, a.lhs.span, series_owner, &context)?;
         let name = format!("{}.{}", owner.name, name.name);
@@ -2101,6 +2163,8 @@ struct SignalOwners<'a> {
     has_stop: bool,
     /// Whether that stop is a `stop brake` (for `stop.brake_heat`).
     has_brake: bool,
+    /// Whether that stop is a `stop ramp` (for `stop.ramp_error`).
+    has_ramp: bool,
 }
 
 fn probe_quantity(name: &str) -> ProbeQuantity {

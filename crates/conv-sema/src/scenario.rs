@@ -826,6 +826,10 @@ pub enum CurveKind {
 }
 
 impl CurveKind {
+    /// The curves' names, as the start blocks' labels and a `stop ramp`'s
+    /// `curve` write them.
+    pub const NAMES: [&'static str; 4] = ["sine", "triangular", "trapezoid", "parabolic"];
+
     pub fn name(self) -> &'static str {
         match self {
             CurveKind::Sine => "sine",
@@ -860,6 +864,21 @@ pub struct Stop {
     pub at: Val,
     /// The brake of a `stop brake`; `None` for a coast.
     pub brake: Option<Brake>,
+    /// The speed curve of a `stop ramp`; `None` for a coast or a brake.
+    pub ramp: Option<StopRamp>,
+}
+
+/// The speed curve of a `stop ramp`: the speed reference of every drive
+/// with a speed loop falls from its value at the stop to zero along one of
+/// the start curves (eq. 1-4, read backwards) over `time`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StopRamp {
+    /// The curve's shape (`curve = sine`; a trapezoid with its `n`).
+    pub curve: CurveKind,
+    /// The span of `curve`'s value.
+    pub curve_span: Span,
+    /// T, the ramp's duration, s.
+    pub time: Val,
 }
 
 /// The brake of a `stop brake` on a shaft of the programme drive.
@@ -886,6 +905,10 @@ pub enum StopKind {
     /// Power off at `at`, and a brake on a shaft of the programme drive
     /// (`Brake::on`) after a delay, its torque rising over a ramp.
     Brake,
+    /// A speed-controlled stop: the power stays on, and every drive with a
+    /// speed loop (a VFD) follows a reference falling along a curve
+    /// (`StopRamp`) to zero within its torque limit.
+    Ramp,
 }
 
 impl StopKind {
@@ -893,6 +916,7 @@ impl StopKind {
         match self {
             StopKind::Coast => "coast",
             StopKind::Brake => "brake",
+            StopKind::Ramp => "ramp",
         }
     }
 }
@@ -1011,6 +1035,9 @@ pub enum StandardValue {
     /// `stop.brake_heat`: a `stop brake`'s brake heat from the stop to the
     /// end of the run, J.
     StopBrakeHeat,
+    /// `stop.ramp_error`: a `stop ramp`'s largest deviation of the belt's
+    /// mean speed from the ramp's speed, m/s.
+    StopRampError,
 }
 
 impl StandardValue {
@@ -1027,6 +1054,7 @@ impl StandardValue {
             StandardValue::StopDistance => ("stop", "distance"),
             StandardValue::StopReverseDistance => ("stop", "reverse_distance"),
             StandardValue::StopBrakeHeat => ("stop", "brake_heat"),
+            StandardValue::StopRampError => ("stop", "ramp_error"),
         }
     }
 

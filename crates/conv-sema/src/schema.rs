@@ -23,6 +23,9 @@ pub enum FieldType {
     /// A shaft of the drive: `motor`, `reducer_input` or `pulley`
     /// (`scenario::Shaft`).
     Shaft,
+    /// The name of a start curve: `sine`, `triangular`, `trapezoid` or
+    /// `parabolic` (`scenario::CurveKind::NAMES`).
+    Curve,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -1288,6 +1291,44 @@ pub static STOP_BRAKE: BlockSpec = block(
     "A braked stop after the start (an emergency stop): at `at` every drive's motor torque falls to zero, and after `delay` a brake on a shaft of the programme drive (`on`) applies its torque, rising over `ramp`. It is a Coulomb brake: sliding, it passes its torque against the rotation, and once the shaft has stopped it holds it at rest as long as the torque holding needs is within its torque, slipping again beyond. The brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
 );
 
+pub static STOP_RAMP: BlockSpec = block(
+    "stop",
+    Some("ramp"),
+    LabelRule::Type,
+    &[
+        field(
+            "at",
+            q(&["s"]),
+            Required,
+            Range::ANY,
+            "When the ramp begins, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (the ramp then starts from the reference the drive had there).",
+        ),
+        field(
+            "curve",
+            FieldType::Curve,
+            Required,
+            Range::ANY,
+            "The ramp's shape, one of the start curves read backwards: `sine` (eq. 1), `triangular` (eq. 2), `trapezoid` (eq. 3, with `n`) or `parabolic` (eq. 4).",
+        ),
+        field(
+            "time",
+            q(&["s"]),
+            Required,
+            Range::ANY,
+            "T, the ramp's duration: the speed reference reaches zero at `at + time`.",
+        ),
+        field(
+            "n",
+            FieldType::Count,
+            Optional,
+            Range::ANY,
+            "N of eq. 3 for `curve = trapezoid`: its flanks take T/N each (N >= 4); 4 when not written. Only with `curve = trapezoid`.",
+        ),
+    ],
+    &[],
+    "A speed-controlled stop (a ramp stop): the power stays on, and from `at` the speed reference of every drive with a speed loop (a VFD) falls from its value at the stop to zero along `curve` over `time`; each such drive follows it with its speed loop within its torque limit (motoring and generating), a follower follows its master's torque as in the start, and a drive that cannot follow a speed reference (an induction motor on its curve, a drive with a clutch) is refused (`conv::model::unsupported`). After the ramp the reference stays zero. The run ends when the belt is at rest, or at `simulate.until`.",
+);
+
 /// A drive trip: one drive of several loses its torque with a time constant
 /// while the others go on (docs/language.md, "`trip`").
 pub static TRIP: BlockSpec = repeated(block(
@@ -1488,6 +1529,7 @@ pub static TOP_LEVEL: &[&BlockSpec] = &[
     &START_PARABOLIC,
     &STOP_COAST,
     &STOP_BRAKE,
+    &STOP_RAMP,
     &TRIP,
     &SIMULATE,
     &LIMITS,
@@ -1593,6 +1635,12 @@ pub const STANDARD_VALUES: &[(&str, &str, &str, &str)] = &[
         "brake_heat",
         "J",
         "a `stop brake`'s brake heat from the stop to the end of the run (its sliding torque times its shaft's speed, integrated)",
+    ),
+    (
+        "stop",
+        "ramp_error",
+        "m/s",
+        "a `stop ramp`'s largest deviation of the belt's mean speed from the ramp (the speed reference as a belt speed), from the stop to rest or to the end of the run",
     ),
 ];
 /// The owners of [`STANDARD_VALUES`], in order, once each.

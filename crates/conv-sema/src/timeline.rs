@@ -59,6 +59,10 @@ pub enum PhaseKind {
     /// A `stop brake` once its brake acts: the power is off and the brake
     /// holds the programme drive's pulley shaft back.
     Brake,
+    /// A `stop ramp`: the power stays on, and every drive with a speed loop
+    /// follows a reference falling along the ramp's curve to zero (and
+    /// staying there once the ramp is over).
+    RampDown,
 }
 
 impl PhaseKind {
@@ -78,11 +82,12 @@ impl PhaseKind {
             PhaseKind::Run => "run",
             PhaseKind::Coast => "coast",
             PhaseKind::Brake => "brake",
+            PhaseKind::RampDown => "ramp_down",
         }
     }
 
     /// Every phase kind, in the order a start runs them.
-    pub const ALL: [PhaseKind; 12] = [
+    pub const ALL: [PhaseKind; 13] = [
         PhaseKind::Ramp,
         PhaseKind::Hold,
         PhaseKind::Release,
@@ -95,6 +100,7 @@ impl PhaseKind {
         PhaseKind::Run,
         PhaseKind::Coast,
         PhaseKind::Brake,
+        PhaseKind::RampDown,
     ];
 
     /// The phase kind [`name`](Self::name) gives `name`, if any (traces name
@@ -112,11 +118,23 @@ impl PhaseKind {
                 | PhaseKind::Run
                 | PhaseKind::Coast
                 | PhaseKind::Brake
+                | PhaseKind::RampDown
         )
     }
 
-    /// True for the phases of a stop, when the power is off.
+    /// True for the phases of a stop: from the stop's time on, whatever its
+    /// kind (what the stop's summary, verdicts and rest root judge).
     pub fn is_stop(self) -> bool {
+        matches!(
+            self,
+            PhaseKind::Coast | PhaseKind::Brake | PhaseKind::RampDown
+        )
+    }
+
+    /// True for the phases in which the drives have no power: a coast or a
+    /// brake stop (a ramp stop keeps the power on; its drives follow the
+    /// ramp's speed reference).
+    pub fn is_power_off(self) -> bool {
         matches!(self, PhaseKind::Coast | PhaseKind::Brake)
     }
 
@@ -231,6 +249,25 @@ pub struct TimedStop {
     pub at: f64,
     /// A braked stop's brake.
     pub brake: Option<TimedBrake>,
+    /// A ramp stop's speed curve.
+    pub ramp: Option<TimedRamp>,
+}
+
+/// A `stop ramp`'s speed curve on the timeline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimedRamp {
+    pub curve: CurveKind,
+    /// When the ramp begins (the stop's `at`), s.
+    pub start: f64,
+    /// T, its duration, s (positive: `stop_problems`).
+    pub time: f64,
+}
+
+impl TimedRamp {
+    /// When the reference reaches zero, s.
+    pub fn end(&self) -> f64 {
+        self.start + self.time
+    }
 }
 
 /// A `stop brake`'s brake on the timeline.
@@ -300,6 +337,11 @@ impl Timeline {
                 torque: b.torque.si,
                 start: stop.at.si + b.delay.si.max(0.0),
                 ramp: b.ramp.si.max(0.0),
+            }),
+            ramp: stop.ramp.as_ref().map(|r| TimedRamp {
+                curve: r.curve,
+                start: stop.at.si,
+                time: r.time.si,
             }),
         });
         Ok(self)
@@ -424,7 +466,7 @@ impl Timeline {
             // (after its delay): the phases are the coast up to there and
             // the brake after it.
             let brake_start = stop.brake.map_or(f64::INFINITY, |b| b.start);
-            if until > stop.at && brake_start > stop.at {
+            if until > stop.at && brake_start > stop.at && stop.ramp.is_none() {
                 phases.push(TimedPhase {
                     kind: PhaseKind::Coast,
                     start: stop.at,
@@ -432,7 +474,18 @@ impl Timeline {
                     step: last_step,
                 });
             }
-            if until > brake_start {
+            if stop.ramp.is_some() {
+                // A ramp stop is one phase: the drives follow the falling
+                // reference, and after the ramp its zero.
+                if until > stop.at {
+                    phases.push(TimedPhase {
+                        kind: PhaseKind::RampDown,
+                        start: stop.at,
+                        end: until,
+                        step: last_step,
+                    });
+                }
+            } else if until > brake_start {
                 phases.push(TimedPhase {
                     kind: PhaseKind::Brake,
                     start: brake_start,
@@ -623,7 +676,32 @@ fn stop_problems(stop: &Stop) -> Vec<Diagnostic> {
         .with_help("`at` counts from the run's start (t = 0): write a time after it, during the start (`at = 12 s`, a power failure on the ramp) or after it (`at = end_of_start + 10 s`)")
         .with_note(format!("inputs: stop at {}", secs(at)))];
     }
-    Vec::new()
+    let mut out = Vec::new();
+    if let Some(ramp) = &stop.ramp {
+        if !positive(ramp.time.si) {
+            out.push(non_positive(
+                &ramp.time,
+                "stop ramp time".to_string(),
+                "the ramp's peak deceleration grows as 1/T",
+            ));
+        }
+        if let CurveKind::Trapezoid { n } = ramp.curve {
+            if n < 4 {
+                out.push(
+                    Diagnostic::error(
+                        code,
+                        format!("trapezoid stop ramp with N = {n}; N must be at least 4"),
+                    )
+                    .with_primary(ramp.curve_span, format!("N = {n}"))
+                    .with_help(
+                        "use N >= 4 (eq. 3: the flanks last T/N each, so N < 4 leaves less than half the ramp on the plateau)",
+                    )
+                    .with_note(format!("inputs: N = {n}")),
+                );
+            }
+        }
+    }
+    out
 }
 
 /// The stop of a programme when it begins at or after the run's end

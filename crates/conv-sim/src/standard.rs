@@ -539,10 +539,11 @@ fn motor_verdicts(s: &Scenario, model: &Model, trace: &Trace) -> Vec<Verdict> {
     // The motor is judged against its curve while it has power: from a
     // stop on it has none, and an induction motor running down below its
     // breakdown speed without power is no stall (it failed the verdict at
-    // every stop of a Kloss motor).
+    // every stop of a Kloss motor). A ramp stop keeps the power on, and
+    // the VFDs that follow it stay judged against their curves.
     let powered = match model.programme.stop {
-        Some(stop) => trace.time.partition_point(|&t| t <= stop.at),
-        None => trace.time.len(),
+        Some(stop) if stop.ramp.is_none() => trace.time.partition_point(|&t| t <= stop.at),
+        _ => trace.time.len(),
     };
     for (k, d) in trace.drives.iter().enumerate().take(model.drive_count()) {
         out.push(motor_curve_verdict(
@@ -766,6 +767,14 @@ pub fn standard_value(
         StandardValue::StopBrakeHeat => {
             let stop = summary.stop.as_ref()?;
             Some((stop.brake_heat?, summary.end_time, "stop.brake_heat".into()))
+        }
+        StandardValue::StopRampError => {
+            let ramp = summary.stop.as_ref()?.ramp.as_ref()?;
+            Some((
+                ramp.largest_error.value,
+                ramp.largest_error.time,
+                "stop.ramp_error".into(),
+            ))
         }
     }
 }

@@ -27,9 +27,39 @@ use crate::verdict::Verdict;
 /// static friction (`F_r tanh(v / v_s)` is zero at rest), so this is
 /// decided here, where the run would otherwise let a level belt creep on
 /// below `v_s` for ever and an incline's belt run back at once.
+///
+/// In a ramp stop the power stays on, and the drives' speed loops, whose
+/// reference is zero once the ramp is over, hold the belt too, each up to
+/// its torque limit ([`speed_loop_holding_force`]).
 pub fn stays_at_rest(model: &Model) -> bool {
     let breakaway = model.resistance_law.breakaway.map_or(1.0, |(b, _)| b);
-    model.total_gravity.abs() <= model.total_resistance * breakaway
+    model.total_gravity.abs()
+        <= model.total_resistance * breakaway + speed_loop_holding_force(model)
+}
+
+/// The largest force at the belt the drives can hold it at rest with in a
+/// ramp stop, N (0 in any other phase): each drive's torque limit through
+/// its gear and reducer to its pulley's rim, `g T_lim / rho` (`rho = r_d /
+/// i_r`). At rest every efficiency factor is 1 (`Chain::directed_efficiency`
+/// is 1 at zero speed), so no efficiency enters. A follower gives its ratio
+/// times the programme drive's limit, within its own (its torque is its
+/// ratio times the master's command, clamped: `Chain::motor_torque`).
+pub fn speed_loop_holding_force(model: &Model) -> f64 {
+    if model.mode.phase != conv_model::programme::PhaseKind::RampDown {
+        return 0.0;
+    }
+    let master_limit = model.drive_params(0).motor.max_torque();
+    (0..model.drive_count())
+        .map(|k| {
+            let chain = model.chain(k, None);
+            let own = chain.drive.motor.max_torque();
+            let limit = match chain.follows {
+                Some((ratio, _)) => (ratio.abs() * master_limit).min(own),
+                None => own,
+            };
+            model.mode_of(k).ratio * limit / model.drive_rho(k)
+        })
+        .sum()
 }
 
 /// summary.json's `stop`: what happened from the stop's time to the end of
@@ -80,6 +110,26 @@ pub struct StopSummary {
     /// N*m (positive against forward rotation); `None` when the brake is not
     /// stuck then (it slides, or the stop is a coast).
     pub brake_held_torque: Option<f64>,
+    /// A `stop ramp`'s curve and how closely the belt followed it; `None`
+    /// for a coast or a brake.
+    pub ramp: Option<RampStop>,
+}
+
+/// A ramp stop: the curve the speed reference falls along, and the belt's
+/// largest deviation from it.
+#[derive(Clone, Debug, Serialize)]
+pub struct RampStop {
+    /// The curve's name (`sine`, ...).
+    pub curve: &'static str,
+    /// T, the ramp's duration, s.
+    pub time: f64,
+    /// The ramp's speed at its start as a belt speed, m/s: the commanded
+    /// belt speed at the stop (the designed run speed after the start),
+    /// which the speed reference at the stop corresponds to.
+    pub speed_at_start: f64,
+    /// The largest `|v_mean - v_ramp(t)|` over the stop's outputs, m/s
+    /// (`v_ramp` is 0 once the ramp is over), and when.
+    pub largest_error: Peak,
 }
 
 /// One holdback during the stop.
@@ -205,6 +255,12 @@ impl StopRecorder {
                 brake_heat: stop.brake.map(|_| 0.0),
                 peak_brake_power: peak(0.0),
                 brake_held_torque: None,
+                ramp: stop.ramp.map(|r| RampStop {
+                    curve: r.curve.name(),
+                    time: r.time,
+                    speed_at_start: model.programme.speed(r.start),
+                    largest_error: peak(0.0),
+                }),
             }
         }))
     }
@@ -311,6 +367,15 @@ impl StopRecorder {
             summary.reverse_distance = summary.reverse_distance.max(*furthest - at);
         }
         summary.stopping_distance = position - self.start_position;
+        if let Some(ramp) = &mut summary.ramp {
+            let error = (model.mean_belt_speed(y) - ramp_speed(model, t)).abs();
+            if error > ramp.largest_error.value {
+                ramp.largest_error = Peak {
+                    value: error,
+                    time: t,
+                };
+            }
+        }
         summary.brake_held_torque = model
             .mode
             .brake_locked
@@ -327,6 +392,12 @@ impl StopRecorder {
         }
         self.summary
     }
+}
+
+/// The ramp's speed at `t` as a belt speed, m/s: the programme's command
+/// (`Programme::speed`, the ramp from the stop on).
+pub fn ramp_speed(model: &Model, t: f64) -> f64 {
+    model.programme.speed(t)
 }
 
 /// The belt on drive `k`'s pulley: its travel (the rim's less the slip

@@ -335,6 +335,7 @@ fn holdback_locked() {
         kind_span: conv_syntax::Span::default(),
         at: common::v(16.0),
         brake: None,
+        ramp: None,
     });
     let mut model = Model::new(&s).unwrap();
     for (kind, locked) in [
@@ -364,6 +365,7 @@ fn braked(mut s: Scenario, on: Shaft) -> Scenario {
             delay: common::v(0.5),
             ramp: common::v(10.0),
         }),
+        ramp: None,
     });
     s
 }
@@ -431,6 +433,7 @@ fn coast_during_the_start() {
             kind_span: conv_syntax::Span::default(),
             at: common::v(5.0),
             brake: None,
+            ramp: None,
         });
         let mut model = Model::new(&s).unwrap();
         assert_eq!(model.programme.interrupted_at, Some(5.0));
@@ -445,4 +448,31 @@ fn coast_during_the_start() {
             );
         }
     }
+}
+
+#[test]
+fn ramp_stop() {
+    // A `stop ramp`: the power stays on and the VFD's speed loop follows the
+    // falling reference (`Chain::vfd_reference`), a function of time only,
+    // so the rows are the running VFD's; checked on the ramp (0.3 of the
+    // phase, which lasts to `until`, is inside the 10 s sine ramp) and the
+    // loop's integral rate with it. tests/scenarios/coast-rigid-level.conv:
+    // a VFD with rotor inertia, a reducer, no clutch.
+    let mut s = common::load_scenario("tests/scenarios/coast-rigid-level.conv");
+    s.stop = Some(Stop {
+        span: conv_syntax::Span::default(),
+        kind: StopKind::Ramp,
+        kind_span: conv_syntax::Span::default(),
+        at: common::v(10.0),
+        brake: None,
+        ramp: Some(StopRamp {
+            curve: CurveKind::Sine,
+            curve_span: conv_syntax::Span::default(),
+            time: common::v(20.0),
+        }),
+    });
+    s.simulate.until = common::v(40.0);
+    let mut model = Model::new(&s).unwrap();
+    enter(&mut model, PhaseKind::RampDown, Some(0), true);
+    check(&mut model, "ramp stop, VFD on the sine ramp");
 }

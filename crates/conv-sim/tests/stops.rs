@@ -721,3 +721,165 @@ fn a_power_failure_in_a_shifts_neutral_leaves_the_belt_to_coast_without_the_gear
         assert!(v.passed, "{v:?}");
     }
 }
+
+/// The moving mass of tests/scenarios/ramp-rigid-level.conv (the coast
+/// test's belt), kg: belt, tail pulley, the belt on the drive pulley and
+/// the drive's inertias reflected to the belt.
+fn level_moving_mass() -> f64 {
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let wrap = 0.01 * 3000.0 / 3.0;
+    let reflected = 2.0 * (reducer_ratio / radius).powi(2) + (20.0 + 50.0) / (radius * radius);
+    3000.0 + 3000.0 + 300.0 + wrap + reflected
+}
+
+#[test]
+fn a_vfd_ramps_a_rigid_level_belt_down_the_sine_with_the_hand_torque() {
+    let s = common::load_scenario("tests/scenarios/ramp-rigid-level.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop summary");
+    assert_eq!(stop.kind, "ramp");
+    // The inputs: 4 m/s, a 10 s sine ramp from the stop at 10 s; the
+    // motor turns i_r / r_d radians per metre of belt.
+    let (v_0, ramp, at) = (4.0, 10.0, 10.0);
+    let (speed, radius) = (4.0, 0.5);
+    let metres_per_radian = radius / (RATED_SPEED * radius / speed);
+    let mass = level_moving_mass();
+    let resistance = 2000.0;
+    let pi = std::f64::consts::PI;
+    // Eq. 1 read backwards: v = v_0 (1 + cos(pi tau / T)) / 2, its
+    // deceleration pi v_0 / (2 T) sin(pi tau / T). The motor drives every
+    // inertia and the belt: T_m = (F_r - M a) r_d / i_r (the belt far
+    // above the rest speed, so tanh(v / v_s) = 1; efficiencies of 100 %).
+    let head = &r.trace.drives[0];
+    let peak_torque = (resistance - mass * pi * v_0 / (2.0 * ramp)) * metres_per_radian;
+    let mut checked = 0;
+    for (i, &t) in r.trace.time.iter().enumerate() {
+        let tau = t - at;
+        if !(0.1 * ramp..=0.9 * ramp).contains(&tau) {
+            continue;
+        }
+        let decel = pi * v_0 / (2.0 * ramp) * (pi * tau / ramp).sin();
+        let hand = (resistance - mass * decel) * metres_per_radian;
+        let torque = head.motor_torque[i];
+        assert!(
+            (torque - hand).abs() <= 0.01 * peak_torque.abs(),
+            "motor torque {torque} N*m at {t} s, by hand {hand} N*m"
+        );
+        // The belt on the pulley follows the ramp within the speed loop's
+        // error, which is about the torque's change over the proportional
+        // gain: under 160 N*m / 3000 N*m*s/rad at the motor, 1.4 mm/s at
+        // the belt.
+        let ramp_speed = v_0 * (1.0 + (pi * tau / ramp).cos()) / 2.0;
+        assert!(
+            (head.belt_speed[i] - ramp_speed).abs() < 2e-3,
+            "belt speed {} m/s at {t} s, ramp {ramp_speed} m/s",
+            head.belt_speed[i]
+        );
+        checked += 1;
+    }
+    assert!(checked > 700, "{checked} outputs on the ramp");
+    let error = stop.ramp.as_ref().expect("a ramp").largest_error.value;
+    assert!(error < 2e-3, "largest ramp error {error} m/s");
+    // At rest when the mean speed falls to v_s = 0.01 m/s: the ramp's speed
+    // is v_s at tau = (T / pi) acos(2 v_s / v_0 - 1); the belt travels the
+    // ramp's integral, v_0 T / 2, less the little left below v_s.
+    let v_s = 0.01;
+    let hand_time = ramp / pi * (2.0 * v_s / v_0 - 1.0).acos();
+    let measured = stop.stopping_time.expect("at rest");
+    assert!(
+        (measured - hand_time).abs() <= 0.01 * hand_time,
+        "stopping time {measured} s, by hand {hand_time} s"
+    );
+    let distance = v_0 * ramp / 2.0;
+    assert!(
+        (stop.stopping_distance - distance).abs() <= 0.01 * distance,
+        "stopping distance {} m, by hand {distance} m",
+        stop.stopping_distance
+    );
+    assert!(stop.reverse_distance < 1e-3, "{stop:?}");
+    let balance = &r.summary.energy;
+    assert!(balance.relative_residual.abs() < 1e-3, "{balance:?}");
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}
+
+#[test]
+fn a_ramp_stop_beyond_the_vfd_torque_limit_decelerates_at_the_limit_rate() {
+    let s = common::load_scenario("tests/scenarios/ramp-rigid-downhill-limit.conv");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop");
+    let mass = downhill_moving_mass();
+    let (speed, radius) = (4.0, 0.5);
+    let metres_per_radian = radius / (RATED_SPEED * radius / speed);
+    // The load's pull (100 kg/m over a 20 m fall), the resistance, and the
+    // VFD's 700 N*m limit at the belt: generating at its limit it holds the
+    // belt back with 700 / (r_d / i_r) N, so the belt decelerates at
+    // a = (F_lim - G + F_f) / M, not the ramp's up to pi v_0 / (2 T).
+    let pull = 100.0 * 9.80665 * 20.0;
+    let resistance = 2000.0;
+    let limit = 700.0;
+    let force = limit / metres_per_radian;
+    let a_limit = (force - pull + resistance) / mass;
+    let (v_0, ramp, at) = (4.0, 4.0, 32.0);
+    let pi = std::f64::consts::PI;
+    assert!(pi * v_0 / (2.0 * ramp) > 3.0 * a_limit);
+    // The belt follows the ramp until the ramp asks for more than the limit
+    // gives, at tau_1 = (T / pi) asin(2 T a / (pi v_0)); from there it
+    // decelerates at the limit's rate to the rest speed.
+    let tau_1 = ramp / pi * (2.0 * ramp * a_limit / (pi * v_0)).asin();
+    let v_1 = v_0 * (1.0 + (pi * tau_1 / ramp).cos()) / 2.0;
+    let v_s = 0.01;
+    let hand_time = tau_1 + (v_1 - v_s) / a_limit;
+    let measured = stop.stopping_time.expect("at rest");
+    assert!(
+        (measured - hand_time).abs() <= 0.02 * hand_time,
+        "stopping time {measured} s, by hand {hand_time} s (a = {a_limit} m/s^2)"
+    );
+    // On the way the motor is at its generating limit, and the belt's
+    // deceleration is the limit's: a straight line of slope -a between 1 s
+    // after the stop and 1 s before rest.
+    let head = &r.trace.drives[0];
+    let window: Vec<usize> = (0..r.trace.time.len())
+        .filter(|&i| {
+            let t = r.trace.time[i];
+            t > at + 1.0 && t < at + measured - 1.0
+        })
+        .collect();
+    assert!(window.len() > 1000);
+    for &i in &window {
+        let torque = head.motor_torque[i];
+        assert!(
+            (torque + limit).abs() <= 1e-6 * limit,
+            "motor torque {torque} N*m at {} s, limit -{limit} N*m",
+            r.trace.time[i]
+        );
+    }
+    let (first, last) = (window[0], *window.last().unwrap());
+    let slope = (head.belt_speed[last] - head.belt_speed[first])
+        / (r.trace.time[last] - r.trace.time[first]);
+    assert!(
+        (slope + a_limit).abs() <= 0.02 * a_limit,
+        "deceleration {} m/s^2, by hand {a_limit} m/s^2",
+        -slope
+    );
+    // The ramp's largest error: after the ramp's deceleration falls back
+    // below the limit's, at tau_2 = T - tau_1, the belt starts to gain on
+    // the ramp again, so the gap is widest there.
+    let tau_2 = ramp - tau_1;
+    let gap = v_1 - a_limit * (tau_2 - tau_1) - v_0 * (1.0 + (pi * tau_2 / ramp).cos()) / 2.0;
+    let error = stop.ramp.as_ref().expect("a ramp").largest_error.value;
+    assert!(
+        (error - gap).abs() <= 0.02 * gap,
+        "largest ramp error {error} m/s, by hand {gap} m/s"
+    );
+    // At rest the limit (27.5 kN at the belt) holds the belt against the
+    // pull less the resistance: the run ends at rest, not back.
+    assert!(stop.reverse_distance < 1e-3, "{stop:?}");
+    let balance = &r.summary.energy;
+    assert!(balance.relative_residual.abs() < 1e-3, "{balance:?}");
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}

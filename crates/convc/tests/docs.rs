@@ -41,6 +41,7 @@ fn type_text(ty: FieldType) -> String {
         FieldType::DriveName => "drive name".to_string(),
         FieldType::Segments => "list of segment names".to_string(),
         FieldType::Shaft => "shaft name".to_string(),
+        FieldType::Curve => "curve name".to_string(),
     }
 }
 

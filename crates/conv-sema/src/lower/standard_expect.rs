@@ -23,6 +23,8 @@ pub(super) struct StandardContext<'a> {
     pub has_stop: bool,
     /// Whether that stop is a `stop brake` (for `stop.brake_heat`).
     pub has_brake: bool,
+    /// Whether that stop is a `stop ramp` (for `stop.ramp_error`).
+    pub has_ramp: bool,
 }
 
 impl Cx<'_> {
@@ -139,8 +141,17 @@ impl Cx<'_> {
                     );
                     return None;
                 }
+                if which == "ramp_error" && !cx.has_ramp {
+                    self.not_given(
+                        span,
+                        "`stop.ramp_error` is how far the belt strayed from a `stop ramp`'s curve, and the stop is not a ramp".into(),
+                        "stop on a ramp: `stop ramp { at = ...   curve = sine   time = ... }`",
+                    );
+                    return None;
+                }
                 match which {
                     "time" => StandardValue::StopTime,
+                    "ramp_error" => StandardValue::StopRampError,
                     "distance" => StandardValue::StopDistance,
                     "brake_heat" => StandardValue::StopBrakeHeat,
                     _ => StandardValue::StopReverseDistance,

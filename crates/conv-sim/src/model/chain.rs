@@ -111,7 +111,7 @@ impl Chain<'_> {
         // After a stop the power is off at every drive (the programme
         // drive's phase is the one timeline's): no torque, and a VFD's loop
         // integral frozen, since its converter no longer runs.
-        if t.v < self.start_delay || self.model.mode.phase.is_stop() {
+        if t.v < self.start_delay || self.model.mode.phase.is_power_off() {
             return (D::c(0.0), D::c(0.0));
         }
         if let Some((ratio, master)) = self.follows {
@@ -133,8 +133,10 @@ impl Chain<'_> {
         }
     }
 
-    /// The VFD's speed reference as a dual in time, rad/s: the start curve
-    /// scaled to the rated speed, or the rated speed behind a clutch.
+    /// The VFD's speed reference as a dual in time, rad/s: the programme's
+    /// command (the start curve, and in a ramp stop the ramp down to zero:
+    /// `Programme::speed`) scaled to the rated speed, or the rated speed
+    /// behind a clutch.
     fn vfd_reference(&self, v: &conv_model::drive::Vfd, t: D) -> D {
         if self.vfd_follows_curve {
             let target = self.programme.final_speed();
@@ -171,7 +173,9 @@ impl Chain<'_> {
     /// `w_o_dot = a_b i_r / r_d`), as a dual in time.
     fn commanded_output_accel(&self, t: D, slip: D) -> D {
         match self.mode.phase {
-            PhaseKind::Ramp => {
+            // On the start's ramp, and on a ramp stop's (where only a VFD
+            // drives, and this is what its command column shows).
+            PhaseKind::Ramp | PhaseKind::RampDown => {
                 let scale = self.mode.accel_scale / self.rho;
                 t.map(
                     scale * self.programme.accel(t.v),
@@ -417,7 +421,7 @@ impl Chain<'_> {
         // the clutch: its travel, and with it eq. 7's torque, stays where
         // the stop found it (docs/model.md, "Stops during the start").
         let held_actuator = |rate: D| -> D {
-            if self.mode.phase.is_stop() {
+            if self.mode.phase.is_power_off() {
                 zero
             } else {
                 rate
@@ -473,7 +477,7 @@ impl Chain<'_> {
                 ClutchModel::TorqueControlled { capacity } => {
                     let limit = if self.mode.phase == PhaseKind::Release {
                         self.clutch_request(t, wo, slip, load, Some(zero)).v
-                    } else if self.mode.phase.is_stop() {
+                    } else if self.mode.phase.is_power_off() {
                         self.mode.stop_clutch_torque
                     } else {
                         *capacity
@@ -530,7 +534,7 @@ impl Chain<'_> {
         };
         let (clutch_torque, limit, actuator_dot) = match &p.clutch {
             ClutchModel::TorqueControlled { capacity } => {
-                let request = if self.mode.phase.is_stop() {
+                let request = if self.mode.phase.is_power_off() {
                     D::c(self.mode.stop_clutch_torque)
                 } else if in_gear {
                     request_of(self.clutch_request(t, wo, slip, load, None))
@@ -564,7 +568,7 @@ impl Chain<'_> {
         // set by the torque the clutch draws (the inverse of its curve), its
         // state is not integrated, and it cannot give more than its maximum.
         let (motor_torque, clutch_torque, motor_dot, motor_speed, speed_loop_dot) =
-            if jm <= 0.0 && self.model.mode.phase.is_stop() {
+            if jm <= 0.0 && self.model.mode.phase.is_power_off() {
                 // With the power off such a rotor has no torque, so the clutch
                 // can pass none (whatever clamp it holds: nothing reacts it);
                 // the massless rotor turns with the input shaft. Taking its
