@@ -1036,7 +1036,7 @@ pub enum StandardValue {
     /// end of the run, J.
     StopBrakeHeat,
     /// `stop.ramp_error`: a `stop ramp`'s largest deviation of the belt's
-    /// mean speed from the ramp's speed, m/s.
+    /// speed on the programme drive's pulley from the ramp's speed, m/s.
     StopRampError,
 }
 

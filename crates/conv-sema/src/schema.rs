@@ -1640,7 +1640,7 @@ pub const STANDARD_VALUES: &[(&str, &str, &str, &str)] = &[
         "stop",
         "ramp_error",
         "m/s",
-        "a `stop ramp`'s largest deviation of the belt's mean speed from the ramp (the speed reference as a belt speed), from the stop to rest or to the end of the run",
+        "a `stop ramp`'s largest deviation of the belt's speed on the programme drive's pulley from the ramp (the speed reference as a belt speed), from the stop to rest or to the end of the run",
     ),
 ];
 /// The owners of [`STANDARD_VALUES`], in order, once each.

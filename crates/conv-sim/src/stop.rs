@@ -127,8 +127,11 @@ pub struct RampStop {
     /// belt speed at the stop (the designed run speed after the start),
     /// which the speed reference at the stop corresponds to.
     pub speed_at_start: f64,
-    /// The largest `|v_mean - v_ramp(t)|` over the stop's outputs, m/s
-    /// (`v_ramp` is 0 once the ramp is over), and when.
+    /// The largest `|v_belt - v_ramp(t)|` over the stop's outputs, m/s, of
+    /// the belt on the programme drive's pulley (the speed its loop
+    /// controls; the belt's mean also carries the elastic belt's waves and
+    /// the take-up's slow swing), `v_ramp` 0 once the ramp is over, and
+    /// when.
     pub largest_error: Peak,
 }
 
@@ -368,7 +371,7 @@ impl StopRecorder {
         }
         summary.stopping_distance = position - self.start_position;
         if let Some(ramp) = &mut summary.ramp {
-            let error = (model.mean_belt_speed(y) - ramp_speed(model, t)).abs();
+            let error = (belt_on_pulley(model, 0, y).1 - ramp_speed(model, t)).abs();
             if error > ramp.largest_error.value {
                 ramp.largest_error = Peak {
                     value: error,

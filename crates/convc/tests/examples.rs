@@ -88,6 +88,8 @@ fn the_other_examples_are_clean() {
         "examples/stops/incline-runback.conv",
         "examples/stops/power-failure-during-start.conv",
         "examples/stops/downhill-brake.conv",
+        "examples/stops/ramp-stop.conv",
+        "examples/stops/downhill-ramp-stop.conv",
     ] {
         let (errors, warnings) = codes(rel);
         assert!(

@@ -28,6 +28,8 @@ const SIMULATED: &[&str] = &[
     "examples/stops/incline-runback.conv",
     "examples/stops/power-failure-during-start.conv",
     "examples/stops/downhill-brake.conv",
+    "examples/stops/ramp-stop.conv",
+    "examples/stops/downhill-ramp-stop.conv",
 ];
 
 fn without_solver_text(text: &str) -> String {
