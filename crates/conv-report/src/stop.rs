@@ -26,6 +26,26 @@ pub struct StopSummary {
     pub holdbacks: Vec<HoldbackStop>,
     pub brake_heat: Option<f64>,
     pub peak_brake_power: Peak,
+    pub ramp: Option<RampStop>,
+}
+
+/// A `stop ramp`'s curve and the belt's largest deviation from it.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct RampStop {
+    pub curve: String,
+    pub time: Option<f64>,
+    pub speed_at_start: Option<f64>,
+    pub largest_error: Peak,
+}
+
+/// The ramp as the report keeps it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RampRow {
+    pub curve: String,
+    pub time: Option<f64>,
+    pub speed_at_start: Option<f64>,
+    pub largest_error: At,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
@@ -71,6 +91,9 @@ pub struct StopRow {
     pub brake_heat: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_brake_power: Option<At>,
+    /// A `stop ramp`'s ramp (absent for a coast or a brake).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ramp: Option<RampRow>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -136,6 +159,12 @@ pub fn stop_row(summary: &Summary) -> Option<StopRow> {
             .collect(),
         brake_heat: rounded(s.brake_heat),
         peak_brake_power: s.brake_heat.map(|_| peak(s.peak_brake_power)),
+        ramp: s.ramp.as_ref().map(|r| RampRow {
+            curve: r.curve.clone(),
+            time: rounded(r.time),
+            speed_at_start: rounded(r.speed_at_start),
+            largest_error: peak(r.largest_error),
+        }),
     })
 }
 
@@ -173,6 +202,15 @@ pub fn section(stop: &StopRow) -> Section {
         ),
         _ => "the belt on the drive pulleys did not run back".into(),
     });
+    if let Some(r) = &stop.ramp {
+        s.lines.push(format!(
+            "ramp: {} curve over {} s from {} m/s; largest deviation of the belt on the drive pulley from it {} (m/s @ s)",
+            r.curve,
+            num(r.time),
+            num(r.speed_at_start),
+            at(r.largest_error, 1.0)
+        ));
+    }
     if let Some((lo, hi)) = stop.take_up {
         s.lines.push(format!(
             "take-up carriage during the stop: min {} (m @ s), max {} (m @ s)",
