@@ -57,7 +57,7 @@ pub struct Scenario {
 /// Design limits used by the static checks and by report verdicts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Limits {
-    /// Largest allowed belt acceleration; default 0.3 m/s^2 (the industrial limit the paper quotes).
+    /// Largest allowed belt acceleration (and a `stop ramp`'s deceleration); default 0.3 m/s^2 (the industrial limit the paper quotes).
     pub max_acceleration: Val,
     /// Least allowed drive-pulley slip margin F_2 (e^(mu alpha) - 1) / (F_1 - F_2); default 1.0.
     pub min_slip_margin: Val,

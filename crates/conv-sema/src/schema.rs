@@ -1417,7 +1417,7 @@ pub static LIMITS: BlockSpec = block(
             q(&["m/s^2"]),
             Value(0.3, "0.3 m/s^2"),
             Range::POSITIVE,
-            "Largest allowed belt acceleration.",
+            "Largest allowed belt acceleration, and deceleration in a `stop ramp`.",
         ),
         field(
             "min_slip_margin",

@@ -8,6 +8,7 @@
 //! follows that value instead, so it is the one checked (a written value that
 //! disagrees with the speed step is `conv::design::a_max_mismatch`).
 //! Curve start: the classical curve's peak acceleration (`peak_accel`).
+//! A `stop ramp`: its curve's peak deceleration from the speed at the stop.
 
 use super::{accel, gear_plan, gear_step_inputs, rated_speed, rpm, secs, speed};
 use crate::curves::peak_accel_at;
@@ -18,6 +19,69 @@ use conv_units::sig;
 pub const CODE: &str = "conv::design::acceleration_limit";
 
 pub fn check(s: &Scenario) -> Vec<Diagnostic> {
+    let mut out = start_check(s);
+    out.extend(ramp_stop_check(s));
+    out
+}
+
+/// A `stop ramp`'s peak deceleration: its curve read backwards from the
+/// speed the programme commands at the stop, `peak_accel` of that curve to
+/// that speed over the ramp's time, judged against the same limit as the
+/// start (the load on the belt does not care which way it is pushed).
+fn ramp_stop_check(s: &Scenario) -> Vec<Diagnostic> {
+    let limit = s.limits.max_acceleration;
+    let Some(written) = s.stop.as_ref().and_then(|st| st.ramp.as_ref()) else {
+        return Vec::new();
+    };
+    let Ok(programme) = crate::programme::Programme::from_scenario(s) else {
+        return Vec::new();
+    };
+    let Some(ramp) = programme.stop.and_then(|st| st.ramp) else {
+        return Vec::new();
+    };
+    if !super::positive(ramp.time) {
+        return Vec::new();
+    }
+    // The command just before the ramp begins.
+    let from = programme.speed(ramp.start - 1e-9 * ramp.start.abs().max(1.0));
+    let peak = peak_accel_at(ramp.curve, from, ramp.time);
+    if peak.value <= limit.si {
+        return Vec::new();
+    }
+    let min_time = ramp.time * peak.value / limit.si;
+    vec![Diagnostic::error(
+        CODE,
+        format!(
+            "the {} ramp stop decelerates the belt at up to {}, above the {} limit",
+            ramp.curve.name(),
+            accel(peak.value),
+            accel(limit.si)
+        ),
+    )
+    .with_primary(
+        written.time.span,
+        format!("{} to stop from {}", secs(ramp.time), speed(from)),
+    )
+    .with_secondary(written.curve_span, format!("{} curve", ramp.curve.name()))
+    .with_secondary(limit.span, format!("limit {}", accel(limit.si)))
+    .with_help(format!(
+        "lengthen the ramp to at least {}, use a curve with a lower peak than the {}'s, or raise `limits.max_acceleration`",
+        secs(min_time),
+        ramp.curve.name()
+    ))
+    .with_note(format!(
+        "inputs: {} ramp from {} at the stop ({}), time {}, peak deceleration {} at {} into the ramp, limit {}",
+        ramp.curve.name(),
+        speed(from),
+        secs(ramp.start),
+        secs(ramp.time),
+        accel(peak.value),
+        secs(peak.at),
+        accel(limit.si)
+    ))]
+}
+
+fn start_check(s: &Scenario) -> Vec<Diagnostic> {
     let limit = s.limits.max_acceleration;
     let mut out = Vec::new();
     match &s.start {

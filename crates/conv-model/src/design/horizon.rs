@@ -1,6 +1,8 @@
 //! `conv::design::horizon` (warning): the simulation should run at least to
 //! the end of the start programme, or it stops before the start is over and
-//! the report judges a belt that is still accelerating.
+//! the report judges a belt that is still accelerating; and, with a `stop
+//! ramp`, at least to the ramp's end, where its speed reference reaches
+//! zero.
 
 use super::{gear_plan, secs};
 use conv_sema::scenario::{Scenario, Start};
@@ -31,6 +33,55 @@ pub fn programme_end(s: &Scenario) -> Option<(f64, Span)> {
 }
 
 pub fn check(s: &Scenario) -> Vec<Diagnostic> {
+    let mut out = ramp_stop_check(s);
+    out.extend(start_check(s));
+    out
+}
+
+/// A `stop ramp` whose speed reference reaches zero only after the run
+/// ends: the run judges a belt still being ramped down (its rest verdict
+/// fails), so say so before it runs.
+fn ramp_stop_check(s: &Scenario) -> Vec<Diagnostic> {
+    let (Some(stop), Ok(timeline)) = (s.stop.as_ref(), Timeline::of(s)) else {
+        return Vec::new();
+    };
+    let (Some(ramp), Some(written)) = (timeline.stop.and_then(|t| t.ramp), stop.ramp.as_ref())
+    else {
+        return Vec::new();
+    };
+    let until = s.simulate.until;
+    let end = ramp.end();
+    if until.si >= end - 1e-9 * end.abs().max(1.0) {
+        return Vec::new();
+    }
+    vec![Diagnostic::warning(
+        CODE,
+        format!(
+            "the simulation stops at {}, {} before the ramp stop's speed reference reaches zero at {}",
+            secs(until.si),
+            secs(end - until.si),
+            secs(end)
+        ),
+    )
+    .with_primary(until.span, format!("until = {}", secs(until.si)))
+    .with_secondary(
+        written.time.span,
+        format!("the ramp lasts {} from the stop at {}", secs(ramp.time), secs(ramp.start)),
+    )
+    .with_help(format!(
+        "run until well beyond {} (the ramp's end plus the time the belt takes to settle at rest), so that the stop's verdicts judge a belt at rest",
+        secs(end)
+    ))
+    .with_note(format!(
+        "inputs: simulate.until = {}, stop at {}, ramp time {}: the reference reaches zero at {}",
+        secs(until.si),
+        secs(ramp.start),
+        secs(ramp.time),
+        secs(end)
+    ))]
+}
+
+fn start_check(s: &Scenario) -> Vec<Diagnostic> {
     let Some((end, end_span)) = programme_end(s) else {
         return Vec::new();
     };
