@@ -14,6 +14,8 @@ use crate::text::{at, num, Section};
 pub struct StopSummary {
     pub kind: String,
     pub at: Option<f64>,
+    /// A stop on a condition: the condition as written.
+    pub condition: Option<String>,
     pub speed_at_stop: Option<f64>,
     pub rest_speed: Option<f64>,
     pub rest_time: Option<f64>,
@@ -57,6 +59,10 @@ pub struct TakeUpStop {
 pub struct StopRow {
     pub kind: String,
     pub at: Option<f64>,
+    /// A stop on a condition: the condition as written (`at` is then when
+    /// the run found it to hold); absent for a stop at a time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
     pub speed_at_stop: Option<f64>,
     pub rest_time: Option<f64>,
     pub stopping_time: Option<f64>,
@@ -105,6 +111,7 @@ pub fn stop_row(summary: &Summary) -> Option<StopRow> {
     Some(StopRow {
         kind: s.kind.clone(),
         at: rounded(s.at),
+        condition: s.condition.clone(),
         speed_at_stop: rounded(s.speed_at_stop),
         rest_time: rounded(s.rest_time),
         stopping_time: rounded(s.stopping_time),
@@ -147,12 +154,20 @@ pub fn section(stop: &StopRow) -> Section {
         title: format!("Stop ({})", stop.kind),
         ..Section::default()
     };
-    s.lines.push(format!(
-        "stop {} at {} s from a mean belt speed of {} m/s",
-        stop.kind,
-        num(stop.at),
-        num(stop.speed_at_stop)
-    ));
+    s.lines.push(match &stop.condition {
+        Some(condition) => format!(
+            "stop {} when `{condition}`: the condition held at {} s, from a mean belt speed of {} m/s",
+            stop.kind,
+            num(stop.at),
+            num(stop.speed_at_stop)
+        ),
+        None => format!(
+            "stop {} at {} s from a mean belt speed of {} m/s",
+            stop.kind,
+            num(stop.at),
+            num(stop.speed_at_stop)
+        ),
+    });
     s.lines.push(match stop.stopping_time {
         Some(t) => format!(
             "the belt came to rest at {} s: stopping time {} s, stopping distance {} m",

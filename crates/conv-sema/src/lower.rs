@@ -350,12 +350,41 @@ impl Cx<'_> {
             }
             _ => None,
         };
+        // The probes and the signals' owners come before the stop, whose
+        // condition (`when { front.speed >= 4 m/s }`) names them as an
+        // expectation does.
+        let probes = self.probes(loaded, root, belt.as_ref());
+        // Signals name drives by their block labels, so a drive that failed to
+        // lower does not make its expectations look wrong as well.
+        let drive_names: Vec<String> = of(matched, "drive")
+            .map(|(_, b)| b.first_label().unwrap_or_default())
+            .collect();
+        let owners = SignalOwners {
+            belt: belt.as_ref(),
+            drives: drive_names,
+            segments: belt
+                .as_ref()
+                .map(|b| {
+                    b.elements
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, e)| matches!(e, BeltElement::Segment(_)))
+                        .map(|(i, e)| (e.name().to_string(), i))
+                        .collect()
+                })
+                .unwrap_or_default(),
+            take_up_type: of(matched, "take_up")
+                .next()
+                .and_then(|(spec, _)| spec.type_name),
+            has_stop: of(matched, "stop").next().is_some(),
+            has_brake: of(matched, "stop").any(|(spec, _)| spec.type_name == Some("brake")),
+        };
         // The stop may be written relative to the start's end
         // (`at = end_of_start + 30 s`), so it is read once that is known;
         // the timeline then judges it (`Timeline::with_stop`) with the start.
         let stop = of(matched, "stop").next().map(|(spec, b)| {
             self.ev.in_simulate = true;
-            let stop = self.stop(spec, b);
+            let stop = self.stop(spec, b, probes.as_deref().unwrap_or(&[]), &owners);
             self.ev.in_simulate = false;
             stop
         });
@@ -404,32 +433,6 @@ impl Cx<'_> {
             None => self.limits_default(),
         };
         let drives_ok = lowered_drives;
-        let probes = self.probes(loaded, root, belt.as_ref());
-        // Signals name drives by their block labels, so a drive that failed to
-        // lower does not make its expectations look wrong as well.
-        let drive_names: Vec<String> = of(matched, "drive")
-            .map(|(_, b)| b.first_label().unwrap_or_default())
-            .collect();
-        let owners = SignalOwners {
-            belt: belt.as_ref(),
-            drives: drive_names,
-            segments: belt
-                .as_ref()
-                .map(|b| {
-                    b.elements
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, e)| matches!(e, BeltElement::Segment(_)))
-                        .map(|(i, e)| (e.name().to_string(), i))
-                        .collect()
-                })
-                .unwrap_or_default(),
-            take_up_type: of(matched, "take_up")
-                .next()
-                .and_then(|(spec, _)| spec.type_name),
-            has_stop: of(matched, "stop").next().is_some(),
-            has_brake: of(matched, "stop").any(|(spec, _)| spec.type_name == Some("brake")),
-        };
         let expectations = self.expectations(
             of(matched, "expect").map(|(_, b)| b).collect(),
             &probes,
@@ -1426,8 +1429,23 @@ impl Cx<'_> {
         }))
     }
 
-    fn stop(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Stop> {
+    fn stop(
+        &mut self,
+        spec: &'static BlockSpec,
+        b: &MBlock,
+        probes: &[Probe],
+        owners: &SignalOwners,
+    ) -> Option<Stop> {
         let f = self.read(spec, b, "stop");
+        let when_blocks = self.children(spec, b);
+        let trigger = self.trigger(
+            &f,
+            b,
+            &format!("stop {}", spec.type_name.unwrap_or("")),
+            when_blocks.first().map(|(_, w)| *w),
+            probes,
+            owners,
+        );
         let kind_span = b.labels.first().map(|l| l.span).unwrap_or(b.header_span);
         let (kind, brake) = match spec.type_name {
             Some("brake") => (
@@ -1446,9 +1464,220 @@ impl Cx<'_> {
             span: b.header_span,
             kind,
             kind_span,
-            at: f.num("at")?,
+            trigger: trigger?,
             brake,
         })
+    }
+
+    /// When an event (a stop) happens: its `at`, or its `when` block's
+    /// condition - exactly one of them (both: `conv::schema::conflict`;
+    /// neither: `conv::schema::missing_field`).
+    fn trigger(
+        &mut self,
+        f: &Fields,
+        b: &MBlock,
+        what: &str,
+        when: Option<&MBlock>,
+        probes: &[Probe],
+        owners: &SignalOwners,
+    ) -> Option<Trigger> {
+        let at_span = f.span_of("at");
+        match (at_span, when) {
+            (Some(at_span), Some(when)) => {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::SCHEMA_CONFLICT,
+                        format!("`at` and `when` both say when the {what} happens"),
+                    )
+                    .with_primary(when.header_span, "`when` here")
+                    .with_secondary(at_span, "`at` here")
+                    .with_help("keep one: `at = ...` for a time, `when { ... }` for a condition on the run (e.g. `when { front.speed >= 4 m/s }`)"),
+                );
+                None
+            }
+            (None, None) => {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::SCHEMA_MISSING_FIELD,
+                        format!("the {what} says neither `at` nor `when`"),
+                    )
+                    .with_primary(b.header_span, "no time and no condition")
+                    .with_help("give its time, `at = 30 s`, or its condition, `when { front.speed >= 4 m/s }`"),
+                );
+                None
+            }
+            (Some(_), None) => Some(Trigger::At(f.num("at")?)),
+            (None, Some(when)) => self.when_condition(when, probes, owners).map(Trigger::When),
+        }
+    }
+
+    /// A `when` block's one comparison (`front.speed >= 4 m/s`): its signal
+    /// resolved as an expectation's is (`Cx::signal`), its limit checked
+    /// against the signal's dimension as an expectation's is
+    /// (`Cx::expectation_limit`). Refused (`conv::expect::form`): no
+    /// comparison or more than one, an aggregate, `==`, a tolerance;
+    /// (`conv::expect::signal`): a signal that is no function of the state
+    /// at one place (a strand, the whole belt, an acceleration).
+    fn when_condition(
+        &mut self,
+        when: &MBlock,
+        probes: &[Probe],
+        owners: &SignalOwners,
+    ) -> Option<Condition> {
+        let form = |cx: &mut Self, span: Span, message: &str, help: &str| {
+            cx.diags.push(
+                Diagnostic::error(codes::EXPECT_FORM, message.to_string())
+                    .with_primary(span, "here")
+                    .with_help(help.to_string()),
+            );
+            None
+        };
+        let mut comparisons = Vec::new();
+        for e in &when.entries {
+            match e {
+                MEntry::Assert(file, a) => comparisons.push((*file, a)),
+                MEntry::Field(_, f) => {
+                    return form(
+                        self,
+                        f.span,
+                        "`when` holds one comparison, not fields",
+                        "write the condition as a comparison, `when { front.speed >= 4 m/s }`",
+                    )
+                }
+                MEntry::Block(inner) => {
+                    return form(
+                        self,
+                        inner.header_span,
+                        "`when` holds one comparison, not blocks",
+                        "write the condition as a comparison, `when { front.speed >= 4 m/s }`",
+                    )
+                }
+            }
+        }
+        let (file, a) = match comparisons.as_slice() {
+            [one] => *one,
+            [] => {
+                return form(
+                    self,
+                    when.header_span,
+                    "`when` holds no comparison",
+                    "write the condition, e.g. `when { front.speed >= 4 m/s }`",
+                )
+            }
+            [_, second, ..] => {
+                return form(
+                    self,
+                    second.1.span,
+                    "`when` holds one comparison; this is a second",
+                    "an event has one condition: keep one comparison",
+                )
+            }
+        };
+        let Some(path) = a.lhs.dotted().filter(|p| p.len() == 2) else {
+            return form(
+                self,
+                a.lhs.span,
+                "a condition compares a signal's present value, `OWNER.QUANTITY`, without an aggregate",
+                "write e.g. `front.speed >= 4 m/s` (a probe's speed, position or tension, or a drive's belt_speed or output_speed)",
+            );
+        };
+        if a.compare == conv_syntax::ast::Compare::Eq {
+            return form(
+                self,
+                a.compare_span,
+                "a condition is a crossing in one direction: `>=`, `>`, `<=` or `<`, not `==`",
+                "write `>=` for the signal rising to the limit, `<=` for it falling to it",
+            );
+        }
+        if let Some(t) = &a.tolerance {
+            return form(
+                self,
+                t.span,
+                "a condition has no tolerance: the event happens where the signal crosses the limit",
+                "remove the `+- ...`",
+            );
+        }
+        let (owner, quantity) = (path[0], path[1]);
+        let (signal, unit) = self.signal(owner, quantity, a.lhs.span, probes, owners)?;
+        let watched = match signal {
+            Signal::Probe { probe, quantity: q }
+                if schema::CONDITION_PROBE_QUANTITIES.contains(&quantity.name.as_str()) =>
+            {
+                Some(ConditionSignal::Probe { probe, quantity: q })
+            }
+            Signal::Drive { drive, quantity: q }
+                if schema::CONDITION_DRIVE_QUANTITIES.contains(&quantity.name.as_str()) =>
+            {
+                Some(ConditionSignal::Drive { drive, quantity: q })
+            }
+            _ => None,
+        };
+        let Some(watched) = watched else {
+            let mut allowed: Vec<String> = schema::CONDITION_PROBE_QUANTITIES
+                .iter()
+                .map(|q| format!("PROBE.{q}"))
+                .collect();
+            allowed.extend(
+                schema::CONDITION_DRIVE_QUANTITIES
+                    .iter()
+                    .map(|q| format!("DRIVE.{q}")),
+            );
+            self.diags.push(
+                Diagnostic::error(
+                    codes::EXPECT_SIGNAL,
+                    format!(
+                        "`{}.{}` cannot trigger an event",
+                        owner.name, quantity.name
+                    ),
+                )
+                .with_primary(a.lhs.span, "not a condition's signal")
+                .with_help(format!(
+                    "a condition watches one place's state, which the solver's root finding locates: {}",
+                    allowed.join(", ")
+                )),
+            );
+            return None;
+        };
+        let name = format!("{}.{}", owner.name, quantity.name);
+        let e = self.expectation_limit(file, a, Aggregate::Value, signal, unit, &name)?;
+        let condition = Condition {
+            span: a.span,
+            text: e.text,
+            signal: watched,
+            compare: a.compare,
+            value: e.value,
+        };
+        // A belt place's speed and position are 0 at the run's start, the
+        // belt at rest: a condition that holds there would fire at t = 0,
+        // where there is no motion to stop (the timeline refuses a stop
+        // at t = 0 for the same reason).
+        let at_rest = match watched {
+            ConditionSignal::Probe { quantity, .. } => quantity != ProbeQuantity::Tension,
+            ConditionSignal::Drive { .. } => true,
+        };
+        let limit = condition.value.si;
+        let holds_at_rest = match condition.compare {
+            conv_syntax::ast::Compare::Ge => limit <= 0.0,
+            conv_syntax::ast::Compare::Gt => limit < 0.0,
+            conv_syntax::ast::Compare::Le => limit >= 0.0,
+            conv_syntax::ast::Compare::Lt => limit > 0.0,
+            conv_syntax::ast::Compare::Eq => false,
+        };
+        if at_rest && holds_at_rest {
+            self.diags.push(
+                Diagnostic::error(
+                    codes::DESIGN_PROGRAMME,
+                    format!(
+                        "the condition `{}` holds at the run's start, with the belt at rest",
+                        condition.text
+                    ),
+                )
+                .with_primary(a.span, format!("`{name}` is 0 at rest"))
+                .with_help("a condition fires when the signal crosses the limit in the written direction: during the start a speed rises (`front.speed >= 4 m/s`); a falling condition (`<=`) needs a limit below 0, or a signal that starts above it"),
+            );
+            return None;
+        }
+        Some(condition)
     }
 
     /// A `trip` block: the drive's name as written (with its span) and the
@@ -1559,9 +1788,11 @@ impl Cx<'_> {
             // The trip must come before every later end of the motors'
             // torque: the stop (every motor off) and the run's end.
             let ends = [
-                stop.map(|stop| {
+                // A stop on a condition has no time yet: whether the trip
+                // comes before it is judged by the run (a verdict).
+                stop.and_then(Stop::at).map(|at| {
                     (
-                        &stop.at,
+                        at,
                         "the stop",
                         "the stop turns every motor off here",
                         "trip the drive before the stop, or leave the trip out: at the stop every motor is off anyway",
@@ -1825,7 +2056,6 @@ impl Cx<'_> {
         probes: &[Probe],
         owners: &SignalOwners,
     ) -> Option<Expectation> {
-        let drives = &owners.drives;
         let form = |cx: &mut Self, span: Span| {
             cx.diags.push(
                 Diagnostic::error(codes::EXPECT_FORM, "an expectation starts with `max`, `min`, `max_abs` or `final` of a signal")
@@ -1864,12 +2094,30 @@ impl Cx<'_> {
             return form(self, args[0].span);
         }
         let (owner, quantity) = (path[0], path[1]);
+        let (signal, unit) = self.signal(owner, quantity, args[0].span, probes, owners)?;
+        let name = format!("{}.{}", owner.name, quantity.name);
+        self.expectation_limit(file, a, aggregate, signal, unit, &name)
+    }
+
+    /// The recorded signal `OWNER.QUANTITY` (written at `span`) and its SI
+    /// unit: the one resolution of a signal's name, which expectations and
+    /// events' conditions share. Unknown owners and quantities are
+    /// `conv::expect::signal` with suggestions.
+    fn signal(
+        &mut self,
+        owner: &conv_syntax::ast::Ident,
+        quantity: &conv_syntax::ast::Ident,
+        span: Span,
+        probes: &[Probe],
+        owners: &SignalOwners,
+    ) -> Option<(Signal, &'static str)> {
+        let drives = &owners.drives;
         let probe_names: Vec<&str> = probes.iter().map(|p| p.name.as_str()).collect();
         let drive_names: Vec<&str> = drives.iter().map(String::as_str).collect();
         let pick = |list: &[(&'static str, &'static str)], q: &str| {
             list.iter().find(|(n, _)| *n == q).copied()
         };
-        let (signal, unit) = if let Some(i) = probes.iter().position(|p| p.name == owner.name) {
+        let resolved = if let Some(i) = probes.iter().position(|p| p.name == owner.name) {
             let Some((_, unit)) = pick(schema::PROBE_QUANTITIES, &quantity.name) else {
                 return self.unknown_quantity(quantity, schema::PROBE_QUANTITIES);
             };
@@ -1895,7 +2143,7 @@ impl Cx<'_> {
                         codes::EXPECT_SIGNAL,
                         format!("`take_up.{}` is recorded for a gravity or winch take-up only", quantity.name),
                     )
-                    .with_primary(args[0].span, "not recorded")
+                    .with_primary(span, "not recorded")
                     .with_help("a fixed take-up does not move; judge the belt tension at it with a probe instead"),
                 );
                 return None;
@@ -1949,8 +2197,7 @@ impl Cx<'_> {
             );
             return None;
         };
-        let name = format!("{}.{}", owner.name, quantity.name);
-        self.expectation_limit(file, a, aggregate, signal, unit, &name)
+        Some(resolved)
     }
 
     /// A standard verdict's value compared without an aggregate

@@ -856,10 +856,110 @@ pub struct Stop {
     pub kind: StopKind,
     /// The span of the stop's type label (`coast`).
     pub kind_span: Span,
-    /// When the stop begins, s from the run's start (t = 0).
-    pub at: Val,
+    /// When the stop begins: at a time (`at`), or when a condition on the
+    /// run's state first holds (`when { ... }`).
+    pub trigger: Trigger,
     /// The brake of a `stop brake`; `None` for a coast.
     pub brake: Option<Brake>,
+}
+
+impl Stop {
+    /// The stop's time when it is written as one (`at`); `None` for a stop
+    /// on a condition, whose time only the run finds.
+    pub fn at(&self) -> Option<&Val> {
+        self.trigger.at()
+    }
+
+    /// This stop written at `t` (s), the time the run found its condition
+    /// to hold: what the run's timeline is planned with, so that a stop on
+    /// a condition happens exactly as a stop written `at = t` would (the
+    /// time's span is the condition's).
+    pub fn fired_at(&self, t: f64) -> Stop {
+        let span = match &self.trigger {
+            Trigger::At(at) => at.span,
+            Trigger::When(c) => c.span,
+        };
+        Stop {
+            trigger: Trigger::At(Val::new(t, span)),
+            ..self.clone()
+        }
+    }
+}
+
+/// How a programme event (a stop) is triggered: at a time, or on a
+/// condition. The event itself is the same either way: the simulator finds
+/// a condition's time by root finding and then runs the event as written at
+/// that time (docs/model.md, "Events on a condition").
+#[derive(Clone, Debug, PartialEq)]
+pub enum Trigger {
+    /// `at = 30 s`: s from the run's start (t = 0).
+    At(Val),
+    /// `when { front.speed >= 4 m/s }`.
+    When(Condition),
+}
+
+impl Trigger {
+    /// The time, when the trigger is one.
+    pub fn at(&self) -> Option<&Val> {
+        match self {
+            Trigger::At(at) => Some(at),
+            Trigger::When(_) => None,
+        }
+    }
+
+    /// The condition, when the trigger is one.
+    pub fn condition(&self) -> Option<&Condition> {
+        match self {
+            Trigger::At(_) => None,
+            Trigger::When(c) => Some(c),
+        }
+    }
+}
+
+/// `front.speed >= 4 m/s`: a comparison of one signal's present value
+/// with a limit, written like an expectation without an aggregate. It holds
+/// from the first time the signal crosses the limit in the written
+/// direction (`>=`, `>`: rising to it; `<=`, `<`: falling to it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Condition {
+    /// The comparison.
+    pub span: Span,
+    /// Its text as written (spaces collapsed), for reports.
+    pub text: String,
+    pub signal: ConditionSignal,
+    /// `<=`, `<`, `>=` or `>` (the lowering refuses `==`).
+    pub compare: conv_syntax::ast::Compare,
+    /// The limit, SI.
+    pub value: Val,
+}
+
+impl Condition {
+    /// True when the condition is written as a rise to the limit (`>=`,
+    /// `>`), false for a fall to it (`<=`, `<`).
+    pub fn rising(&self) -> bool {
+        matches!(
+            self.compare,
+            conv_syntax::ast::Compare::Ge | conv_syntax::ast::Compare::Gt
+        )
+    }
+}
+
+/// The signals a condition can watch: a function of the state the solver
+/// integrates, so that its crossing is a root the solver locates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConditionSignal {
+    /// `PROBE.speed`, `PROBE.position`, `PROBE.tension` (no acceleration or
+    /// jerk: they are not functions of the state alone).
+    Probe {
+        probe: usize,
+        quantity: ProbeQuantity,
+    },
+    /// `DRIVE.belt_speed`, `DRIVE.output_speed` of drive `drive` (index into
+    /// `Scenario::drives`).
+    Drive {
+        drive: usize,
+        quantity: DriveQuantity,
+    },
 }
 
 /// The brake of a `stop brake` on a shaft of the programme drive.

@@ -1235,11 +1235,11 @@ pub static STOP_COAST: BlockSpec = block(
     &[field(
         "at",
         q(&["s"]),
-        Required,
+        Optional,
         Range::ANY,
-        "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there).",
+        "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there). Exactly one of `at` and a `when` block.",
     )],
-    &[],
+    &[&WHEN],
     "A coast stop (after the start, or during it: a power failure): at `at` every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
 );
 
@@ -1251,9 +1251,9 @@ pub static STOP_BRAKE: BlockSpec = block(
         field(
             "at",
             q(&["s"]),
-            Required,
+            Optional,
             Range::ANY,
-            "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there).",
+            "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there). Exactly one of `at` and a `when` block.",
         ),
         field(
             "on",
@@ -1284,9 +1284,23 @@ pub static STOP_BRAKE: BlockSpec = block(
             "The brake torque rises linearly from zero to full over this time; 0 s: at once.",
         ),
     ],
-    &[],
+    &[&WHEN],
     "A braked stop after the start (an emergency stop): at `at` every drive's motor torque falls to zero, and after `delay` a brake on a shaft of the programme drive (`on`) applies its torque, rising over `ramp`. It is a Coulomb brake: sliding, it passes its torque against the rotation, and once the shaft has stopped it holds it at rest as long as the torque holding needs is within its torque, slipping again beyond. The brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
 );
+
+/// The condition of an event (`stop coast { when { front.speed >= 4 m/s } }`):
+/// one comparison, written like an expectation without an aggregate.
+pub static WHEN: BlockSpec = BlockSpec {
+    kind: "when",
+    type_name: None,
+    label: LabelRule::None,
+    fields: &[],
+    children: &[],
+    repeated: false,
+    required: false,
+    assertions: true,
+    doc: "The event's condition instead of its time `at`: one comparison of a signal's present value with a limit, `front.speed >= 4 m/s` (PROBE.speed|position|tension, DRIVE.belt_speed|output_speed; `>=`, `>`, `<=` or `<`). The event happens the first time the signal crosses the limit in the written direction.",
+};
 
 /// A drive trip: one drive of several loses its torque with a time constant
 /// while the others go on (docs/language.md, "`trip`").
@@ -1532,6 +1546,13 @@ pub const PROBE_QUANTITIES: &[(&str, &str)] = &[
     ("tension", "N"),
     ("position", "m"),
 ];
+/// The probe quantities an event's condition (`when { ... }`) can watch:
+/// functions of the solver's state, whose crossing of a limit is a root the
+/// solver locates (an acceleration or jerk is not one).
+pub const CONDITION_PROBE_QUANTITIES: &[&str] = &["speed", "position", "tension"];
+/// The drive quantities an event's condition can watch (states of the
+/// drive's chain).
+pub const CONDITION_DRIVE_QUANTITIES: &[&str] = &["belt_speed", "output_speed"];
 /// Quantities of the take-up (`take_up.q`; a gravity or winch take-up only).
 pub const TAKE_UP_QUANTITIES: &[(&str, &str)] = &[("position", "m"), ("stop_force", "N")];
 /// The values of the standard verdicts an expectation compares without an

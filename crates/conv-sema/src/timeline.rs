@@ -26,7 +26,9 @@
 //! more than the gearbox has: the AMT upshifts one gear at a time.
 
 use crate::codes;
-use crate::scenario::{CurveKind, Drive, DriveLocation, ShiftTiming, Start, Stop, StopKind, Val};
+use crate::scenario::{
+    CurveKind, Drive, DriveLocation, ShiftTiming, Start, Stop, StopKind, Trigger, Val,
+};
 use conv_syntax::Diagnostic;
 use conv_units::sig;
 
@@ -220,6 +222,14 @@ pub struct Timeline {
     /// speeds the command and the VFD's reference are scaled by), of which
     /// [`steps_begun`](Self::steps_begun) are the ones that began.
     pub interrupted_at: Option<f64>,
+    /// A stop on a condition (`stop coast { when { ... } }`) whose time the
+    /// run has not found yet: its kind. The timeline is then planned as if
+    /// the stop might never come - every step may begin, and the run lasts
+    /// to `simulate.until` - which is what the design checks judge (every
+    /// step that may begin); once the condition holds at `t`, the run's
+    /// timeline is [`with_stop_at`](Self::with_stop_at) that time, the very
+    /// timeline a stop written `at = t` has.
+    pub pending_stop: Option<StopKind>,
 }
 
 /// The stop on the timeline: its kind and when it begins.
@@ -276,15 +286,34 @@ impl Timeline {
     /// shift phase, no clutch command of the TCU), and
     /// [`interrupted_at`](Self::interrupted_at) records the cut, which the
     /// design checks, the verdicts and the reports read.
-    pub fn with_stop(mut self, stop: Option<&Stop>) -> Result<Timeline, Vec<Diagnostic>> {
+    ///
+    /// A stop on a condition has no time yet: the timeline keeps the whole
+    /// start and records the stop as [`pending_stop`](Self::pending_stop).
+    pub fn with_stop(self, stop: Option<&Stop>) -> Result<Timeline, Vec<Diagnostic>> {
         let Some(stop) = stop else {
             return Ok(self);
         };
-        let problems = stop_problems(stop);
+        match &stop.trigger {
+            Trigger::At(at) => self.with_stop_at(stop, at),
+            Trigger::When(_) => Ok(Timeline {
+                pending_stop: Some(stop.kind),
+                ..self
+            }),
+        }
+    }
+
+    /// This start's timeline with `stop` at `at`: its written time, or the
+    /// time the run found its condition to hold (`at`'s span is then the
+    /// condition's). One path for both, so that a stop on a condition
+    /// happens exactly as a stop written at that time.
+    pub fn with_stop_at(mut self, stop: &Stop, at: &Val) -> Result<Timeline, Vec<Diagnostic>> {
+        let problems = stop_problems(stop, at);
         if !problems.is_empty() {
             return Err(problems);
         }
-        let at = stop.at.si;
+        self.pending_stop = None;
+        let at_val = at;
+        let at = at.si;
         if at < self.end_of_start {
             self.phases.retain(|p| p.start < at);
             if let Some(last) = self.phases.last_mut() {
@@ -294,11 +323,11 @@ impl Timeline {
         }
         self.stop = Some(TimedStop {
             kind: stop.kind,
-            at: stop.at.si,
+            at: at_val.si,
             brake: stop.brake.as_ref().map(|b| TimedBrake {
                 on: b.on,
                 torque: b.torque.si,
-                start: stop.at.si + b.delay.si.max(0.0),
+                start: at_val.si + b.delay.si.max(0.0),
                 ramp: b.ramp.si.max(0.0),
             }),
         });
@@ -380,6 +409,7 @@ impl Timeline {
             end_of_start,
             stop: None,
             interrupted_at: None,
+            pending_stop: None,
         })
     }
 
@@ -609,16 +639,17 @@ fn begun_step_count(phases: &[TimedPhase], step_count: usize, cut: Option<f64>) 
 /// start (t = 0). At t = 0 there is no start to cut and no motion to stop;
 /// before it, time would run backwards. Any later time is a stop: after the
 /// start, or during it (a power failure on a ramp or in a shift).
-fn stop_problems(stop: &Stop) -> Vec<Diagnostic> {
+fn stop_problems(stop: &Stop, at: &Val) -> Vec<Diagnostic> {
     let code = codes::DESIGN_PROGRAMME;
-    let at = stop.at.si;
+    let span = at.span;
+    let at = at.si;
     let what = format!("stop {}", stop.kind.name());
     if !positive(at) {
         return vec![Diagnostic::error(
             code,
             format!("the {what} is at {}; it must be after the run starts (t = 0)", secs(at)),
         )
-        .with_primary(stop.at.span, format!("at = {}", secs(at)))
+        .with_primary(span, format!("at = {}", secs(at)))
         .with_secondary(stop.kind_span, "this stop")
         .with_help("`at` counts from the run's start (t = 0): write a time after it, during the start (`at = 12 s`, a power failure on the ramp) or after it (`at = end_of_start + 10 s`)")
         .with_note(format!("inputs: stop at {}", secs(at)))];
@@ -629,23 +660,27 @@ fn stop_problems(stop: &Stop) -> Vec<Diagnostic> {
 /// The stop of a programme when it begins at or after the run's end
 /// `until` (`simulate.until`): the run would end before the stop, which
 /// would then be silently ignored.
+/// A stop on a condition has no time to judge here: one that never holds
+/// within the run fails the run instead (docs/model.md, "Events on a
+/// condition").
 pub fn stop_beyond_run(stop: &Stop, until: &Val) -> Option<Diagnostic> {
-    (stop.at.si >= until.si).then(|| {
+    let at = stop.at()?;
+    (at.si >= until.si).then(|| {
         Diagnostic::error(
             codes::DESIGN_PROGRAMME,
             format!(
                 "the stop {} at {} is not before the run ends at {}",
                 stop.kind.name(),
-                secs(stop.at.si),
+                secs(at.si),
                 secs(until.si)
             ),
         )
-        .with_primary(stop.at.span, format!("at = {}", secs(stop.at.si)))
+        .with_primary(at.span, format!("at = {}", secs(at.si)))
         .with_secondary(until.span, format!("until = {}", secs(until.si)))
         .with_help("end the run well after the stop: the run ends when the belt is at rest, so `until` is only its limit (e.g. `until = end_of_start + 120 s`)")
         .with_note(format!(
             "inputs: stop at {}, until = {}",
-            secs(stop.at.si),
+            secs(at.si),
             secs(until.si)
         ))
     })

@@ -7,6 +7,7 @@
 
 pub mod brake;
 pub mod codes;
+pub mod condition;
 mod dual;
 pub mod element_law;
 pub mod holdback;

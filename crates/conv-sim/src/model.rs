@@ -370,6 +370,9 @@ pub struct Model {
     /// its motor torque falls with the trip's time constant
     /// (`Chain::motor_torque`).
     pub trips: Vec<Option<conv_sema::scenario::Trip>>,
+    /// A stop on a condition (`when { ... }`): what its root watches
+    /// (`condition.rs`); armed until the programme has its stop.
+    pub stop_condition: Option<crate::condition::StopCondition>,
     pub ring: Ring,
     pub layout: Layout,
     pub programme: Programme,
@@ -746,6 +749,7 @@ impl Model {
             share,
             scenario_drives,
             trips,
+            stop_condition: None,
             grip,
             total_resistance: ring.total_resistance(),
             total_gravity: gravity.iter().sum(),
@@ -805,6 +809,7 @@ impl Model {
         model.lower = lower;
         model.ydot_buf = vec![0.0; model.layout.len];
         model.jf_buf = vec![0.0; model.layout.len];
+        model.stop_condition = crate::condition::of(s, &model)?;
         Ok(model)
     }
 
@@ -941,6 +946,12 @@ impl Model {
     /// Where the brake's root is: after the holdbacks' (`brake.rs`).
     pub fn brake_root(&self) -> usize {
         self.holdback_root(0) + self.drive_count()
+    }
+
+    /// Where the stop's condition root is: after the brake's, so that the
+    /// indices of the others do not move (`condition.rs`).
+    pub fn condition_root(&self) -> usize {
+        self.brake_root() + 1
     }
 
     /// The speed of the shaft a `stop brake`'s brake is on, rad/s (0
@@ -1582,7 +1593,7 @@ impl OdeSystem for Model {
     }
 
     fn num_roots(&self) -> usize {
-        self.brake_root() + 1
+        self.condition_root() + 1
     }
 
     /// Per drive: the clutch's lock-up (the slip reaching zero in its
@@ -1665,6 +1676,7 @@ impl OdeSystem for Model {
             g[self.holdback_root(k)] = self.holdback_root_value(k, t, y);
         }
         g[self.brake_root()] = self.brake_root_value(t, y);
+        g[self.condition_root()] = crate::condition::root(self, y);
         Ok(())
     }
 }

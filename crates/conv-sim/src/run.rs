@@ -24,7 +24,10 @@ const MAX_BDF_ORDER: i32 = 2;
 pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<SimResult, SimError> {
     let started = Instant::now();
     let mut model = Model::new(scenario)?;
-    let phases: Vec<Phase> = model.programme.phases.clone();
+    // The phases to run: the planned programme's, and once a stop's
+    // condition has held, the programme planned with the stop at that time
+    // (`condition.rs`).
+    let mut phases: Vec<Phase> = model.programme.phases.clone();
     let dt = scenario.simulate.output_every.si;
     if dt <= 0.0 {
         return Err(SimError::Invalid(
@@ -112,7 +115,14 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     let mut holdback_locked_at: Option<f64> = None;
     // When the brake last stuck, while it stays stuck.
     let mut brake_locked_at: Option<f64> = None;
-    'phases: for (index, phase) in phases.iter().enumerate() {
+    // A stop on a condition: the scenario with the stop at the time the
+    // condition held, once it has (`Stop::fired_at`). From then on the run,
+    // its verdicts and its summary read this scenario, whose timeline is the
+    // one a stop written at that time has: the run-time timeline.
+    let mut fired_scenario: Option<Scenario> = None;
+    let mut index = 0;
+    'phases: while index < phases.len() {
+        let phase = &phases[index].clone();
         let fail = |source| SimError::Solver {
             t: phase.start,
             phase: phase.kind.name(),
@@ -215,6 +225,19 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                     let model = solver.system_mut();
                     // The state at the root, before any event changes it.
                     recorder.record_event_instant(t, &y, model, EventSide::AtRoot)?;
+                    // The stop's condition holding (`condition.rs`): the
+                    // timeline is planned with the stop at `t`, and the
+                    // phase loop below enters the stop's phase there as it
+                    // enters a stop written at that time.
+                    let condition_fired =
+                        roots[model.condition_root()] < 0 && model.programme.stop.is_none();
+                    if condition_fired {
+                        let mut fired = scenario.clone();
+                        fired.stop = fired.stop.map(|stop| stop.fired_at(t));
+                        model.programme = conv_model::programme::Programme::from_scenario(&fired)
+                            .map_err(|e| SimError::Invalid(e.to_string()))?;
+                        fired_scenario = Some(fired);
+                    }
                     let mut pulley_roots_found = false;
                     for k in 0..model.drive_count() {
                         let r = model.drive_roots(k);
@@ -400,8 +423,21 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         }
                         restart(&mut solver, &mut stats, t, &y, phase.end).map_err(fail)?;
                     }
+                    if condition_fired {
+                        break;
+                    }
                 }
             }
+        }
+        index += 1;
+        // A condition that held in this phase ended it there: the phases
+        // from here on are the fired programme's, the next its stop's.
+        if fired_scenario.is_some() && !phases.iter().any(|p| p.kind.is_stop()) {
+            phases = solver.system().programme.phases.clone();
+            index = phases
+                .iter()
+                .position(|p| p.kind.is_stop())
+                .unwrap_or(phases.len());
         }
     }
     stats.add(solver.stats());
@@ -418,6 +454,19 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         at_rest = holdback_locked_at.or(brake_locked_at);
     }
     stats.wall_time_s = started.elapsed().as_secs_f64();
+    // The stop's condition, as written, and when it held (`condition.rs`).
+    let condition = scenario
+        .stop
+        .as_ref()
+        .and_then(|stop| stop.trigger.condition());
+    let condition_fired_at = fired_scenario
+        .as_ref()
+        .and_then(|s| s.stop.as_ref())
+        .and_then(|stop| stop.at())
+        .map(|at| at.si);
+    // Everything after the run reads the run-time timeline: a stop on a
+    // condition that held is the stop written at its time.
+    let scenario = fired_scenario.as_ref().unwrap_or(scenario);
     let stored_change = model.stored_energy(&y_end) - stored_start;
     let (trace, mut summary) = recorder.finish(
         scenario,
@@ -429,6 +478,9 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         stats,
     );
     summary.stop = stop_recorder.finish(at_rest);
+    if let (Some(stop), Some(condition)) = (summary.stop.as_mut(), condition) {
+        stop.condition = Some(condition.text.clone());
+    }
     let standard_values =
         |value| crate::standard::standard_value(value, scenario, &model, &trace, &summary);
     let mut verdicts = verdict::evaluate_with(scenario, &trace, &standard_values);
@@ -444,6 +496,13 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     ));
     verdict::fill_units(&mut verdicts, &trace);
     verdicts.extend(crate::stop::verdicts(&model, summary.stop.as_ref()));
+    if let Some(condition) = condition {
+        verdicts.push(crate::condition::verdict(
+            condition,
+            condition_fired_at,
+            model.programme.until,
+        ));
+    }
     summary.verdicts = verdicts.clone();
     Ok(SimResult {
         trace,

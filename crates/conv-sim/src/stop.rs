@@ -38,8 +38,14 @@ pub fn stays_at_rest(model: &Model) -> bool {
 pub struct StopSummary {
     /// `coast`.
     pub kind: &'static str,
-    /// When the stop began, s.
+    /// When the stop began, s: its written `at`, or for a stop on a
+    /// condition the time the run found the condition to hold.
     pub at: f64,
+    /// The condition of a stop on a condition, as written
+    /// (`front.speed >= 4 m/s`); `None` (and absent from summary.json)
+    /// for a stop at a time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
     /// The belt's mean speed when it began, m/s.
     pub speed_at_stop: f64,
     /// The rest speed `v_s` below which the belt counts as at rest, m/s.
@@ -178,6 +184,7 @@ impl StopRecorder {
             StopSummary {
                 kind: stop.kind.name(),
                 at: stop.at,
+                condition: None,
                 speed_at_stop: model.mean_belt_speed(y),
                 rest_speed: model.rest_speed(),
                 rest_time: None,
