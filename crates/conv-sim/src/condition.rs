@@ -155,3 +155,34 @@ pub fn verdict(condition: &Condition, fired_at: Option<f64>, until: f64) -> Verd
     v.unit = "1";
     v
 }
+
+/// The verdicts of the trips beside a stop on a condition: each trip comes
+/// before the stop. A timed stop's trips are refused before the run when
+/// they are not before it (`lower::attach_trips`); a condition's time is
+/// only known now, and a trip after it never happened (every motor is off
+/// from the stop), which must not pass unsaid.
+pub fn trip_verdicts(s: &Scenario, fired_at: Option<f64>) -> Vec<Verdict> {
+    let Some(stop_at) = fired_at else {
+        return Vec::new();
+    };
+    s.drives
+        .iter()
+        .filter_map(|d| Some((d, d.trip.as_ref()?)))
+        .map(|(d, trip)| {
+            let mut v = Verdict::at_most(
+                format!(
+                    "the trip of `{}` at {} s comes before the stop at {} s (after it, every motor is already off)",
+                    d.name,
+                    conv_units::sig(trip.at.si, 4),
+                    conv_units::sig(stop_at, 4)
+                ),
+                format!("{}.trip", d.name),
+                trip.at.si,
+                trip.at.si,
+                stop_at,
+            );
+            v.unit = "s";
+            v
+        })
+        .collect()
+}

@@ -502,6 +502,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
             condition_fired_at,
             model.programme.until,
         ));
+        verdicts.extend(crate::condition::trip_verdicts(scenario, condition_fired_at));
     }
     summary.verdicts = verdicts.clone();
     Ok(SimResult {

@@ -721,3 +721,141 @@ fn a_power_failure_in_a_shifts_neutral_leaves_the_belt_to_coast_without_the_gear
         assert!(v.passed, "{v:?}");
     }
 }
+
+/// The moving mass of tests/scenarios/coast-rigid-level.conv, kg: belt,
+/// tail pulley, the belt on the drive pulley and the drive's shafts
+/// reflected to the belt (as derived in the coast-down test above).
+fn rigid_level_moving_mass() -> f64 {
+    let (speed, radius) = (4.0, 0.5);
+    let reducer_ratio = RATED_SPEED * radius / speed;
+    let reflected = 2.0 * (reducer_ratio / radius).powi(2) + (20.0 + 50.0) / (radius * radius);
+    3000.0 + 3000.0 + 300.0 + 0.01 * 3000.0 / 3.0 + reflected
+}
+
+/// The value of `series` at `t`, linearly interpolated between outputs.
+fn at_time(time: &[f64], series: &[f64], t: f64) -> f64 {
+    let i = time.partition_point(|&x| x <= t).clamp(1, time.len() - 1);
+    let (t0, t1) = (time[i - 1], time[i]);
+    series[i - 1] + (series[i] - series[i - 1]) * (t - t0) / (t1 - t0)
+}
+
+#[test]
+fn a_stop_on_a_speed_condition_fires_where_the_curve_reaches_it_and_coasts_in_the_hand_time() {
+    // The rigid level belt of the coast-down test, its 8 s triangular start
+    // cut by a power failure when the belt at `front` reaches 1 m/s.
+    let s = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[(
+            "stop coast { at = end_of_start + 2 s }",
+            "stop coast { when { front.speed >= 1 m/s } }\nprobe front = carry.unit[1]",
+        )],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop summary");
+    // By hand: the triangular curve is v = 2 v_b (t / T)^2 up to T / 2, so
+    // it reaches 1 m/s at t = T / sqrt(2 v_b / 1 m/s) = 8 s / sqrt(8) =
+    // 2.828 s; the VFD runs the rigid belt within a per cent of its curve.
+    let hand_fire = 8.0 / 8f64.sqrt();
+    assert!(
+        (stop.at - hand_fire).abs() <= 0.01 * hand_fire,
+        "the condition held at {} s, the curve reaches 1 m/s at {hand_fire} s",
+        stop.at
+    );
+    assert_eq!(stop.condition.as_deref(), Some("front.speed >= 1 m/s"));
+    // The root is where the probe's recorded speed crosses 1 m/s (to the
+    // solver's tolerance and the interpolation between 10 ms outputs).
+    let front = &r.trace.probes[0];
+    let crossing = at_time(&r.trace.time, &front.speed, stop.at);
+    assert!((crossing - 1.0).abs() <= 1e-3, "probe speed {crossing} m/s at the root");
+    let before = r.trace.time.partition_point(|&t| t < stop.at) - 1;
+    assert!(front.speed[before] < 1.0, "{}", front.speed[before]);
+    // The coast-down from 1 m/s: M v' = -F_r tanh(v / v_s) to the rest
+    // speed, (M / F_r) (v_0 - v_s (ln 2 + ln sinh 1)), within 2 %.
+    let (moving_mass, resistance, v_s) = (rigid_level_moving_mass(), 2000.0, 0.01f64);
+    let hand = moving_mass / resistance * (1.0 - v_s * (2f64.ln() + 1f64.sinh().ln()));
+    let measured = stop.stopping_time.expect("the belt came to rest");
+    eprintln!(
+        "condition held at {} s (hand {hand_fire} s); stopping time {measured} s (hand {hand} s)",
+        stop.at
+    );
+    assert!(
+        (measured - hand).abs() <= 0.02 * hand,
+        "stopping time {measured} s, by hand {hand} s (M = {moving_mass} kg)"
+    );
+    // No motor torque after it; energy balance and (the run would fail
+    // otherwise) the second law hold through the event.
+    let head = &r.trace.drives[0];
+    for (t, torque) in r.trace.time.iter().zip(&head.motor_torque) {
+        if *t > stop.at + 1e-9 {
+            assert_eq!(*torque, 0.0, "motor torque {torque} N*m at {t} s");
+        }
+    }
+    let balance = &r.summary.energy;
+    assert!(
+        balance.relative_residual.abs() < 1e-3,
+        "energy balance {balance:?}"
+    );
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+    assert!(r.verdicts.iter().any(|v| v.series == "stop.condition"));
+    // The run's timeline is the one of a stop at that time: the start's
+    // end is not judged (the stop cut it).
+    let start = r
+        .verdicts
+        .iter()
+        .find(|v| v.text.starts_with("the start completes"))
+        .expect("the start verdict");
+    assert!(start.not_applicable.is_some(), "{start:?}");
+
+    // One path: the same stop written at the time the condition held
+    // stops the belt the same way (the solver's histories differ only by
+    // where each integration was restarted).
+    let timed = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[(
+            "stop coast { at = end_of_start + 2 s }",
+            &format!("stop coast {{ at = {:.17} s }}\nprobe front = carry.unit[1]", stop.at),
+        )],
+    );
+    let rt = conv_sim::simulate(&timed, &mut |_| {}).expect("runs");
+    let timed_stop = rt.summary.stop.as_ref().expect("a stop summary");
+    assert!((timed_stop.at - stop.at).abs() < 1e-12);
+    for (a, b, what) in [
+        (stop.speed_at_stop, timed_stop.speed_at_stop, "speed at the stop"),
+        (
+            measured,
+            timed_stop.stopping_time.expect("at rest"),
+            "stopping time",
+        ),
+        (stop.stopping_distance, timed_stop.stopping_distance, "stopping distance"),
+    ] {
+        assert!((a - b).abs() <= 1e-4 * b.abs(), "{what}: on the condition {a}, timed {b}");
+    }
+}
+
+#[test]
+fn a_stop_condition_that_never_holds_fails_the_run() {
+    // The belt runs at 4 m/s for about a minute: its `front` never travels
+    // 1 km, so the stop never happens - and the run says so.
+    let s = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[(
+            "stop coast { at = end_of_start + 2 s }",
+            "stop coast { when { front.position >= 1 km } }\nprobe front = carry.unit[1]",
+        )],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    assert!(r.summary.stop.is_none(), "{:?}", r.summary.stop);
+    let condition = r
+        .verdicts
+        .iter()
+        .find(|v| v.series == "stop.condition")
+        .expect("the condition's verdict");
+    assert!(!condition.passed, "{condition:?}");
+    assert!(condition.text.contains("never"), "{}", condition.text);
+    // The run went on to `until` with the power on.
+    assert!((r.summary.end_time - s.simulate.until.si).abs() < 1e-9);
+    let head = &r.trace.drives[0];
+    assert!(head.motor_torque.last().is_some_and(|t| *t > 0.0));
+}
