@@ -154,6 +154,11 @@ pub fn complete(cx: &Context<'_>, pos: Position) -> Vec<CompletionItem> {
     }
 
     let innermost = specs.last().copied().flatten();
+    // An event's condition: the signals a condition can watch (the
+    // schema's lists), without aggregates.
+    if innermost.is_some_and(|s| s.kind == schema::WHEN.kind) {
+        return condition_items(&model, trimmed);
+    }
     if innermost.is_some_and(|s| s.assertions) {
         return expect_items(&model, trimmed);
     }
@@ -437,8 +442,8 @@ fn places(model: &Model) -> Vec<CompletionItem> {
     out
 }
 
-/// In `expect`: aggregates and owners at the start, quantities after a dot.
-fn expect_items(model: &Model, before_word: &str) -> Vec<CompletionItem> {
+/// The document's probe and drive names, the owners of signals.
+fn signal_owners(model: &Model) -> (Vec<String>, Vec<String>) {
     let probes: Vec<String> = model
         .definitions()
         .into_iter()
@@ -454,6 +459,47 @@ fn expect_items(model: &Model, before_word: &str) -> Vec<CompletionItem> {
             _ => None,
         })
         .collect();
+    (probes, drives)
+}
+
+/// In a `when` block: probes and drives at the start, after a dot the
+/// quantities a condition can watch (`schema::CONDITION_PROBE_QUANTITIES`,
+/// `CONDITION_DRIVE_QUANTITIES`) with their units.
+fn condition_items(model: &Model, before_word: &str) -> Vec<CompletionItem> {
+    let (probes, drives) = signal_owners(model);
+    if let Some(owner_end) = before_word.strip_suffix('.') {
+        let owner = owner_end
+            .rsplit(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .next()
+            .unwrap_or("");
+        let (names, units): (&[&str], &[(&str, &str)]) = if probes.iter().any(|p| p == owner) {
+            (schema::CONDITION_PROBE_QUANTITIES, schema::PROBE_QUANTITIES)
+        } else if drives.iter().any(|d| d == owner) {
+            (schema::CONDITION_DRIVE_QUANTITIES, schema::DRIVE_QUANTITIES)
+        } else {
+            (&[], &[])
+        };
+        return names
+            .iter()
+            .map(|q| {
+                let unit = units.iter().find(|(n, _)| n == q).map_or("", |(_, u)| *u);
+                item(q, CompletionItemKind::PROPERTY, format!("[{unit}]"), None)
+            })
+            .collect();
+    }
+    let mut out = Vec::new();
+    for p in &probes {
+        out.push(item(p, CompletionItemKind::VARIABLE, "probe".into(), None));
+    }
+    for d in &drives {
+        out.push(item(d, CompletionItemKind::VARIABLE, "drive".into(), None));
+    }
+    out
+}
+
+/// In `expect`: aggregates and owners at the start, quantities after a dot.
+fn expect_items(model: &Model, before_word: &str) -> Vec<CompletionItem> {
+    let (probes, drives) = signal_owners(model);
     if let Some(owner_end) = before_word.strip_suffix('.') {
         let owner = owner_end
             .rsplit(|c: char| !(c.is_alphanumeric() || c == '_'))

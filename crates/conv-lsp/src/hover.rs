@@ -25,6 +25,7 @@ pub fn hover(cx: &Context<'_>, pos: Position) -> Option<String> {
     let model = Model::parse(text);
     let found = name_hover(cx, &model, offset)
         .or_else(|| field_hover(&model, offset))
+        .or_else(|| block_hover(&model, offset))
         .or_else(|| value_hover(cx, &model, offset));
     let explained = diagnostic_entries(cx, pos);
     match (found, explained) {
@@ -136,6 +137,21 @@ fn name_hover(cx: &Context<'_>, model: &Model, offset: usize) -> Option<String> 
 }
 
 /// The schema entry of the field whose name is under `offset`.
+/// A block's kind word (`when`, `drive`): the block's schema entry, as its
+/// section in docs/language.md opens.
+fn block_hover(model: &Model, offset: usize) -> Option<String> {
+    let (block, spec) = model.enclosing_blocks(offset).pop()?;
+    let spec = spec?;
+    if !contains(block.kind.span, offset) {
+        return None;
+    }
+    Some(format!(
+        "**`{}`** (block)\n\n{}",
+        conv_sema::fields::block_title(spec),
+        spec.doc
+    ))
+}
+
 fn field_hover(model: &Model, offset: usize) -> Option<String> {
     let (block, spec) = model.enclosing_blocks(offset).pop()?;
     let spec = spec?;

@@ -843,3 +843,37 @@ fn a_load_case_completes_segment_names_and_hovers_its_field() {
     assert!(hover.contains("the empty belt"), "{hover}");
     assert_eq!(client.shutdown(), 0);
 }
+
+/// A stop's `when` block (an event on a condition): completion offers the
+/// block in the stop, then the probes and drives, then only the quantities
+/// a condition can watch (the schema's lists, not the aggregates or the
+/// accelerations of `expect`); hovering `when` shows its schema entry.
+#[test]
+fn a_stop_condition_completes_its_signals_and_hovers_its_block() {
+    let mut client = Client::start();
+    let text = format!("{CLEAN}\nstop coast {{\n    \n}}\n");
+    client.open(URI, &text, 1);
+    let items = complete(&mut client, &text, "stop coast {\n    ", 15);
+    assert!(
+        items.contains(&"when".to_string()) && items.contains(&"at".to_string()),
+        "{items:?}"
+    );
+    let text = format!("{CLEAN}\nstop coast {{ when {{  }} }}\n");
+    let items = complete(&mut client, &text, "when { ", 7);
+    assert!(items.contains(&"front".to_string()), "{items:?}");
+    assert!(!items.contains(&"max_abs".to_string()), "{items:?}");
+    let text = format!("{CLEAN}\nstop coast {{ when {{ front. }} }}\n");
+    let items = complete(&mut client, &text, "when { front.", 13);
+    for q in ["speed", "position", "tension"] {
+        assert!(items.contains(&q.to_string()), "{q}: {items:?}");
+    }
+    assert!(!items.contains(&"acceleration".to_string()), "{items:?}");
+    let text = format!("{CLEAN}\nstop coast {{ when {{ front.speed >= 1 m/s }} }}\n");
+    client.notify(
+        "textDocument/didChange",
+        json!({ "textDocument": { "uri": URI, "version": 10 }, "contentChanges": [{ "text": text }] }),
+    );
+    let v = hover_text(&mut client, &text, "when {", 1);
+    assert!(v.contains("crosses the limit"), "{v}");
+    assert_eq!(client.shutdown(), 0);
+}
