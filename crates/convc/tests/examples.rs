@@ -87,6 +87,7 @@ fn the_other_examples_are_clean() {
         "examples/stops/incline-holdback.conv",
         "examples/stops/incline-runback.conv",
         "examples/stops/power-failure-during-start.conv",
+        "examples/stops/power-failure-at-speed.conv",
         "examples/stops/downhill-brake.conv",
     ] {
         let (errors, warnings) = codes(rel);

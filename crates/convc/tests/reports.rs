@@ -27,6 +27,7 @@ const SIMULATED: &[&str] = &[
     "examples/stops/incline-holdback.conv",
     "examples/stops/incline-runback.conv",
     "examples/stops/power-failure-during-start.conv",
+    "examples/stops/power-failure-at-speed.conv",
     "examples/stops/downhill-brake.conv",
 ];
 
