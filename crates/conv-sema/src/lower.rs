@@ -411,7 +411,7 @@ impl Cx<'_> {
         let trips: Vec<(Option<String>, Span, Option<Trip>)> = of(matched, "trip")
             .map(|(spec, b)| {
                 self.ev.in_simulate = true;
-                let trip = self.trip(spec, b);
+                let trip = self.trip(spec, b, probes.as_deref().unwrap_or(&[]), &owners);
                 self.ev.in_simulate = false;
                 trip
             })
@@ -1686,6 +1686,8 @@ impl Cx<'_> {
         &mut self,
         spec: &'static BlockSpec,
         b: &MBlock,
+        probes: &[Probe],
+        owners: &SignalOwners,
     ) -> (Option<String>, Span, Option<Trip>) {
         let f = self.read(spec, b, "trip");
         let (name, name_span) = match f.loc("drive") {
@@ -1708,10 +1710,19 @@ impl Cx<'_> {
                 (name, expr.span)
             }
         };
+        let when_blocks = self.children(spec, b);
+        let trigger = self.trigger(
+            &f,
+            b,
+            "trip",
+            when_blocks.first().map(|(_, w)| *w),
+            probes,
+            owners,
+        );
         let trip = (|| {
             Some(Trip {
                 span: b.header_span,
-                at: f.num("at")?,
+                trigger: trigger?,
                 time_constant: f.num("time_constant")?,
             })
         })();
@@ -1765,8 +1776,12 @@ impl Cx<'_> {
                     )
                     .with_primary(name_span, "the scenario's only drive")
                     .with_help(format!(
-                        "write the loss of its torque as a stop, `stop coast {{ at = {} }}`; a trip is for one drive of several, the others going on",
-                        crate::timeline::secs(trip.at.si)
+                        "write the loss of its torque as a stop, `stop coast {{ {} }}`; a trip is for one drive of several, the others going on",
+                        match (trip.at(), trip.trigger.condition()) {
+                            (Some(at), _) => format!("at = {}", crate::timeline::secs(at.si)),
+                            (None, Some(c)) => format!("when {{ {} }}", c.text),
+                            (None, None) => "at = ...".to_string(),
+                        }
                     )),
                 );
                 ok = false;
@@ -1807,21 +1822,25 @@ impl Cx<'_> {
                     )
                 }),
             ];
-            let late = ends
-                .into_iter()
-                .flatten()
-                .find(|(end, ..)| trip.at.si >= end.si);
-            if let Some((end, what, label, help)) = late {
+            // A trip on a condition has no time yet: the run judges it
+            // (it fires before the stop, or fails a verdict).
+            let late = trip.at().and_then(|at| {
+                ends.into_iter()
+                    .flatten()
+                    .find(|(end, ..)| at.si >= end.si)
+                    .map(|end| (at, end))
+            });
+            if let Some((at, (end, what, label, help))) = late {
                 self.diags.push(
                     Diagnostic::error(
                         codes::DESIGN_PROGRAMME,
                         format!(
                             "the trip of `{name}` at {} is not before {what} at {}",
-                            crate::timeline::secs(trip.at.si),
+                            crate::timeline::secs(at.si),
                             crate::timeline::secs(end.si)
                         ),
                     )
-                    .with_primary(trip.at.span, "the trip")
+                    .with_primary(at.span, "the trip")
                     .with_secondary(end.span, label)
                     .with_help(help),
                 );

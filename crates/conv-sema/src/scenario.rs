@@ -117,18 +117,42 @@ pub struct Drive {
 pub struct Trip {
     /// The `trip` block's header.
     pub span: Span,
-    /// When the drive trips, s from the run's start (t = 0).
-    pub at: Val,
+    /// When the drive trips: at a time (`at`, s from the run's start), or
+    /// when a condition first holds (`when { ... }`).
+    pub trigger: Trigger,
     /// tau, s (0: the torque falls to zero at once).
     pub time_constant: Val,
 }
 
 impl Trip {
+    /// The trip's time when it is written as one, or once the run has found
+    /// its condition to hold (`fired_at`); `None` before.
+    pub fn at(&self) -> Option<&Val> {
+        self.trigger.at()
+    }
+
+    /// This trip written at `t` (s), the time the run found its condition
+    /// to hold: from there it is the trip written `at = t` (the time's span
+    /// is the condition's).
+    pub fn fired_at(&self, t: f64) -> Trip {
+        let span = match &self.trigger {
+            Trigger::At(at) => at.span,
+            Trigger::When(c) => c.span,
+        };
+        Trip {
+            trigger: Trigger::At(Val::new(t, span)),
+            ..self.clone()
+        }
+    }
+
     /// The factor on the drive's motor torque at `t`, with its rate in
     /// time: 1 before `at`, `exp(-(t - at) / tau)` from it (0 from `at` on
-    /// for `tau = 0`).
+    /// for `tau = 0`); 1 while a trip on a condition has not fired.
     pub fn torque_factor(&self, t: f64) -> (f64, f64) {
-        let (at, tau) = (self.at.si, self.time_constant.si);
+        let Some(at) = self.at() else {
+            return (1.0, 0.0);
+        };
+        let (at, tau) = (at.si, self.time_constant.si);
         if t < at {
             (1.0, 0.0)
         } else if tau > 0.0 {

@@ -1319,9 +1319,9 @@ pub static TRIP: BlockSpec = repeated(block(
         field(
             "at",
             q(&["s"]),
-            Required,
+            Optional,
             Range::NON_NEGATIVE,
-            "When the drive trips, from the run's start (t = 0); `end_of_start` may be used. Before `simulate.until`, and before a `stop`.",
+            "When the drive trips, from the run's start (t = 0); `end_of_start` may be used. Before `simulate.until`, and before a `stop`. Exactly one of `at` and a `when` block.",
         ),
         field(
             "time_constant",
@@ -1331,7 +1331,7 @@ pub static TRIP: BlockSpec = repeated(block(
             "tau: from `at` the drive's motor torque is multiplied by exp(-(t - at) / tau); 0 s: it falls to zero at once.",
         ),
     ],
-    &[],
+    &[&WHEN],
     "A drive trip: from `at` one drive's motor torque falls with a time constant (its followers' with it), while the other drives go on under the programme; the belt runs on with them.",
 ));
 

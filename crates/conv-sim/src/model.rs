@@ -372,7 +372,10 @@ pub struct Model {
     pub trips: Vec<Option<conv_sema::scenario::Trip>>,
     /// A stop on a condition (`when { ... }`): what its root watches
     /// (`condition.rs`); armed until the programme has its stop.
-    pub stop_condition: Option<crate::condition::StopCondition>,
+    pub stop_condition: Option<crate::condition::WatchedCondition>,
+    /// Per model drive, the condition of its trip on a condition: what its
+    /// root watches until the trip has its time (`Model::trip_root`).
+    pub trip_conditions: Vec<Option<crate::condition::WatchedCondition>>,
     pub ring: Ring,
     pub layout: Layout,
     pub programme: Programme,
@@ -750,6 +753,7 @@ impl Model {
             scenario_drives,
             trips,
             stop_condition: None,
+            trip_conditions: Vec::new(),
             grip,
             total_resistance: ring.total_resistance(),
             total_gravity: gravity.iter().sum(),
@@ -809,7 +813,8 @@ impl Model {
         model.lower = lower;
         model.ydot_buf = vec![0.0; model.layout.len];
         model.jf_buf = vec![0.0; model.layout.len];
-        model.stop_condition = crate::condition::of(s, &model)?;
+        model.stop_condition = crate::condition::stop_condition(s, &model)?;
+        model.trip_conditions = crate::condition::trip_conditions(s, &model)?;
         Ok(model)
     }
 
@@ -952,6 +957,11 @@ impl Model {
     /// indices of the others do not move (`condition.rs`).
     pub fn condition_root(&self) -> usize {
         self.brake_root() + 1
+    }
+
+    /// Where model drive `k`'s trip condition root is: after the stop's.
+    pub fn trip_root(&self, k: usize) -> usize {
+        self.condition_root() + 1 + k
     }
 
     /// The speed of the shaft a `stop brake`'s brake is on, rad/s (0
@@ -1593,7 +1603,7 @@ impl OdeSystem for Model {
     }
 
     fn num_roots(&self) -> usize {
-        self.condition_root() + 1
+        self.trip_root(0) + self.drive_count()
     }
 
     /// Per drive: the clutch's lock-up (the slip reaching zero in its
@@ -1677,6 +1687,9 @@ impl OdeSystem for Model {
         }
         g[self.brake_root()] = self.brake_root_value(t, y);
         g[self.condition_root()] = crate::condition::root(self, y);
+        for k in 0..self.drive_count() {
+            g[self.trip_root(k)] = crate::condition::trip_root(self, k, y);
+        }
         Ok(())
     }
 }

@@ -102,7 +102,13 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
             .further
             .iter()
             .map(|f| f.start_delay)
-            .chain(model.trips.iter().flatten().map(|trip| trip.at.si))
+            .chain(
+                model
+                    .trips
+                    .iter()
+                    .flatten()
+                    .filter_map(|trip| trip.at().map(|at| at.si)),
+            )
             .filter(|&t| t > 0.0)
             .collect()
     };
@@ -237,6 +243,17 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         model.programme = conv_model::programme::Programme::from_scenario(&fired)
                             .map_err(|e| SimError::Invalid(e.to_string()))?;
                         fired_scenario = Some(fired);
+                    }
+                    // A drive's trip condition holding: it is the trip
+                    // written at `t` from here, and the solver restarts at
+                    // `t` as at a timed trip (its torque's rate jumps).
+                    let mut trip_fired = false;
+                    for k in 0..model.drive_count() {
+                        let pending = model.trips[k].clone().filter(|trip| trip.at().is_none());
+                        if let (Some(trip), true) = (pending, roots[model.trip_root(k)] < 0) {
+                            model.trips[k] = Some(trip.fired_at(t));
+                            trip_fired = true;
+                        }
                     }
                     let mut pulley_roots_found = false;
                     for k in 0..model.drive_count() {
@@ -415,6 +432,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
                         || brake_changed
                         || rising
                         || pulley_root_at_zero
+                        || trip_fired
                     {
                         // And the state the event left, which the outputs
                         // after it see only as the transient decays.
@@ -464,9 +482,19 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         .and_then(|s| s.stop.as_ref())
         .and_then(|stop| stop.at())
         .map(|at| at.si);
-    // Everything after the run reads the run-time timeline: a stop on a
-    // condition that held is the stop written at its time.
-    let scenario = fired_scenario.as_ref().unwrap_or(scenario);
+    // Everything after the run reads the run-time timeline: a stop or a
+    // trip on a condition that held is the one written at its time.
+    let written = scenario;
+    let run_scenario = if fired_scenario.is_some() || model.trip_conditions.iter().any(Option::is_some) {
+        let mut run = fired_scenario.take().unwrap_or_else(|| scenario.clone());
+        for (k, &index) in model.scenario_drives.iter().enumerate() {
+            run.drives[index].trip = model.trips[k].clone();
+        }
+        Some(run)
+    } else {
+        None
+    };
+    let scenario = run_scenario.as_ref().unwrap_or(scenario);
     let stored_change = model.stored_energy(&y_end) - stored_start;
     let (trace, mut summary) = recorder.finish(
         scenario,
@@ -502,8 +530,13 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
             condition_fired_at,
             model.programme.until,
         ));
-        verdicts.extend(crate::condition::trip_verdicts(scenario, condition_fired_at));
     }
+    verdicts.extend(crate::condition::trip_verdicts(
+        written,
+        scenario,
+        summary.stop.as_ref().map(|stop| stop.at),
+        model.programme.until,
+    ));
     summary.verdicts = verdicts.clone();
     Ok(SimResult {
         trace,

@@ -1019,8 +1019,7 @@ fn a_tripping_master_takes_its_followers_torque_down_with_it() {
 /// integral has no partials.
 fn trip_jacobian_matches_differences(k: usize) {
     jacobian_matches_differences_with("tests/scenarios/head-tail-trip.conv", &|model| {
-        let mut trip = model.trips[1].clone().expect("the tail trips");
-        trip.at.si = 4.5;
+        let trip = model.trips[1].clone().expect("the tail trips").fired_at(4.5);
         model.trips[1] = None;
         model.trips[k] = Some(trip);
     });
@@ -1042,4 +1041,101 @@ fn drive_index(s: &conv_sema::scenario::Scenario, name: &str) -> usize {
         .iter()
         .position(|d| d.name == name)
         .unwrap_or_else(|| panic!("a drive `{name}`"))
+}
+
+/// head-tail-trip.conv with its `trip` line replaced, through the real
+/// front end (one file per call: the tests run in parallel).
+fn trip_edited(trip: &str) -> conv_sema::scenario::Scenario {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(dir.join("tests/scenarios/head-tail-trip.conv"))
+        .expect("readable");
+    let written = "trip { drive = tail   at = end_of_start + 20 s   time_constant = 1 s }";
+    assert!(text.contains(written));
+    let text = text.replace(written, trip);
+    static EDITS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let edit = EDITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("head-tail-trip-edited-{edit}.conv"));
+    std::fs::write(&path, text).expect("writable");
+    let checked = conv_sema::check_file(&path).expect("readable");
+    checked
+        .scenario
+        .unwrap_or_else(|| panic!("does not lower: {:#?}", checked.diagnostics))
+}
+
+#[test]
+fn a_trip_on_a_condition_happens_where_it_holds_as_the_timed_trip_there() {
+    // The tail drive trips when the belt at the front of the carrying
+    // strand has travelled 90 m. By hand: the 20 s sine start to 3 m/s
+    // covers v T / 2 = 30 m (the curve is symmetric about T / 2), and at
+    // 3 m/s the next 60 m take 20 s: the condition holds near 40 s, the
+    // timed trip's time in head-tail-trip.conv (the elastic belt's front
+    // lags the curve by its stretch, a few tenths of a second here).
+    let s = trip_edited(
+        "trip { drive = tail   when { front.position >= 90 m }   time_constant = 1 s }\nprobe front = carry.unit[1]",
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let fired = r
+        .verdicts
+        .iter()
+        .find(|v| v.series == "tail.trip_condition")
+        .expect("the trip condition's verdict");
+    assert!(fired.passed, "{fired:?}");
+    let at = fired.time;
+    assert!((at - 40.0).abs() <= 0.5, "the trip condition held at {at} s, by hand near 40 s");
+    // The front's recorded position at the root is the limit.
+    let position = &r.trace.probes[0].position;
+    let i = r.trace.time.partition_point(|&t| t <= at).clamp(1, position.len() - 1);
+    let (t0, t1) = (r.trace.time[i - 1], r.trace.time[i]);
+    let x = position[i - 1] + (position[i] - position[i - 1]) * (at - t0) / (t1 - t0);
+    assert!((x - 90.0).abs() <= 1e-3 * 90.0, "front at {x} m at the root");
+    // From the root the follower's torque falls as exp(-(t - at) / tau)
+    // times its ratio of the master's, exactly as a timed trip at `at`.
+    let master = series(&r, "head.motor_torque");
+    let follower = series(&r, "tail.motor_torque");
+    for ((t, m), f) in r.trace.time.iter().zip(&master).zip(&follower) {
+        let factor = if *t < at { 1.0 } else { (-(t - at) / 1.0).exp() };
+        assert!(
+            (f - 0.5 * m * factor).abs() <= 1e-9 * m.abs().max(1.0),
+            "at {t} s: follower {f} N*m, master {m} N*m"
+        );
+    }
+    // The same trip written at that time runs the same: final tensions
+    // and speeds agree to 1e-4.
+    let timed = trip_edited(&format!(
+        "trip {{ drive = tail   at = {at:.17} s   time_constant = 1 s }}\nprobe front = carry.unit[1]"
+    ));
+    let rt = conv_sim::simulate(&timed, &mut |_| {}).expect("runs");
+    for name in ["head.tight_tension", "head.loose_tension", "front.speed", "head.motor_torque"] {
+        let (a, b) = (
+            *series(&r, name).last().unwrap(),
+            *series(&rt, name).last().unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-4 * b.abs().max(1.0), "{name}: {a} on the condition, {b} timed");
+    }
+    assert!(r.summary.energy.relative_residual.abs() <= 1e-3);
+    let failed: Vec<&str> = r
+        .verdicts
+        .iter()
+        .filter(|v| !v.passed)
+        .map(|v| v.text.as_str())
+        .collect();
+    assert!(failed.is_empty(), "verdicts failed: {failed:?}");
+}
+
+#[test]
+fn a_trip_condition_that_never_holds_fails_the_run() {
+    let s = trip_edited(
+        "trip { drive = tail   when { front.position >= 10 km }   time_constant = 1 s }\nprobe front = carry.unit[1]",
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let v = r
+        .verdicts
+        .iter()
+        .find(|v| v.series == "tail.trip_condition")
+        .expect("the trip condition's verdict");
+    assert!(!v.passed && v.text.contains("never"), "{v:?}");
+    // The tail drove to the end: its torque never fell.
+    let follower = series(&r, "tail.motor_torque");
+    assert!(follower.last().is_some_and(|t| *t > 0.0));
 }

@@ -97,7 +97,7 @@ impl Chain<'_> {
         // and an integral running on against the falling torque would only
         // wind up.
         match self.trip {
-            Some(trip) if t.v >= trip.at.si => {
+            Some(trip) if trip.at().is_some_and(|at| t.v >= at.si) => {
                 let (factor, rate) = trip.torque_factor(t.v);
                 (torque * t.map(factor, rate), D::c(0.0))
             }
