@@ -29,6 +29,7 @@ pub mod run;
 pub mod slack;
 pub mod standard_plot;
 pub mod stop;
+pub mod trip;
 pub mod table;
 pub mod text;
 

@@ -275,6 +275,9 @@ pub struct Report {
     /// The stop after the start (`stop.rs`); absent without one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stop: Option<crate::stop::StopRow>,
+    /// The drive trips (`trip.rs`); absent without one.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub trips: Vec<crate::trip::TripRow>,
     pub energy: Option<EnergyRow>,
     pub envelope: Vec<EnvelopeRow>,
     pub solver: Option<SolverRow>,
@@ -609,6 +612,7 @@ pub fn build(run: &Run, scenario: Option<&Path>) -> Report {
         slack: crate::slack::slack_rows(summary),
         take_up_stops: crate::slack::stop_row(summary),
         stop: crate::stop::stop_row(summary),
+        trips: crate::trip::trip_rows(summary),
         energy: summary.energy.as_ref().map(|e| EnergyRow {
             motor_work: round_opt(e.motor_work),
             stored_change: round_opt(e.stored_change),

@@ -359,6 +359,8 @@ pub struct Summary {
     pub take_up: Option<TakeUpSummary>,
     /// The stop after the start; absent without one.
     pub stop: Option<crate::stop::StopSummary>,
+    /// The drive trips; empty without one.
+    pub trips: Vec<crate::trip::TripSummary>,
     pub slack: Vec<crate::slack::ElementSlack>,
     pub energy: Option<EnergyBalance>,
     pub stats: Option<SolverStats>,

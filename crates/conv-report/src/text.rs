@@ -470,6 +470,9 @@ pub fn sections(r: &Report) -> Vec<Section> {
         out.push(slip);
     }
     out.push(crate::slack::section(&r.slack, r.take_up_stops.as_ref()));
+    if !r.trips.is_empty() {
+        out.push(crate::trip::section(&r.trips));
+    }
     if let Some(stop) = &r.stop {
         out.push(crate::stop::section(stop));
     }

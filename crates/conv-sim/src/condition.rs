@@ -16,6 +16,8 @@ use conv_sema::scenario::{
     Condition, ConditionSignal, DriveQuantity, ProbeQuantity, ProbeTarget, Scenario,
 };
 
+use serde::Serialize;
+
 use crate::model::Model;
 use crate::verdict::Verdict;
 use crate::SimError;
@@ -264,4 +266,39 @@ pub fn trip_verdicts(
         }
     }
     out
+}
+
+/// summary.json's `trips`: one drive's trip.
+#[derive(Clone, Debug, Serialize)]
+pub struct TripSummary {
+    /// The drive that trips.
+    pub drive: String,
+    /// When it tripped, s: its `at`, or the time the run found its
+    /// condition to hold; `None` for a condition that never held (the
+    /// drive did not trip).
+    pub at: Option<f64>,
+    /// A trip on a condition: the condition as written.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<String>,
+    /// tau, s.
+    pub time_constant: f64,
+}
+
+/// The trips of the run, in the scenario's drive order: `written` as
+/// written, `run` with each fired trip's time.
+pub fn trip_summaries(written: &Scenario, run: &Scenario) -> Vec<TripSummary> {
+    written
+        .drives
+        .iter()
+        .zip(&run.drives)
+        .filter_map(|(d, run_drive)| {
+            let trip = d.trip.as_ref()?;
+            Some(TripSummary {
+                drive: d.name.clone(),
+                at: run_drive.trip.as_ref().and_then(|t| t.at()).map(|at| at.si),
+                condition: trip.trigger.condition().map(|c| c.text.clone()),
+                time_constant: trip.time_constant.si,
+            })
+        })
+        .collect()
 }

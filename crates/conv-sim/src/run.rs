@@ -506,6 +506,7 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         stats,
     );
     summary.stop = stop_recorder.finish(at_rest);
+    summary.trips = crate::condition::trip_summaries(written, scenario);
     if let (Some(stop), Some(condition)) = (summary.stop.as_mut(), condition) {
         stop.condition = Some(condition.text.clone());
     }

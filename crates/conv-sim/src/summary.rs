@@ -41,6 +41,10 @@ pub struct Summary {
     /// The stop after the start (`stop.rs`); absent without one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stop: Option<crate::stop::StopSummary>,
+    /// Every drive trip (`trip { ... }`): which drive, when; absent from
+    /// summary.json without one.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub trips: Vec<crate::condition::TripSummary>,
     /// Every element that went slack: when, for how long, its least tension
     /// (`slack.rs`).
     pub slack: Vec<crate::slack::ElementSlack>,
@@ -1145,6 +1149,8 @@ impl Recorder {
             take_up,
             // Filled in by the run from its `stop::StopRecorder`.
             stop: None,
+            // Filled in by the run (`condition::trip_summaries`).
+            trips: Vec::new(),
             slack,
             energy: EnergyBalance {
                 motor_work,

@@ -81,6 +81,7 @@ fn the_other_examples_are_clean() {
         "examples/overland/overland-3km.conv",
         "examples/two-drives/head-tail.conv",
         "examples/two-drives/head-tail-amt.conv",
+        "examples/two-drives/tail-trip.conv",
         "examples/stops/coast-stop.conv",
         "examples/stops/emergency-stop.conv",
         "examples/stops/emergency-stop-3km.conv",

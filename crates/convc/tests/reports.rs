@@ -20,6 +20,7 @@ const SIMULATED: &[&str] = &[
     "examples/variants/short-take-up.conv",
     "examples/two-drives/head-tail.conv",
     "examples/two-drives/head-tail-amt.conv",
+    "examples/two-drives/tail-trip.conv",
     "examples/variants/winch-take-up.conv",
     "examples/stops/coast-stop.conv",
     "examples/stops/emergency-stop.conv",
