@@ -29,9 +29,9 @@ pub mod run;
 pub mod slack;
 pub mod standard_plot;
 pub mod stop;
-pub mod trip;
 pub mod table;
 pub mod text;
+pub mod trip;
 
 use std::fmt;
 use std::path::{Path, PathBuf};

@@ -70,7 +70,14 @@ fn a_drive_speed_condition_lowers_in_rad_per_s() {
     let s = check("stop brake { when { head.output_speed >= 60 rpm }  torque = 5 kN*m }")
         .scenario
         .expect("a scenario");
-    let condition = s.stop.as_ref().unwrap().trigger.condition().unwrap().clone();
+    let condition = s
+        .stop
+        .as_ref()
+        .unwrap()
+        .trigger
+        .condition()
+        .unwrap()
+        .clone();
     assert_eq!(
         condition.signal,
         ConditionSignal::Drive {
@@ -129,7 +136,10 @@ fn a_condition_is_one_comparison_without_aggregate_tolerance_or_equality() {
         codes("stop coast { when { front.speed >= 1 m/s  front.position >= 2 m } }"),
         form
     );
-    assert_eq!(codes("stop coast { when { max(front.speed) >= 1 m/s } }"), form);
+    assert_eq!(
+        codes("stop coast { when { max(front.speed) >= 1 m/s } }"),
+        form
+    );
     assert_eq!(codes("stop coast { when { front.speed == 1 m/s } }"), form);
     assert_eq!(
         codes("stop coast { when { front.speed >= 1 m/s +- 1 % } }"),
@@ -151,7 +161,11 @@ fn a_condition_names_a_signal_of_one_place_in_its_dimension() {
     );
     // Not a function of the state at one place.
     for signal in ["front.acceleration", "belt.speed", "carry.speed"] {
-        let unit = if signal.ends_with("acceleration") { "m/s^2" } else { "m/s" };
+        let unit = if signal.ends_with("acceleration") {
+            "m/s^2"
+        } else {
+            "m/s"
+        };
         assert_eq!(
             codes(&format!("stop coast {{ when {{ {signal} >= 1 {unit} }} }}")),
             ["conv::expect::signal"],

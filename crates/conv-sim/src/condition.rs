@@ -77,7 +77,11 @@ pub fn trip_conditions(
 }
 
 /// `condition` resolved to the model's places.
-fn resolve(s: &Scenario, model: &Model, condition: &Condition) -> Result<WatchedCondition, SimError> {
+fn resolve(
+    s: &Scenario,
+    model: &Model,
+    condition: &Condition,
+) -> Result<WatchedCondition, SimError> {
     let missing = || {
         SimError::Invalid(format!(
             "the condition `{}` names a place the model does not have",

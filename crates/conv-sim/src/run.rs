@@ -485,15 +485,16 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
     // Everything after the run reads the run-time timeline: a stop or a
     // trip on a condition that held is the one written at its time.
     let written = scenario;
-    let run_scenario = if fired_scenario.is_some() || model.trip_conditions.iter().any(Option::is_some) {
-        let mut run = fired_scenario.take().unwrap_or_else(|| scenario.clone());
-        for (k, &index) in model.scenario_drives.iter().enumerate() {
-            run.drives[index].trip = model.trips[k].clone();
-        }
-        Some(run)
-    } else {
-        None
-    };
+    let run_scenario =
+        if fired_scenario.is_some() || model.trip_conditions.iter().any(Option::is_some) {
+            let mut run = fired_scenario.take().unwrap_or_else(|| scenario.clone());
+            for (k, &index) in model.scenario_drives.iter().enumerate() {
+                run.drives[index].trip = model.trips[k].clone();
+            }
+            Some(run)
+        } else {
+            None
+        };
     let scenario = run_scenario.as_ref().unwrap_or(scenario);
     let stored_change = model.stored_energy(&y_end) - stored_start;
     let (trace, mut summary) = recorder.finish(

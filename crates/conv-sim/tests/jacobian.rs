@@ -333,7 +333,7 @@ fn holdback_locked() {
         span: conv_syntax::Span::default(),
         kind: StopKind::Coast,
         kind_span: conv_syntax::Span::default(),
-        at: common::v(16.0),
+        trigger: Trigger::At(common::v(16.0)),
         brake: None,
     });
     let mut model = Model::new(&s).unwrap();
@@ -356,7 +356,7 @@ fn braked(mut s: Scenario, on: Shaft) -> Scenario {
         span: conv_syntax::Span::default(),
         kind: StopKind::Brake,
         kind_span: conv_syntax::Span::default(),
-        at: common::v(15.0),
+        trigger: Trigger::At(common::v(15.0)),
         brake: Some(Brake {
             on,
             on_span: conv_syntax::Span::default(),
@@ -400,7 +400,7 @@ fn brake_on_the_motor_shaft() {
     let mut s = common::load_scenario("tests/scenarios/coast-rigid-level.conv");
     s = braked(s, Shaft::Motor);
     if let Some(stop) = &mut s.stop {
-        stop.at = common::v(10.0);
+        stop.trigger = Trigger::At(common::v(10.0));
     }
     let mut model = Model::new(&s).unwrap();
     for (stuck, direction) in [(false, 1.0), (false, -1.0), (true, 1.0)] {
@@ -429,7 +429,7 @@ fn coast_during_the_start() {
             span: conv_syntax::Span::default(),
             kind: StopKind::Coast,
             kind_span: conv_syntax::Span::default(),
-            at: common::v(5.0),
+            trigger: Trigger::At(common::v(5.0)),
             brake: None,
         });
         let mut model = Model::new(&s).unwrap();

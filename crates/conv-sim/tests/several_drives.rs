@@ -1019,7 +1019,10 @@ fn a_tripping_master_takes_its_followers_torque_down_with_it() {
 /// integral has no partials.
 fn trip_jacobian_matches_differences(k: usize) {
     jacobian_matches_differences_with("tests/scenarios/head-tail-trip.conv", &|model| {
-        let trip = model.trips[1].clone().expect("the tail trips").fired_at(4.5);
+        let trip = model.trips[1]
+            .clone()
+            .expect("the tail trips")
+            .fired_at(4.5);
         model.trips[1] = None;
         model.trips[k] = Some(trip);
     });
@@ -1047,8 +1050,8 @@ fn drive_index(s: &conv_sema::scenario::Scenario, name: &str) -> usize {
 /// front end (one file per call: the tests run in parallel).
 fn trip_edited(trip: &str) -> conv_sema::scenario::Scenario {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(dir.join("tests/scenarios/head-tail-trip.conv"))
-        .expect("readable");
+    let text =
+        std::fs::read_to_string(dir.join("tests/scenarios/head-tail-trip.conv")).expect("readable");
     let written = "trip { drive = tail   at = end_of_start + 20 s   time_constant = 1 s }";
     assert!(text.contains(written));
     let text = text.replace(written, trip);
@@ -1082,19 +1085,33 @@ fn a_trip_on_a_condition_happens_where_it_holds_as_the_timed_trip_there() {
         .expect("the trip condition's verdict");
     assert!(fired.passed, "{fired:?}");
     let at = fired.time;
-    assert!((at - 40.0).abs() <= 0.5, "the trip condition held at {at} s, by hand near 40 s");
+    assert!(
+        (at - 40.0).abs() <= 0.5,
+        "the trip condition held at {at} s, by hand near 40 s"
+    );
     // The front's recorded position at the root is the limit.
     let position = &r.trace.probes[0].position;
-    let i = r.trace.time.partition_point(|&t| t <= at).clamp(1, position.len() - 1);
+    let i = r
+        .trace
+        .time
+        .partition_point(|&t| t <= at)
+        .clamp(1, position.len() - 1);
     let (t0, t1) = (r.trace.time[i - 1], r.trace.time[i]);
     let x = position[i - 1] + (position[i] - position[i - 1]) * (at - t0) / (t1 - t0);
-    assert!((x - 90.0).abs() <= 1e-3 * 90.0, "front at {x} m at the root");
+    assert!(
+        (x - 90.0).abs() <= 1e-3 * 90.0,
+        "front at {x} m at the root"
+    );
     // From the root the follower's torque falls as exp(-(t - at) / tau)
     // times its ratio of the master's, exactly as a timed trip at `at`.
     let master = series(&r, "head.motor_torque");
     let follower = series(&r, "tail.motor_torque");
     for ((t, m), f) in r.trace.time.iter().zip(&master).zip(&follower) {
-        let factor = if *t < at { 1.0 } else { (-(t - at) / 1.0).exp() };
+        let factor = if *t < at {
+            1.0
+        } else {
+            (-(t - at) / 1.0).exp()
+        };
         assert!(
             (f - 0.5 * m * factor).abs() <= 1e-9 * m.abs().max(1.0),
             "at {t} s: follower {f} N*m, master {m} N*m"
@@ -1106,12 +1123,20 @@ fn a_trip_on_a_condition_happens_where_it_holds_as_the_timed_trip_there() {
         "trip {{ drive = tail   at = {at:.17} s   time_constant = 1 s }}\nprobe front = carry.unit[1]"
     ));
     let rt = conv_sim::simulate(&timed, &mut |_| {}).expect("runs");
-    for name in ["head.tight_tension", "head.loose_tension", "front.speed", "head.motor_torque"] {
+    for name in [
+        "head.tight_tension",
+        "head.loose_tension",
+        "front.speed",
+        "head.motor_torque",
+    ] {
         let (a, b) = (
             *series(&r, name).last().unwrap(),
             *series(&rt, name).last().unwrap(),
         );
-        assert!((a - b).abs() <= 1e-4 * b.abs().max(1.0), "{name}: {a} on the condition, {b} timed");
+        assert!(
+            (a - b).abs() <= 1e-4 * b.abs().max(1.0),
+            "{name}: {a} on the condition, {b} timed"
+        );
     }
     assert!(r.summary.energy.relative_residual.abs() <= 1e-3);
     let failed: Vec<&str> = r

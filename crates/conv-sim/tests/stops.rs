@@ -766,7 +766,10 @@ fn a_stop_on_a_speed_condition_fires_where_the_curve_reaches_it_and_coasts_in_th
     // solver's tolerance and the interpolation between 10 ms outputs).
     let front = &r.trace.probes[0];
     let crossing = at_time(&r.trace.time, &front.speed, stop.at);
-    assert!((crossing - 1.0).abs() <= 1e-3, "probe speed {crossing} m/s at the root");
+    assert!(
+        (crossing - 1.0).abs() <= 1e-3,
+        "probe speed {crossing} m/s at the root"
+    );
     let before = r.trace.time.partition_point(|&t| t < stop.at) - 1;
     assert!(front.speed[before] < 1.0, "{}", front.speed[before]);
     // The coast-down from 1 m/s: M v' = -F_r tanh(v / v_s) to the rest
@@ -815,22 +818,36 @@ fn a_stop_on_a_speed_condition_fires_where_the_curve_reaches_it_and_coasts_in_th
         "tests/scenarios/coast-rigid-level.conv",
         &[(
             "stop coast { at = end_of_start + 2 s }",
-            &format!("stop coast {{ at = {:.17} s }}\nprobe front = carry.unit[1]", stop.at),
+            &format!(
+                "stop coast {{ at = {:.17} s }}\nprobe front = carry.unit[1]",
+                stop.at
+            ),
         )],
     );
     let rt = conv_sim::simulate(&timed, &mut |_| {}).expect("runs");
     let timed_stop = rt.summary.stop.as_ref().expect("a stop summary");
     assert!((timed_stop.at - stop.at).abs() < 1e-12);
     for (a, b, what) in [
-        (stop.speed_at_stop, timed_stop.speed_at_stop, "speed at the stop"),
+        (
+            stop.speed_at_stop,
+            timed_stop.speed_at_stop,
+            "speed at the stop",
+        ),
         (
             measured,
             timed_stop.stopping_time.expect("at rest"),
             "stopping time",
         ),
-        (stop.stopping_distance, timed_stop.stopping_distance, "stopping distance"),
+        (
+            stop.stopping_distance,
+            timed_stop.stopping_distance,
+            "stopping distance",
+        ),
     ] {
-        assert!((a - b).abs() <= 1e-4 * b.abs(), "{what}: on the condition {a}, timed {b}");
+        assert!(
+            (a - b).abs() <= 1e-4 * b.abs(),
+            "{what}: on the condition {a}, timed {b}"
+        );
     }
 }
 

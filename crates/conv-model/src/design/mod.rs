@@ -31,6 +31,7 @@ pub mod implausible_drag;
 pub mod motor_nameplate;
 pub mod programme;
 pub mod pulley_slip;
+pub mod stop_condition;
 pub mod winch_set_tension;
 
 use conv_sema::scenario::{Drive, Gearbox, Motor, Scenario, Start, Val};
@@ -54,6 +55,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     out.extend(motor_nameplate::check(s));
     out.extend(holdback::check(s));
     out.extend(brake_capacity::check(s));
+    out.extend(stop_condition::check(s));
     out.extend(belt_waves::check(s));
     out
 }
