@@ -140,12 +140,13 @@ fn end_of_start_in_the_text_is_the_programmes_end() {
         let edited = format!("{}until = end_of_start{}", &text[..at], &text[cut..]);
         // A stop after the start would now be at or after the run's end,
         // which the timeline refuses (`stop_beyond_run`): it goes too, with
-        // the expectations on it.
+        // the expectations on it; so does a trip after the start (refused
+        // beyond the run's end: `lower::attach_trips`).
         let mut kept = String::new();
         let mut in_stop = false;
         for line in edited.lines() {
             let l = line.trim_start();
-            if l.starts_with("stop ") {
+            if l.starts_with("stop ") || l.starts_with("trip ") {
                 in_stop = true;
             }
             let skip = in_stop || l.starts_with("stop.");

@@ -876,3 +876,35 @@ fn a_stop_condition_that_never_holds_fails_the_run() {
     let head = &r.trace.drives[0];
     assert!(head.motor_torque.last().is_some_and(|t| *t > 0.0));
 }
+
+#[test]
+fn a_braked_stop_on_a_position_condition_after_the_start_fires_and_brakes_in_the_hand_time() {
+    // The rigid level belt, braked when its `front` has travelled 30 m: the
+    // 8 s triangular start covers v_b T / 2 = 16 m, and the remaining 14 m
+    // at 4 m/s take 3.5 s, so the condition holds at 11.5 s, in the run
+    // after the start. Then the power is off: 0.5 s of coasting at
+    // F_f / M, and from there the 3 kN*m brake on the 0.5 m pulley adds
+    // 6 kN to the 2 kN resistance.
+    let s = scenario_edited(
+        "tests/scenarios/coast-rigid-level.conv",
+        &[(
+            "stop coast { at = end_of_start + 2 s }",
+            "stop brake { when { front.position >= 30 m }   torque = 3 kN*m   delay = 0.5 s }\nprobe front = carry.unit[1]",
+        )],
+    );
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r.summary.stop.as_ref().expect("a stop summary");
+    assert!((stop.at - 11.5).abs() <= 0.01 * 11.5, "held at {} s", stop.at);
+    let moving_mass = rigid_level_moving_mass();
+    let v1 = 4.0 - 2000.0 / moving_mass * 0.5;
+    let hand = 0.5 + moving_mass * v1 / (2000.0 + 3000.0 / 0.5);
+    let measured = stop.stopping_time.expect("at rest");
+    assert!(
+        (measured - hand).abs() <= 0.02 * hand,
+        "stopping time {measured} s, by hand {hand} s"
+    );
+    assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+    for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}
