@@ -1648,9 +1648,13 @@ impl Cx<'_> {
             value: e.value,
         };
         // A belt place's speed and position are 0 at the run's start, the
-        // belt at rest: a condition that holds there would fire at t = 0,
-        // where there is no motion to stop (the timeline refuses a stop
-        // at t = 0 for the same reason).
+        // belt at rest. A rising condition that holds there (`front.speed
+        // >= 0 m/s`) would fire at t = 0, where there is no motion to stop
+        // (the timeline refuses a stop at t = 0 for the same reason), or
+        // only after the belt ran back below it. A falling one that holds
+        // there (`front.speed <= 1.2 m/s`) is a crossing still to come: it
+        // fires where the signal falls to the limit after having risen
+        // above it (a shift's dip, a trip), as the root function does.
         let at_rest = match watched {
             ConditionSignal::Probe { quantity, .. } => quantity != ProbeQuantity::Tension,
             ConditionSignal::Drive { .. } => true,
@@ -1659,9 +1663,7 @@ impl Cx<'_> {
         let holds_at_rest = match condition.compare {
             conv_syntax::ast::Compare::Ge => limit <= 0.0,
             conv_syntax::ast::Compare::Gt => limit < 0.0,
-            conv_syntax::ast::Compare::Le => limit >= 0.0,
-            conv_syntax::ast::Compare::Lt => limit > 0.0,
-            conv_syntax::ast::Compare::Eq => false,
+            _ => false,
         };
         if at_rest && holds_at_rest {
             self.diags.push(
@@ -1673,7 +1675,7 @@ impl Cx<'_> {
                     ),
                 )
                 .with_primary(a.span, format!("`{name}` is 0 at rest"))
-                .with_help("a condition fires when the signal crosses the limit in the written direction: during the start a speed rises (`front.speed >= 4 m/s`); a falling condition (`<=`) needs a limit below 0, or a signal that starts above it"),
+                .with_help("a condition fires when the signal crosses the limit in the written direction: during the start a speed rises to a positive limit (`front.speed >= 4 m/s`)"),
             );
             return None;
         }

@@ -180,12 +180,11 @@ fn a_condition_names_a_signal_of_one_place_in_its_dimension() {
 }
 
 #[test]
-fn a_condition_that_holds_with_the_belt_at_rest_is_refused() {
+fn a_rising_condition_that_holds_with_the_belt_at_rest_is_refused() {
     // At t = 0 every speed and position is 0: these would fire at once.
     for condition in [
-        "front.speed <= 1 m/s",
         "front.speed >= 0 m/s",
-        "front.position < 1 m",
+        "front.position > -1 m",
         "head.belt_speed >= -1 m/s",
     ] {
         assert_eq!(
@@ -194,8 +193,15 @@ fn a_condition_that_holds_with_the_belt_at_rest_is_refused() {
             "{condition}"
         );
     }
-    // A tension's value at rest is the statics' (not known here): allowed.
-    assert!(check("stop coast { when { front.tension <= 5 kN } }")
-        .diagnostics
-        .is_empty());
+    // A falling condition below the belt's speeds is a crossing still to
+    // come (the speed must first rise above it), and a tension's value at
+    // rest is the statics' (not known here): both allowed.
+    for condition in ["front.speed <= 1 m/s", "front.tension <= 5 kN"] {
+        assert!(
+            check(&format!("stop coast {{ when {{ {condition} }} }}"))
+                .diagnostics
+                .is_empty(),
+            "{condition}"
+        );
+    }
 }

@@ -894,7 +894,11 @@ fn a_braked_stop_on_a_position_condition_after_the_start_fires_and_brakes_in_the
     );
     let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
     let stop = r.summary.stop.as_ref().expect("a stop summary");
-    assert!((stop.at - 11.5).abs() <= 0.01 * 11.5, "held at {} s", stop.at);
+    assert!(
+        (stop.at - 11.5).abs() <= 0.01 * 11.5,
+        "held at {} s",
+        stop.at
+    );
     let moving_mass = rigid_level_moving_mass();
     let v1 = 4.0 - 2000.0 / moving_mass * 0.5;
     let hand = 0.5 + moving_mass * v1 / (2000.0 + 3000.0 / 0.5);
@@ -905,6 +909,63 @@ fn a_braked_stop_on_a_position_condition_after_the_start_fires_and_brakes_in_the
     );
     assert!(r.summary.energy.relative_residual.abs() < 1e-3);
     for v in r.verdicts.iter().filter(|v| v.series.starts_with("stop.")) {
+        assert!(v.passed, "{v:?}");
+    }
+}
+
+#[test]
+fn a_falling_speed_condition_fires_where_the_speed_falls_to_it_in_a_shifts_dip() {
+    // examples/stops/power-failure-at-speed.conv's stiff AMT start with the
+    // power failure written as a fall: `front.speed <= 1.25 m/s` holds at
+    // t = 0 (the belt at rest), so it fires only where the speed falls to
+    // 1.25 m/s after having risen above it. Gear 4's designed speed is
+    // 1.325 m/s (the example's comments); in the 0.9 s shift to gear 5 the
+    // belt runs without drive torque and slows at about F / M = 0.2 m/s^2,
+    // so it falls through 1.25 m/s in that shift, and nowhere before.
+    let s = scenario_edited(
+        "../../examples/stops/power-failure-at-speed.conv",
+        &[(
+            "stop coast { when { front.speed >= 1.5 m/s } }",
+            "stop coast { when { front.speed <= 1.25 m/s } }",
+        )],
+    );
+    let planned = conv_model::programme::Programme::from_scenario(&s).expect("plans");
+    let r = conv_sim::simulate(&s, &mut |_| {}).expect("runs");
+    let stop = r
+        .summary
+        .stop
+        .as_ref()
+        .expect("the condition held: a stop summary");
+    let phase = planned.phase_at(stop.at);
+    assert!(
+        phase.kind.is_shift() && phase.step == 4,
+        "held at {} s in {phase:?}, not in the shift to gear 5",
+        stop.at
+    );
+    let front = &r.trace.probes[0];
+    let crossing = at_time(&r.trace.time, &front.speed, stop.at);
+    assert!(
+        (crossing - 1.25).abs() <= 2e-3,
+        "probe speed {crossing} m/s at the root"
+    );
+    // In the written direction: the speed had risen above the limit before,
+    // and falls through it here.
+    let before = r.trace.time.partition_point(|&t| t < stop.at);
+    assert!(front.speed[..before].iter().any(|&v| v > 1.3));
+    assert!(
+        front.speed[before - 1] > 1.25,
+        "{}",
+        front.speed[before - 1]
+    );
+    assert!(r.summary.energy.relative_residual.abs() < 1e-3);
+    // The run's own stop verdicts (the file's expectations are for its
+    // stop at 1.5 m/s).
+    for series in ["stop.at_rest", "stop.reverse_speed", "stop.condition"] {
+        let v = r
+            .verdicts
+            .iter()
+            .find(|v| v.series == series)
+            .unwrap_or_else(|| panic!("no verdict {series}"));
         assert!(v.passed, "{v:?}");
     }
 }
