@@ -1240,7 +1240,7 @@ pub static STOP_COAST: BlockSpec = block(
         "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there). Exactly one of `at` and a `when` block.",
     )],
     &[&WHEN],
-    "A coast stop (after the start, or during it: a power failure): at `at` every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
+    "A coast stop (after the start, or during it: a power failure): at `at` (or when its `when` condition holds) every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
 );
 
 pub static STOP_BRAKE: BlockSpec = block(
@@ -1285,7 +1285,7 @@ pub static STOP_BRAKE: BlockSpec = block(
         ),
     ],
     &[&WHEN],
-    "A braked stop after the start (an emergency stop): at `at` every drive's motor torque falls to zero, and after `delay` a brake on a shaft of the programme drive (`on`) applies its torque, rising over `ramp`. It is a Coulomb brake: sliding, it passes its torque against the rotation, and once the shaft has stopped it holds it at rest as long as the torque holding needs is within its torque, slipping again beyond. The brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
+    "A braked stop after the start (an emergency stop): at `at` (or when its `when` condition holds) every drive's motor torque falls to zero, and after `delay` a brake on a shaft of the programme drive (`on`) applies its torque, rising over `ramp`. It is a Coulomb brake: sliding, it passes its torque against the rotation, and once the shaft has stopped it holds it at rest as long as the torque holding needs is within its torque, slipping again beyond. The brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
 );
 
 /// The condition of an event (`stop coast { when { front.speed >= 4 m/s } }`):
@@ -1332,7 +1332,7 @@ pub static TRIP: BlockSpec = repeated(block(
         ),
     ],
     &[&WHEN],
-    "A drive trip: from `at` one drive's motor torque falls with a time constant (its followers' with it), while the other drives go on under the programme; the belt runs on with them.",
+    "A drive trip: from `at` (or from when its `when` condition holds) one drive's motor torque falls with a time constant (its followers' with it), while the other drives go on under the programme; the belt runs on with them.",
 ));
 
 pub static SIMULATE: BlockSpec = required(block(
