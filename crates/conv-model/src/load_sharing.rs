@@ -201,7 +201,10 @@ impl ShareLaw {
                 conv_units::sig(100.0 * share, 3)
             ),
             ShareLaw::Off => "off before its start_delay".to_string(),
-            ShareLaw::Tripped { at } => format!("tripped at {} s", conv_units::sig(*at, 3)),
+            ShareLaw::Tripped { at } if at.is_finite() => {
+                format!("tripped at {} s", conv_units::sig(*at, 3))
+            }
+            ShareLaw::Tripped { .. } => "tripped on its condition".to_string(),
             ShareLaw::Undetermined => {
                 "speed loop without droop beside another (split undetermined)".to_string()
             }
@@ -351,11 +354,17 @@ pub fn splits(s: &Scenario, load: &BeltLoad, point: OperatingPoint) -> Vec<LoadS
             ShareLaw::Alone
         } else if !is_programme && point.time < p.drive.start_delay.si {
             ShareLaw::Off
-        } else if let (false, Some(trip)) = (
+        } else if let (false, Some(at)) = (
             is_programme,
-            p.drive.trip.as_ref().filter(|t| point.time >= t.at.si),
+            // A trip on a condition has no time before the run: it is
+            // judged tripped in the settled running after the start only.
+            p.drive
+                .trip
+                .as_ref()
+                .map(|t| t.at().map_or(f64::INFINITY, |at| at.si))
+                .filter(|&at| point.time >= at),
         ) {
-            ShareLaw::Tripped { at: trip.at.si }
+            ShareLaw::Tripped { at }
         } else if let (false, true, Some(shares)) = (is_programme, has_clutch, &belt_shares) {
             ShareLaw::BeltShare { share: shares[k] }
         } else if let (false, Some(f)) = (is_programme, &p.drive.follows) {

@@ -31,6 +31,7 @@ pub mod standard_plot;
 pub mod stop;
 pub mod table;
 pub mod text;
+pub mod trip;
 
 use std::fmt;
 use std::path::{Path, PathBuf};

@@ -351,60 +351,9 @@ impl Cx<'_> {
             }
             _ => None,
         };
-        // The stop may be written relative to the start's end
-        // (`at = end_of_start + 30 s`), so it is read once that is known;
-        // the timeline then judges it (`Timeline::with_stop`) with the start.
-        let stop = of(matched, "stop").next().map(|(spec, b)| {
-            self.ev.in_simulate = true;
-            let stop = self.stop(spec, b);
-            self.ev.in_simulate = false;
-            stop
-        });
-        if let (Some(Some(stop)), Some(start), Some(lowered)) = (&stop, &start, &lowered_drives) {
-            if let Ok(timeline) = Timeline::plan(start, programme_drive(lowered).map(|(_, d)| d)) {
-                if let Err(problems) = timeline.with_stop(Some(stop)) {
-                    self.diags.extend(problems);
-                }
-            }
-        }
-        let simulate = of(matched, "simulate").next().and_then(|(spec, b)| {
-            self.ev.in_simulate = true;
-            let simulate = self.simulate(spec, b);
-            self.ev.in_simulate = false;
-            simulate
-        });
-        if let (Some(Some(stop)), Some(simulate)) = (&stop, &simulate) {
-            self.diags
-                .extend(crate::timeline::stop_beyond_run(stop, &simulate.until));
-        }
-        // A trip may be written from the start's end too
-        // (`at = end_of_start + 20 s`); it is attached to its drive here,
-        // once the drives, the stop and the run's end are known.
-        let trips: Vec<(Option<String>, Span, Option<Trip>)> = of(matched, "trip")
-            .map(|(spec, b)| {
-                self.ev.in_simulate = true;
-                let trip = self.trip(spec, b);
-                self.ev.in_simulate = false;
-                trip
-            })
-            .collect();
-        let mut lowered_drives = lowered_drives;
-        if let Some(drives) = lowered_drives.as_mut() {
-            let ok = self.attach_trips(
-                drives,
-                trips,
-                stop.as_ref().and_then(|s| s.as_ref()),
-                simulate.as_ref(),
-            );
-            if !ok {
-                lowered_drives = None;
-            }
-        }
-        let limits = match of(matched, "limits").next() {
-            Some((spec, b)) => self.limits(spec, b),
-            None => self.limits_default(),
-        };
-        let drives_ok = lowered_drives;
+        // The probes and the signals' owners come before the stop, whose
+        // condition (`when { front.speed >= 4 m/s }`) names them as an
+        // expectation does.
         let probes = self.probes(loaded, root, belt.as_ref());
         // Signals name drives by their block labels, so a drive that failed to
         // lower does not make its expectations look wrong as well.
@@ -432,6 +381,60 @@ impl Cx<'_> {
             has_brake: of(matched, "stop").any(|(spec, _)| spec.type_name == Some("brake")),
             has_ramp: of(matched, "stop").any(|(spec, _)| spec.type_name == Some("ramp")),
         };
+        // The stop may be written relative to the start's end
+        // (`at = end_of_start + 30 s`), so it is read once that is known;
+        // the timeline then judges it (`Timeline::with_stop`) with the start.
+        let stop = of(matched, "stop").next().map(|(spec, b)| {
+            self.ev.in_simulate = true;
+            let stop = self.stop(spec, b, probes.as_deref().unwrap_or(&[]), &owners);
+            self.ev.in_simulate = false;
+            stop
+        });
+        if let (Some(Some(stop)), Some(start), Some(lowered)) = (&stop, &start, &lowered_drives) {
+            if let Ok(timeline) = Timeline::plan(start, programme_drive(lowered).map(|(_, d)| d)) {
+                if let Err(problems) = timeline.with_stop(Some(stop)) {
+                    self.diags.extend(problems);
+                }
+            }
+        }
+        let simulate = of(matched, "simulate").next().and_then(|(spec, b)| {
+            self.ev.in_simulate = true;
+            let simulate = self.simulate(spec, b);
+            self.ev.in_simulate = false;
+            simulate
+        });
+        if let (Some(Some(stop)), Some(simulate)) = (&stop, &simulate) {
+            self.diags
+                .extend(crate::timeline::stop_beyond_run(stop, &simulate.until));
+        }
+        // A trip may be written from the start's end too
+        // (`at = end_of_start + 20 s`); it is attached to its drive here,
+        // once the drives, the stop and the run's end are known.
+        let trips: Vec<(Option<String>, Span, Option<Trip>)> = of(matched, "trip")
+            .map(|(spec, b)| {
+                self.ev.in_simulate = true;
+                let trip = self.trip(spec, b, probes.as_deref().unwrap_or(&[]), &owners);
+                self.ev.in_simulate = false;
+                trip
+            })
+            .collect();
+        let mut lowered_drives = lowered_drives;
+        if let Some(drives) = lowered_drives.as_mut() {
+            let ok = self.attach_trips(
+                drives,
+                trips,
+                stop.as_ref().and_then(|s| s.as_ref()),
+                simulate.as_ref(),
+            );
+            if !ok {
+                lowered_drives = None;
+            }
+        }
+        let limits = match of(matched, "limits").next() {
+            Some((spec, b)) => self.limits(spec, b),
+            None => self.limits_default(),
+        };
+        let drives_ok = lowered_drives;
         let expectations = self.expectations(
             of(matched, "expect").map(|(_, b)| b).collect(),
             &probes,
@@ -1428,8 +1431,23 @@ impl Cx<'_> {
         }))
     }
 
-    fn stop(&mut self, spec: &'static BlockSpec, b: &MBlock) -> Option<Stop> {
+    fn stop(
+        &mut self,
+        spec: &'static BlockSpec,
+        b: &MBlock,
+        probes: &[Probe],
+        owners: &SignalOwners,
+    ) -> Option<Stop> {
         let f = self.read(spec, b, "stop");
+        let when_blocks = self.children(spec, b);
+        let trigger = self.trigger(
+            &f,
+            b,
+            &format!("stop {}", spec.type_name.unwrap_or("")),
+            when_blocks.first().map(|(_, w)| *w),
+            probes,
+            owners,
+        );
         let kind_span = b.labels.first().map(|l| l.span).unwrap_or(b.header_span);
         let (kind, brake) = match spec.type_name {
             Some("brake") => (
@@ -1453,7 +1471,7 @@ impl Cx<'_> {
             span: b.header_span,
             kind,
             kind_span,
-            at: f.num("at")?,
+            trigger: trigger?,
             brake,
             ramp,
         })
@@ -1512,12 +1530,227 @@ impl Cx<'_> {
         })
     }
 
+    /// When an event (a stop) happens: its `at`, or its `when` block's
+    /// condition - exactly one of them (both: `conv::schema::conflict`;
+    /// neither: `conv::schema::missing_field`).
+    fn trigger(
+        &mut self,
+        f: &Fields,
+        b: &MBlock,
+        what: &str,
+        when: Option<&MBlock>,
+        probes: &[Probe],
+        owners: &SignalOwners,
+    ) -> Option<Trigger> {
+        let at_span = f.span_of("at");
+        match (at_span, when) {
+            (Some(at_span), Some(when)) => {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::SCHEMA_CONFLICT,
+                        format!("`at` and `when` both say when the {what} happens"),
+                    )
+                    .with_primary(when.header_span, "`when` here")
+                    .with_secondary(at_span, "`at` here")
+                    .with_help("keep one: `at = ...` for a time, `when { ... }` for a condition on the run (e.g. `when { front.speed >= 4 m/s }`)"),
+                );
+                None
+            }
+            (None, None) => {
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::SCHEMA_MISSING_FIELD,
+                        format!("the {what} says neither `at` nor `when`"),
+                    )
+                    .with_primary(b.header_span, "no time and no condition")
+                    .with_help("give its time, `at = 30 s`, or its condition, `when { front.speed >= 4 m/s }`"),
+                );
+                None
+            }
+            (Some(_), None) => Some(Trigger::At(f.num("at")?)),
+            (None, Some(when)) => self.when_condition(when, probes, owners).map(Trigger::When),
+        }
+    }
+
+    /// A `when` block's one comparison (`front.speed >= 4 m/s`): its signal
+    /// resolved as an expectation's is (`Cx::signal`), its limit checked
+    /// against the signal's dimension as an expectation's is
+    /// (`Cx::expectation_limit`). Refused (`conv::expect::form`): no
+    /// comparison or more than one, an aggregate, `==`, a tolerance;
+    /// (`conv::expect::signal`): a signal that is no function of the state
+    /// at one place (a strand, the whole belt, an acceleration).
+    fn when_condition(
+        &mut self,
+        when: &MBlock,
+        probes: &[Probe],
+        owners: &SignalOwners,
+    ) -> Option<Condition> {
+        let form = |cx: &mut Self, span: Span, message: &str, help: &str| {
+            cx.diags.push(
+                Diagnostic::error(codes::EXPECT_FORM, message.to_string())
+                    .with_primary(span, "here")
+                    .with_help(help.to_string()),
+            );
+            None
+        };
+        let mut comparisons = Vec::new();
+        for e in &when.entries {
+            match e {
+                MEntry::Assert(file, a) => comparisons.push((*file, a)),
+                MEntry::Field(_, f) => {
+                    return form(
+                        self,
+                        f.span,
+                        "`when` holds one comparison, not fields",
+                        "write the condition as a comparison, `when { front.speed >= 4 m/s }`",
+                    )
+                }
+                MEntry::Block(inner) => {
+                    return form(
+                        self,
+                        inner.header_span,
+                        "`when` holds one comparison, not blocks",
+                        "write the condition as a comparison, `when { front.speed >= 4 m/s }`",
+                    )
+                }
+            }
+        }
+        let (file, a) = match comparisons.as_slice() {
+            [one] => *one,
+            [] => {
+                return form(
+                    self,
+                    when.header_span,
+                    "`when` holds no comparison",
+                    "write the condition, e.g. `when { front.speed >= 4 m/s }`",
+                )
+            }
+            [_, second, ..] => {
+                return form(
+                    self,
+                    second.1.span,
+                    "`when` holds one comparison; this is a second",
+                    "an event has one condition: keep one comparison",
+                )
+            }
+        };
+        let Some(path) = a.lhs.dotted().filter(|p| p.len() == 2) else {
+            return form(
+                self,
+                a.lhs.span,
+                "a condition compares a signal's present value, `OWNER.QUANTITY`, without an aggregate",
+                "write e.g. `front.speed >= 4 m/s` (a probe's speed, position or tension, or a drive's belt_speed or output_speed)",
+            );
+        };
+        if a.compare == conv_syntax::ast::Compare::Eq {
+            return form(
+                self,
+                a.compare_span,
+                "a condition is a crossing in one direction: `>=`, `>`, `<=` or `<`, not `==`",
+                "write `>=` for the signal rising to the limit, `<=` for it falling to it",
+            );
+        }
+        if let Some(t) = &a.tolerance {
+            return form(
+                self,
+                t.span,
+                "a condition has no tolerance: the event happens where the signal crosses the limit",
+                "remove the `+- ...`",
+            );
+        }
+        let (owner, quantity) = (path[0], path[1]);
+        let (signal, unit) = self.signal(owner, quantity, a.lhs.span, probes, owners)?;
+        let watched = match signal {
+            Signal::Probe { probe, quantity: q }
+                if schema::CONDITION_PROBE_QUANTITIES.contains(&quantity.name.as_str()) =>
+            {
+                Some(ConditionSignal::Probe { probe, quantity: q })
+            }
+            Signal::Drive { drive, quantity: q }
+                if schema::CONDITION_DRIVE_QUANTITIES.contains(&quantity.name.as_str()) =>
+            {
+                Some(ConditionSignal::Drive { drive, quantity: q })
+            }
+            _ => None,
+        };
+        let Some(watched) = watched else {
+            let mut allowed: Vec<String> = schema::CONDITION_PROBE_QUANTITIES
+                .iter()
+                .map(|q| format!("PROBE.{q}"))
+                .collect();
+            allowed.extend(
+                schema::CONDITION_DRIVE_QUANTITIES
+                    .iter()
+                    .map(|q| format!("DRIVE.{q}")),
+            );
+            self.diags.push(
+                Diagnostic::error(
+                    codes::EXPECT_SIGNAL,
+                    format!(
+                        "`{}.{}` cannot trigger an event",
+                        owner.name, quantity.name
+                    ),
+                )
+                .with_primary(a.lhs.span, "not a condition's signal")
+                .with_help(format!(
+                    "a condition watches one place's state, which the solver's root finding locates: {}",
+                    allowed.join(", ")
+                )),
+            );
+            return None;
+        };
+        let name = format!("{}.{}", owner.name, quantity.name);
+        let e = self.expectation_limit(file, a, Aggregate::Value, signal, unit, &name)?;
+        let condition = Condition {
+            span: a.span,
+            text: e.text,
+            signal: watched,
+            compare: a.compare,
+            value: e.value,
+        };
+        // A belt place's speed and position are 0 at the run's start, the
+        // belt at rest. A rising condition that holds there (`front.speed
+        // >= 0 m/s`) would fire at t = 0, where there is no motion to stop
+        // (the timeline refuses a stop at t = 0 for the same reason), or
+        // only after the belt ran back below it. A falling one that holds
+        // there (`front.speed <= 1.2 m/s`) is a crossing still to come: it
+        // fires where the signal falls to the limit after having risen
+        // above it (a shift's dip, a trip), as the root function does.
+        let at_rest = match watched {
+            ConditionSignal::Probe { quantity, .. } => quantity != ProbeQuantity::Tension,
+            ConditionSignal::Drive { .. } => true,
+        };
+        let limit = condition.value.si;
+        let holds_at_rest = match condition.compare {
+            conv_syntax::ast::Compare::Ge => limit <= 0.0,
+            conv_syntax::ast::Compare::Gt => limit < 0.0,
+            _ => false,
+        };
+        if at_rest && holds_at_rest {
+            self.diags.push(
+                Diagnostic::error(
+                    codes::DESIGN_PROGRAMME,
+                    format!(
+                        "the condition `{}` holds at the run's start, with the belt at rest",
+                        condition.text
+                    ),
+                )
+                .with_primary(a.span, format!("`{name}` is 0 at rest"))
+                .with_help("a condition fires when the signal crosses the limit in the written direction: during the start a speed rises to a positive limit (`front.speed >= 4 m/s`)"),
+            );
+            return None;
+        }
+        Some(condition)
+    }
+
     /// A `trip` block: the drive's name as written (with its span) and the
     /// trip's times; `None` for the trip when a field failed.
     fn trip(
         &mut self,
         spec: &'static BlockSpec,
         b: &MBlock,
+        probes: &[Probe],
+        owners: &SignalOwners,
     ) -> (Option<String>, Span, Option<Trip>) {
         let f = self.read(spec, b, "trip");
         let (name, name_span) = match f.loc("drive") {
@@ -1540,10 +1773,19 @@ impl Cx<'_> {
                 (name, expr.span)
             }
         };
+        let when_blocks = self.children(spec, b);
+        let trigger = self.trigger(
+            &f,
+            b,
+            "trip",
+            when_blocks.first().map(|(_, w)| *w),
+            probes,
+            owners,
+        );
         let trip = (|| {
             Some(Trip {
                 span: b.header_span,
-                at: f.num("at")?,
+                trigger: trigger?,
                 time_constant: f.num("time_constant")?,
             })
         })();
@@ -1597,8 +1839,12 @@ impl Cx<'_> {
                     )
                     .with_primary(name_span, "the scenario's only drive")
                     .with_help(format!(
-                        "write the loss of its torque as a stop, `stop coast {{ at = {} }}`; a trip is for one drive of several, the others going on",
-                        crate::timeline::secs(trip.at.si)
+                        "write the loss of its torque as a stop, `stop coast {{ {} }}`; a trip is for one drive of several, the others going on",
+                        match (trip.at(), trip.trigger.condition()) {
+                            (Some(at), _) => format!("at = {}", crate::timeline::secs(at.si)),
+                            (None, Some(c)) => format!("when {{ {} }}", c.text),
+                            (None, None) => "at = ...".to_string(),
+                        }
                     )),
                 );
                 ok = false;
@@ -1620,9 +1866,11 @@ impl Cx<'_> {
             // The trip must come before every later end of the motors'
             // torque: the stop (every motor off) and the run's end.
             let ends = [
-                stop.map(|stop| {
+                // A stop on a condition has no time yet: whether the trip
+                // comes before it is judged by the run (a verdict).
+                stop.and_then(Stop::at).map(|at| {
                     (
-                        &stop.at,
+                        at,
                         "the stop",
                         "the stop turns every motor off here",
                         "trip the drive before the stop, or leave the trip out: at the stop every motor is off anyway",
@@ -1637,21 +1885,25 @@ impl Cx<'_> {
                     )
                 }),
             ];
-            let late = ends
-                .into_iter()
-                .flatten()
-                .find(|(end, ..)| trip.at.si >= end.si);
-            if let Some((end, what, label, help)) = late {
+            // A trip on a condition has no time yet: the run judges it
+            // (it fires before the stop, or fails a verdict).
+            let late = trip.at().and_then(|at| {
+                ends.into_iter()
+                    .flatten()
+                    .find(|(end, ..)| at.si >= end.si)
+                    .map(|end| (at, end))
+            });
+            if let Some((at, (end, what, label, help))) = late {
                 self.diags.push(
                     Diagnostic::error(
                         codes::DESIGN_PROGRAMME,
                         format!(
                             "the trip of `{name}` at {} is not before {what} at {}",
-                            crate::timeline::secs(trip.at.si),
+                            crate::timeline::secs(at.si),
                             crate::timeline::secs(end.si)
                         ),
                     )
-                    .with_primary(trip.at.span, "the trip")
+                    .with_primary(at.span, "the trip")
                     .with_secondary(end.span, label)
                     .with_help(help),
                 );
@@ -1886,7 +2138,6 @@ impl Cx<'_> {
         probes: &[Probe],
         owners: &SignalOwners,
     ) -> Option<Expectation> {
-        let drives = &owners.drives;
         let form = |cx: &mut Self, span: Span| {
             cx.diags.push(
                 Diagnostic::error(codes::EXPECT_FORM, "an expectation starts with `max`, `min`, `max_abs` or `final` of a signal")
@@ -1925,12 +2176,30 @@ impl Cx<'_> {
             return form(self, args[0].span);
         }
         let (owner, quantity) = (path[0], path[1]);
+        let (signal, unit) = self.signal(owner, quantity, args[0].span, probes, owners)?;
+        let name = format!("{}.{}", owner.name, quantity.name);
+        self.expectation_limit(file, a, aggregate, signal, unit, &name)
+    }
+
+    /// The recorded signal `OWNER.QUANTITY` (written at `span`) and its SI
+    /// unit: the one resolution of a signal's name, which expectations and
+    /// events' conditions share. Unknown owners and quantities are
+    /// `conv::expect::signal` with suggestions.
+    fn signal(
+        &mut self,
+        owner: &conv_syntax::ast::Ident,
+        quantity: &conv_syntax::ast::Ident,
+        span: Span,
+        probes: &[Probe],
+        owners: &SignalOwners,
+    ) -> Option<(Signal, &'static str)> {
+        let drives = &owners.drives;
         let probe_names: Vec<&str> = probes.iter().map(|p| p.name.as_str()).collect();
         let drive_names: Vec<&str> = drives.iter().map(String::as_str).collect();
         let pick = |list: &[(&'static str, &'static str)], q: &str| {
             list.iter().find(|(n, _)| *n == q).copied()
         };
-        let (signal, unit) = if let Some(i) = probes.iter().position(|p| p.name == owner.name) {
+        let resolved = if let Some(i) = probes.iter().position(|p| p.name == owner.name) {
             let Some((_, unit)) = pick(schema::PROBE_QUANTITIES, &quantity.name) else {
                 return self.unknown_quantity(quantity, schema::PROBE_QUANTITIES);
             };
@@ -1956,7 +2225,7 @@ impl Cx<'_> {
                         codes::EXPECT_SIGNAL,
                         format!("`take_up.{}` is recorded for a gravity or winch take-up only", quantity.name),
                     )
-                    .with_primary(args[0].span, "not recorded")
+                    .with_primary(span, "not recorded")
                     .with_help("a fixed take-up does not move; judge the belt tension at it with a probe instead"),
                 );
                 return None;
@@ -2010,8 +2279,7 @@ impl Cx<'_> {
             );
             return None;
         };
-        let name = format!("{}.{}", owner.name, quantity.name);
-        self.expectation_limit(file, a, aggregate, signal, unit, &name)
+        Some(resolved)
     }
 
     /// A standard verdict's value compared without an aggregate

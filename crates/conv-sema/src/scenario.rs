@@ -117,18 +117,42 @@ pub struct Drive {
 pub struct Trip {
     /// The `trip` block's header.
     pub span: Span,
-    /// When the drive trips, s from the run's start (t = 0).
-    pub at: Val,
+    /// When the drive trips: at a time (`at`, s from the run's start), or
+    /// when a condition first holds (`when { ... }`).
+    pub trigger: Trigger,
     /// tau, s (0: the torque falls to zero at once).
     pub time_constant: Val,
 }
 
 impl Trip {
+    /// The trip's time when it is written as one, or once the run has found
+    /// its condition to hold (`fired_at`); `None` before.
+    pub fn at(&self) -> Option<&Val> {
+        self.trigger.at()
+    }
+
+    /// This trip written at `t` (s), the time the run found its condition
+    /// to hold: from there it is the trip written `at = t` (the time's span
+    /// is the condition's).
+    pub fn fired_at(&self, t: f64) -> Trip {
+        let span = match &self.trigger {
+            Trigger::At(at) => at.span,
+            Trigger::When(c) => c.span,
+        };
+        Trip {
+            trigger: Trigger::At(Val::new(t, span)),
+            ..self.clone()
+        }
+    }
+
     /// The factor on the drive's motor torque at `t`, with its rate in
     /// time: 1 before `at`, `exp(-(t - at) / tau)` from it (0 from `at` on
-    /// for `tau = 0`).
+    /// for `tau = 0`); 1 while a trip on a condition has not fired.
     pub fn torque_factor(&self, t: f64) -> (f64, f64) {
-        let (at, tau) = (self.at.si, self.time_constant.si);
+        let Some(at) = self.at() else {
+            return (1.0, 0.0);
+        };
+        let (at, tau) = (at.si, self.time_constant.si);
         if t < at {
             (1.0, 0.0)
         } else if tau > 0.0 {
@@ -860,8 +884,9 @@ pub struct Stop {
     pub kind: StopKind,
     /// The span of the stop's type label (`coast`).
     pub kind_span: Span,
-    /// When the stop begins, s from the run's start (t = 0).
-    pub at: Val,
+    /// When the stop begins: at a time (`at`), or when a condition on the
+    /// run's state first holds (`when { ... }`).
+    pub trigger: Trigger,
     /// The brake of a `stop brake`; `None` for a coast.
     pub brake: Option<Brake>,
     /// The speed curve of a `stop ramp`; `None` for a coast or a brake.
@@ -879,6 +904,105 @@ pub struct StopRamp {
     pub curve_span: Span,
     /// T, the ramp's duration, s.
     pub time: Val,
+}
+
+impl Stop {
+    /// The stop's time when it is written as one (`at`); `None` for a stop
+    /// on a condition, whose time only the run finds.
+    pub fn at(&self) -> Option<&Val> {
+        self.trigger.at()
+    }
+
+    /// This stop written at `t` (s), the time the run found its condition
+    /// to hold: what the run's timeline is planned with, so that a stop on
+    /// a condition happens exactly as a stop written `at = t` would (the
+    /// time's span is the condition's).
+    pub fn fired_at(&self, t: f64) -> Stop {
+        let span = match &self.trigger {
+            Trigger::At(at) => at.span,
+            Trigger::When(c) => c.span,
+        };
+        Stop {
+            trigger: Trigger::At(Val::new(t, span)),
+            ..self.clone()
+        }
+    }
+}
+
+/// How a programme event (a stop) is triggered: at a time, or on a
+/// condition. The event itself is the same either way: the simulator finds
+/// a condition's time by root finding and then runs the event as written at
+/// that time (docs/model.md, "Events on a condition").
+#[derive(Clone, Debug, PartialEq)]
+pub enum Trigger {
+    /// `at = 30 s`: s from the run's start (t = 0).
+    At(Val),
+    /// `when { front.speed >= 4 m/s }`.
+    When(Condition),
+}
+
+impl Trigger {
+    /// The time, when the trigger is one.
+    pub fn at(&self) -> Option<&Val> {
+        match self {
+            Trigger::At(at) => Some(at),
+            Trigger::When(_) => None,
+        }
+    }
+
+    /// The condition, when the trigger is one.
+    pub fn condition(&self) -> Option<&Condition> {
+        match self {
+            Trigger::At(_) => None,
+            Trigger::When(c) => Some(c),
+        }
+    }
+}
+
+/// `front.speed >= 4 m/s`: a comparison of one signal's present value
+/// with a limit, written like an expectation without an aggregate. It holds
+/// from the first time the signal crosses the limit in the written
+/// direction (`>=`, `>`: rising to it; `<=`, `<`: falling to it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Condition {
+    /// The comparison.
+    pub span: Span,
+    /// Its text as written (spaces collapsed), for reports.
+    pub text: String,
+    pub signal: ConditionSignal,
+    /// `<=`, `<`, `>=` or `>` (the lowering refuses `==`).
+    pub compare: conv_syntax::ast::Compare,
+    /// The limit, SI.
+    pub value: Val,
+}
+
+impl Condition {
+    /// True when the condition is written as a rise to the limit (`>=`,
+    /// `>`), false for a fall to it (`<=`, `<`).
+    pub fn rising(&self) -> bool {
+        matches!(
+            self.compare,
+            conv_syntax::ast::Compare::Ge | conv_syntax::ast::Compare::Gt
+        )
+    }
+}
+
+/// The signals a condition can watch: a function of the state the solver
+/// integrates, so that its crossing is a root the solver locates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConditionSignal {
+    /// `PROBE.speed`, `PROBE.position`, `PROBE.tension` (no acceleration or
+    /// jerk: they are not functions of the state alone).
+    Probe {
+        probe: usize,
+        quantity: ProbeQuantity,
+    },
+    /// `DRIVE.belt_speed`, `DRIVE.output_speed` of drive `drive` (index into
+    /// `Scenario::drives`).
+    Drive {
+        drive: usize,
+        quantity: DriveQuantity,
+    },
 }
 
 /// The brake of a `stop brake` on a shaft of the programme drive.

@@ -1238,12 +1238,12 @@ pub static STOP_COAST: BlockSpec = block(
     &[field(
         "at",
         q(&["s"]),
-        Required,
+        Optional,
         Range::ANY,
-        "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there).",
+        "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there). Exactly one of `at` and a `when` block.",
     )],
-    &[],
-    "A coast stop (after the start, or during it: a power failure): at `at` every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
+    &[&WHEN],
+    "A coast stop (after the start, or during it: a power failure): at `at` (or when its `when` condition holds) every drive's motor torque falls to zero and the belt runs down against its resistance; the run ends when the belt is at rest, or at `simulate.until`.",
 );
 
 pub static STOP_BRAKE: BlockSpec = block(
@@ -1254,9 +1254,9 @@ pub static STOP_BRAKE: BlockSpec = block(
         field(
             "at",
             q(&["s"]),
-            Required,
+            Optional,
             Range::ANY,
-            "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there).",
+            "When the power goes off, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (a power failure on a ramp or in a shift cuts the start there). Exactly one of `at` and a `when` block.",
         ),
         field(
             "on",
@@ -1287,9 +1287,23 @@ pub static STOP_BRAKE: BlockSpec = block(
             "The brake torque rises linearly from zero to full over this time; 0 s: at once.",
         ),
     ],
-    &[],
-    "A braked stop after the start (an emergency stop): at `at` every drive's motor torque falls to zero, and after `delay` a brake on a shaft of the programme drive (`on`) applies its torque, rising over `ramp`. It is a Coulomb brake: sliding, it passes its torque against the rotation, and once the shaft has stopped it holds it at rest as long as the torque holding needs is within its torque, slipping again beyond. The brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
+    &[&WHEN],
+    "A braked stop after the start (an emergency stop): at `at` (or when its `when` condition holds) every drive's motor torque falls to zero, and after `delay` a brake on a shaft of the programme drive (`on`) applies its torque, rising over `ramp`. It is a Coulomb brake: sliding, it passes its torque against the rotation, and once the shaft has stopped it holds it at rest as long as the torque holding needs is within its torque, slipping again beyond. The brake heat is a loss of the energy balance. The run ends when the belt is at rest, or at `simulate.until`.",
 );
+
+/// The condition of an event (`stop coast { when { front.speed >= 4 m/s } }`):
+/// one comparison, written like an expectation without an aggregate.
+pub static WHEN: BlockSpec = BlockSpec {
+    kind: "when",
+    type_name: None,
+    label: LabelRule::None,
+    fields: &[],
+    children: &[],
+    repeated: false,
+    required: false,
+    assertions: true,
+    doc: "The event's condition instead of its time `at`: one comparison of a signal's present value with a limit, `front.speed >= 4 m/s` (PROBE.speed|position|tension, DRIVE.belt_speed|output_speed; `>=`, `>`, `<=` or `<`). The event happens the first time the signal crosses the limit in the written direction.",
+};
 
 pub static STOP_RAMP: BlockSpec = block(
     "stop",
@@ -1299,9 +1313,9 @@ pub static STOP_RAMP: BlockSpec = block(
         field(
             "at",
             q(&["s"]),
-            Required,
+            Optional,
             Range::ANY,
-            "When the ramp begins, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (the ramp then starts from the reference the drive had there).",
+            "When the ramp begins, from the run's start (t = 0); `end_of_start` may be used. After t = 0: after the start, or during it (the ramp then starts from the reference the drive had there). Exactly one of `at` and a `when` block.",
         ),
         field(
             "curve",
@@ -1325,7 +1339,7 @@ pub static STOP_RAMP: BlockSpec = block(
             "N of eq. 3 for `curve = trapezoid`: its flanks take T/N each (N >= 4); 4 when not written. Only with `curve = trapezoid`.",
         ),
     ],
-    &[],
+    &[&WHEN],
     "A speed-controlled stop (a ramp stop): the power stays on, and from `at` the speed reference of every drive with a speed loop (a VFD) falls from its value at the stop to zero along `curve` over `time`; each such drive follows it with its speed loop within its torque limit (motoring and generating), a follower follows its master's torque as in the start, and a drive that cannot follow a speed reference (an induction motor on its curve, a drive with a clutch) is refused (`conv::model::unsupported`). After the ramp the reference stays zero. The run ends when the belt is at rest, or at `simulate.until`.",
 );
 
@@ -1346,9 +1360,9 @@ pub static TRIP: BlockSpec = repeated(block(
         field(
             "at",
             q(&["s"]),
-            Required,
+            Optional,
             Range::NON_NEGATIVE,
-            "When the drive trips, from the run's start (t = 0); `end_of_start` may be used. Before `simulate.until`, and before a `stop`.",
+            "When the drive trips, from the run's start (t = 0); `end_of_start` may be used. Before `simulate.until`, and before a `stop`. Exactly one of `at` and a `when` block.",
         ),
         field(
             "time_constant",
@@ -1358,8 +1372,8 @@ pub static TRIP: BlockSpec = repeated(block(
             "tau: from `at` the drive's motor torque is multiplied by exp(-(t - at) / tau); 0 s: it falls to zero at once.",
         ),
     ],
-    &[],
-    "A drive trip: from `at` one drive's motor torque falls with a time constant (its followers' with it), while the other drives go on under the programme; the belt runs on with them.",
+    &[&WHEN],
+    "A drive trip: from `at` (or from when its `when` condition holds) one drive's motor torque falls with a time constant (its followers' with it), while the other drives go on under the programme; the belt runs on with them.",
 ));
 
 pub static SIMULATE: BlockSpec = required(block(
@@ -1574,6 +1588,13 @@ pub const PROBE_QUANTITIES: &[(&str, &str)] = &[
     ("tension", "N"),
     ("position", "m"),
 ];
+/// The probe quantities an event's condition (`when { ... }`) can watch:
+/// functions of the solver's state, whose crossing of a limit is a root the
+/// solver locates (an acceleration or jerk is not one).
+pub const CONDITION_PROBE_QUANTITIES: &[&str] = &["speed", "position", "tension"];
+/// The drive quantities an event's condition can watch (states of the
+/// drive's chain).
+pub const CONDITION_DRIVE_QUANTITIES: &[&str] = &["belt_speed", "output_speed"];
 /// Quantities of the take-up (`take_up.q`; a gravity or winch take-up only).
 pub const TAKE_UP_QUANTITIES: &[(&str, &str)] = &[("position", "m"), ("stop_force", "N")];
 /// The values of the standard verdicts an expectation compares without an

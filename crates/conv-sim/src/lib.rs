@@ -8,6 +8,7 @@
 pub mod brake;
 mod chatter;
 pub mod codes;
+pub mod condition;
 mod dual;
 pub mod element_law;
 pub mod holdback;

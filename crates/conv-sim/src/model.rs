@@ -370,6 +370,12 @@ pub struct Model {
     /// its motor torque falls with the trip's time constant
     /// (`Chain::motor_torque`).
     pub trips: Vec<Option<conv_sema::scenario::Trip>>,
+    /// A stop on a condition (`when { ... }`): what its root watches
+    /// (`condition.rs`); armed until the programme has its stop.
+    pub stop_condition: Option<crate::condition::WatchedCondition>,
+    /// Per model drive, the condition of its trip on a condition: what its
+    /// root watches until the trip has its time (`Model::trip_root`).
+    pub trip_conditions: Vec<Option<crate::condition::WatchedCondition>>,
     pub ring: Ring,
     pub layout: Layout,
     pub programme: Programme,
@@ -746,6 +752,8 @@ impl Model {
             share,
             scenario_drives,
             trips,
+            stop_condition: None,
+            trip_conditions: Vec::new(),
             grip,
             total_resistance: ring.total_resistance(),
             total_gravity: gravity.iter().sum(),
@@ -805,6 +813,8 @@ impl Model {
         model.lower = lower;
         model.ydot_buf = vec![0.0; model.layout.len];
         model.jf_buf = vec![0.0; model.layout.len];
+        model.stop_condition = crate::condition::stop_condition(s, &model)?;
+        model.trip_conditions = crate::condition::trip_conditions(s, &model)?;
         Ok(model)
     }
 
@@ -941,6 +951,17 @@ impl Model {
     /// Where the brake's root is: after the holdbacks' (`brake.rs`).
     pub fn brake_root(&self) -> usize {
         self.holdback_root(0) + self.drive_count()
+    }
+
+    /// Where the stop's condition root is: after the brake's, so that the
+    /// indices of the others do not move (`condition.rs`).
+    pub fn condition_root(&self) -> usize {
+        self.brake_root() + 1
+    }
+
+    /// Where model drive `k`'s trip condition root is: after the stop's.
+    pub fn trip_root(&self, k: usize) -> usize {
+        self.condition_root() + 1 + k
     }
 
     /// The speed of the shaft a `stop brake`'s brake is on, rad/s (0
@@ -1582,7 +1603,7 @@ impl OdeSystem for Model {
     }
 
     fn num_roots(&self) -> usize {
-        self.brake_root() + 1
+        self.trip_root(0) + self.drive_count()
     }
 
     /// Per drive: the clutch's lock-up (the slip reaching zero in its
@@ -1665,6 +1686,10 @@ impl OdeSystem for Model {
             g[self.holdback_root(k)] = self.holdback_root_value(k, t, y);
         }
         g[self.brake_root()] = self.brake_root_value(t, y);
+        g[self.condition_root()] = crate::condition::root(self, y);
+        for k in 0..self.drive_count() {
+            g[self.trip_root(k)] = crate::condition::trip_root(self, k, y);
+        }
         Ok(())
     }
 }

@@ -32,6 +32,7 @@ pub mod loose_side_drop;
 pub mod motor_nameplate;
 pub mod programme;
 pub mod pulley_slip;
+pub mod stop_condition;
 pub mod winch_set_tension;
 
 use conv_sema::scenario::{Drive, Gearbox, Motor, Scenario, Start, Val};
@@ -55,6 +56,7 @@ pub fn check(s: &Scenario) -> Vec<Diagnostic> {
     out.extend(motor_nameplate::check(s));
     out.extend(holdback::check(s));
     out.extend(brake_capacity::check(s));
+    out.extend(stop_condition::check(s));
     out.extend(belt_waves::check(s));
     out
 }

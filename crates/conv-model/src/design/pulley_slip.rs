@@ -389,7 +389,12 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
             .iter()
             .filter_map(|d| Some((d.name.as_str(), d.trip.as_ref()?)))
             .collect();
-        let first_trip = trips.iter().map(|(_, t)| t.at.si).reduce(f64::min);
+        // A trip on a condition may come at any time: only a timed one
+        // bounds the running with every drive on.
+        let first_trip = trips
+            .iter()
+            .filter_map(|(_, t)| t.at().map(|at| at.si))
+            .reduce(f64::min);
         if first_trip.is_none_or(|at| at > end_of_start) {
             let time = first_trip.map_or(point.time, |at| at - 1e-9 * at.max(1.0));
             points.push((
@@ -404,10 +409,13 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
                 },
             ));
         }
-        if let Some((_, last)) = trips.iter().max_by(|a, b| a.1.at.si.total_cmp(&b.1.at.si)) {
+        if let Some((_, last)) = trips.last() {
             let tripped: Vec<String> = trips
                 .iter()
-                .map(|(name, t)| format!("`{name}` at {}", super::secs(t.at.si)))
+                .map(|(name, t)| match t.at() {
+                    Some(at) => format!("`{name}` at {}", super::secs(at.si)),
+                    None => format!("`{name}` on its condition"),
+                })
                 .collect();
             points.push((
                 point,
