@@ -421,7 +421,8 @@ impl Default for Options {
 /// Why [`Solver::step_to`] returned.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Step {
-    /// The requested output time was reached; `y()` is the solution there.
+    /// The requested output time was reached; `y()` is the solution there
+    /// ([`Solver::step_past`]: the end of the step that reached or passed it).
     Reached(f64),
     /// A root function changed sign at `t`. `roots[k]` is `0` if `g_k` has no
     /// root here, `+1` if it crossed zero increasing and `-1` if decreasing.
@@ -916,6 +917,13 @@ pub struct Solver<S: OdeSystem> {
     n_roots: usize,
     t: f64,
     linear_solver: LinearSolver,
+    /// The stop time CVODE holds (`set_stop_time`), until it is reached or
+    /// cleared: [`Solver::step_past`] needs it to make CVODE's one-step mode
+    /// return at it.
+    stop_time: Option<f64>,
+    /// [`Options::max_steps`], which [`Solver::step_past`] enforces itself
+    /// (CVODE's own budget counts steps per call, and it takes one per call).
+    max_steps: i64,
 }
 
 // SAFETY: all SUNDIALS objects reachable from the solver belong to its own
@@ -1058,6 +1066,8 @@ impl<S: OdeSystem> Solver<S> {
             n_roots,
             t: t0,
             linear_solver: options.linear_solver,
+            stop_time: None,
+            max_steps: options.max_steps,
         };
         solver.init_c(t0, y0, n_c, n_roots_c, has_jacobian, &options)?;
         Ok(solver)
@@ -1325,7 +1335,9 @@ impl<S: OdeSystem> Solver<S> {
         self.clear_logs();
         // SAFETY: `self.mem` is valid.
         let rc = unsafe { sys::CVodeSetStopTime(self.mem, t_stop) };
-        self.check("CVodeSetStopTime", rc, Family::Cv)
+        self.check("CVodeSetStopTime", rc, Family::Cv)?;
+        self.stop_time = Some(t_stop);
+        Ok(())
     }
 
     /// Removes a stop time set by [`set_stop_time`](Solver::set_stop_time).
@@ -1333,7 +1345,9 @@ impl<S: OdeSystem> Solver<S> {
         self.clear_logs();
         // SAFETY: `self.mem` is valid.
         let rc = unsafe { sys::CVodeClearStopTime(self.mem) };
-        self.check("CVodeClearStopTime", rc, Family::Cv)
+        self.check("CVodeClearStopTime", rc, Family::Cv)?;
+        self.stop_time = None;
+        Ok(())
     }
 
     /// Integrates to `t_out` (CVODE's `CV_NORMAL` mode, interpolating the
@@ -1345,15 +1359,110 @@ impl<S: OdeSystem> Solver<S> {
         if !t_out.is_finite() {
             return invalid(format!("output time {t_out} is not finite"));
         }
+        let flag = self.call_cvode(t_out, sys::CV_NORMAL);
+        self.step_outcome(flag)
+    }
+
+    /// Integrates until an internal step reaches or passes `t_out`, and
+    /// returns at the end of that step without interpolating (CVODE's
+    /// `CV_ONE_STEP` mode, called step after step): [`t`](Solver::t) may lie
+    /// beyond `t_out`, and [`dky`](Solver::dky) gives the solution anywhere
+    /// within the last step, so a caller with many output times interpolates
+    /// them itself. Stops early at a root or at the stop time, as
+    /// [`step_to`](Solver::step_to); a root is then bracketed by the step
+    /// alone, where `step_to` also splits the step at `t_out`, so the two
+    /// locate a root to within CVODE's root tolerance of each other but not
+    /// always to the same bits, and a pair of sign changes within one step
+    /// that `step_to`'s split would separate is not seen.
+    ///
+    /// The steps themselves are `step_to`'s: the first step after creation
+    /// or [`reinit`](Solver::reinit) is sized from `t_out` as there, and
+    /// [`Options::max_steps`] bounds the steps of one call. On error the
+    /// state is the last successful step's solution.
+    ///
+    /// The simulator does not use it yet: measured on the paper's start it
+    /// halves the root evaluations (-6 % of the process's instructions), but
+    /// the root times it finds move a fragile two-AMT scenario onto a
+    /// trajectory CVODE fails on (docs/performance.md, "2026-12-22, evening").
+    pub fn step_past(&mut self, t_out: f64) -> Result<Step, CvodeError> {
+        if !t_out.is_finite() {
+            return invalid(format!("output time {t_out} is not finite"));
+        }
+        let forward = t_out >= self.t;
+        let mut steps = 0i64;
+        loop {
+            // After the first step CVODE reads `tout` only to decide whether
+            // to return at the stop time (it does when `tout` is not before
+            // it); before it, `tout` sizes the first step, as in `step_to`.
+            let tout = match self.stop_time {
+                Some(stop) if self.steps_since_init() > 0 => stop,
+                _ => t_out,
+            };
+            let flag = self.call_cvode(tout, sys::CV_ONE_STEP);
+            let step = self.step_outcome(flag)?;
+            match step {
+                Step::Reached(t) => {
+                    // A step that ends exactly at the stop time without
+                    // CVODE's stop-time return (after a root inside that
+                    // step, one-step mode returns the step's end as such):
+                    // the stop time is reached all the same.
+                    if self.stop_time == Some(t) {
+                        self.clear_stop_time()?;
+                        return Ok(Step::StopTime(t));
+                    }
+                    if (forward && t >= t_out) || (!forward && t <= t_out) {
+                        return Ok(step);
+                    }
+                }
+                Step::StopTime(_) | Step::Root { .. } => return Ok(step),
+            }
+            steps += 1;
+            if steps >= self.max_steps {
+                let t = self.t;
+                return Err(CvodeError::Solver {
+                    routine: "CVode",
+                    flag: sys::CV_TOO_MUCH_WORK,
+                    name: "CV_TOO_MUCH_WORK",
+                    t,
+                    message: format!(
+                        "at t = {t:.6e}, mxstep = {} steps taken before reaching tout = {t_out:.6e}",
+                        self.max_steps
+                    ),
+                    cause: likely_cause("CV_TOO_MUCH_WORK"),
+                });
+            }
+        }
+    }
+
+    /// Internal steps since creation or the last [`reinit`](Solver::reinit).
+    fn steps_since_init(&self) -> i64 {
+        let mut steps: c_long = 0;
+        // SAFETY: `self.mem` is valid; the getter only reads a counter.
+        let rc = unsafe { sys::CVodeGetNumSteps(self.mem, &mut steps) };
+        if rc == 0 {
+            steps as i64
+        } else {
+            0
+        }
+    }
+
+    /// One call of `CVode` towards `tout` in mode `itask`; returns its flag
+    /// and keeps [`t`](Solver::t) at the time it returned.
+    fn call_cvode(&mut self, tout: f64, itask: c_int) -> c_int {
         self.clear_logs();
         let mut tret = self.t;
         // SAFETY: `self.mem` and `self.y` are valid; `&mut self` guarantees
         // no Rust reference into `y` or the user data is alive while CVODE runs
         // the callbacks.
-        let flag = unsafe { sys::CVode(self.mem, t_out, self.y, &mut tret, sys::CV_NORMAL) };
+        let flag = unsafe { sys::CVode(self.mem, tout, self.y, &mut tret, itask) };
         if tret.is_finite() {
             self.t = tret;
         }
+        flag
+    }
+
+    /// What a `CVode` call's flag means for the caller.
+    fn step_outcome(&mut self, flag: c_int) -> Result<Step, CvodeError> {
         if let Some(err) = self.take_callback_failure() {
             self.take_message();
             return Err(err);
@@ -1366,7 +1475,10 @@ impl<S: OdeSystem> Solver<S> {
                 self.check("CVodeGetRootInfo", rc, Family::Cv)?;
                 Ok(Step::Root { t: self.t, roots })
             }
-            sys::CV_TSTOP_RETURN => Ok(Step::StopTime(self.t)),
+            sys::CV_TSTOP_RETURN => {
+                self.stop_time = None;
+                Ok(Step::StopTime(self.t))
+            }
             f if f >= 0 => Ok(Step::Reached(self.t)),
             f => {
                 let t = self.t;

@@ -1027,3 +1027,224 @@ fn band_solver_gives_sundials_band_results_bit_for_bit() {
         );
     }
 }
+
+// ---------------------------------------------------------------------------
+// 8. One step at a time: `step_past` with the outputs interpolated by `dky`
+// ---------------------------------------------------------------------------
+
+/// Runs `system` to `end` with outputs every `dt` and a stop time at `stop`,
+/// by `step_to` (`one_step = false`) or by `step_past` with every output
+/// interpolated by `dky` (`one_step = true`); returns each output's time and
+/// state, and the counters.
+fn outputs<S: OdeSystem>(
+    system: S,
+    y0: &[f64],
+    options: Options,
+    dt: f64,
+    stop: f64,
+    end: f64,
+    one_step: bool,
+) -> (Vec<(f64, Vec<f64>)>, conv_cvode::Stats) {
+    let mut s = Solver::new(system, 0.0, y0, options).unwrap();
+    s.set_stop_time(stop).unwrap();
+    let mut out = Vec::new();
+    let mut state = vec![0.0; y0.len()];
+    let mut next = 1;
+    while (next as f64 * dt) <= end {
+        let t_out = next as f64 * dt;
+        if !one_step {
+            match s.step_to(t_out).unwrap() {
+                Step::Reached(t) => {
+                    assert_eq!(t, t_out);
+                    out.push((t, s.y().to_vec()));
+                    next += 1;
+                }
+                Step::StopTime(t) => assert_eq!(t, stop),
+                other => panic!("unexpected {other:?}"),
+            }
+            continue;
+        }
+        let t_step = match s.step_past(t_out).unwrap() {
+            Step::Reached(t) => {
+                assert!(t >= t_out, "a step that did not reach {t_out}: {t}");
+                t
+            }
+            Step::StopTime(t) => {
+                assert_eq!(t, stop);
+                t
+            }
+            other => panic!("unexpected {other:?}"),
+        };
+        while next as f64 * dt <= t_step && next as f64 * dt <= end {
+            let t = next as f64 * dt;
+            s.dky(t, 0, &mut state).unwrap();
+            out.push((t, state.clone()));
+            next += 1;
+        }
+    }
+    (out, s.stats())
+}
+
+/// Without roots, stepping one step at a time and interpolating the outputs
+/// is what CVODE's output mode does inside: the same steps (the first one
+/// sized from the first output time, the stop time hit exactly) and the same
+/// interpolated outputs, bit for bit.
+#[test]
+fn step_past_with_interpolated_outputs_gives_step_to_results_bit_for_bit() {
+    let options = Options {
+        rtol: 1e-4,
+        atol: Tolerance::Scalar(1e-8),
+        linear_solver: LinearSolver::Band { upper: 2, lower: 1 },
+        ..Options::default()
+    };
+    let chain = || ReactionChain {
+        n: 12,
+        analytic: true,
+    };
+    let y0 = vec![0.0; 12];
+    let (by_step_to, stats_to) = outputs(chain(), &y0, options.clone(), 0.05, 0.237, 10.0, false);
+    let (by_step_past, stats_past) = outputs(chain(), &y0, options, 0.05, 0.237, 10.0, true);
+    assert_eq!(by_step_to.len(), 200);
+    assert!(by_step_to == by_step_past, "outputs differ");
+    assert_eq!(stats_to, stats_past);
+    assert!(
+        stats_to.steps < 200,
+        "the test needs several outputs per step: {} steps",
+        stats_to.steps
+    );
+}
+
+/// A system whose root function never reaches zero, so that both ways take
+/// the same steps: CVODE's output mode evaluates it at the end of every step
+/// and again at every output time inside a step; `step_past` once per step
+/// (and once at the start, `cvRcheck1`).
+struct DecayWatched;
+
+impl OdeSystem for DecayWatched {
+    fn len(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], ydot: &mut [f64]) -> Result<(), RhsError> {
+        ydot[0] = -y[0];
+        Ok(())
+    }
+    fn num_roots(&self) -> usize {
+        1
+    }
+    fn roots(&mut self, _t: f64, y: &[f64], g: &mut [f64]) -> Result<(), RhsError> {
+        g[0] = y[0] + 1.0;
+        Ok(())
+    }
+}
+
+#[test]
+fn step_past_evaluates_the_roots_once_per_step() {
+    let options = tight(LinearSolver::Dense);
+    let (a, stats_to) = outputs(DecayWatched, &[1.0], options.clone(), 0.01, 5.0, 3.0, false);
+    let (b, stats_past) = outputs(DecayWatched, &[1.0], options, 0.01, 5.0, 3.0, true);
+    assert!(a == b, "outputs differ");
+    assert_eq!(stats_to.steps, stats_past.steps);
+    assert_eq!(stats_past.root_evals, stats_past.steps + 1);
+    // Every output time that falls inside a step costs CVODE's output mode
+    // one more evaluation: 300 outputs, of which at most one per step lies
+    // on a step's end.
+    assert!(
+        stats_to.root_evals >= stats_past.root_evals + 300 - stats_past.steps,
+        "step_to {} against step_past {} root evaluations",
+        stats_to.root_evals,
+        stats_past.root_evals
+    );
+}
+
+/// Roots are found within the step that crosses them, and after a root the
+/// next call returns the rest of that step without taking a new one.
+#[test]
+fn step_past_finds_roots_and_returns_the_rest_of_their_step() {
+    let h = 10.0;
+    let t_hit = (2.0 * h / G).sqrt();
+    let mut s = Solver::new(
+        Ball,
+        0.0,
+        &[h, 0.0],
+        Options {
+            rtol: 1e-10,
+            atol: Tolerance::Scalar(1e-12),
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    let Step::Root { t, roots } = s.step_past(10.0).unwrap() else {
+        panic!("expected the ball to hit the ground");
+    };
+    assert_eq!(roots, vec![-1]);
+    assert!((t - t_hit).abs() < 1e-7, "t = {t}, exact {t_hit}");
+    assert_eq!(s.t(), t);
+    assert!(s.y()[0].abs() < 1e-7);
+    let steps = s.stats().steps;
+    // Without a reinit the ball falls on through the ground: the rest of the
+    // step that found the root, then a new step each call.
+    let Step::Reached(t_end) = s.step_past(t).unwrap() else {
+        panic!("expected the rest of the step");
+    };
+    assert!(t_end > t);
+    assert_eq!(s.stats().steps, steps, "no new step for the rest of one");
+    assert!(s.y()[0] < 0.0);
+}
+
+#[test]
+fn step_past_returns_at_the_stop_time_and_clears_it() {
+    let mut s = Solver::new(decay(1.0, false), 0.0, &[1.0], tight(LinearSolver::Dense)).unwrap();
+    s.set_stop_time(0.25).unwrap();
+    let mut last = Step::Reached(0.0);
+    for _ in 0..1000 {
+        last = s.step_past(1.0).unwrap();
+        if last != Step::Reached(s.t()) || s.t() >= 1.0 {
+            break;
+        }
+        assert!(s.t() < 0.25);
+    }
+    assert_eq!(last, Step::StopTime(0.25));
+    assert!(rel_err(s.y()[0], (-0.25f64).exp()) < 1e-6);
+    // Cleared once reached: the next call steps on past 1.
+    let Step::Reached(t) = s.step_past(1.0).unwrap() else {
+        panic!("the stop time was not cleared");
+    };
+    assert!(t >= 1.0);
+    // And after a restart at it (the stop time survives a reinit).
+    s.set_stop_time(2.0).unwrap();
+    s.reinit(1.5, &[1.0]).unwrap();
+    let Step::StopTime(t) = s.step_past(3.0).unwrap() else {
+        panic!("the stop time after a reinit was passed");
+    };
+    assert_eq!(t, 2.0);
+}
+
+#[test]
+fn step_past_keeps_the_step_budget() {
+    let mut s = Solver::new(
+        decay(1.0, false),
+        0.0,
+        &[1.0],
+        Options {
+            max_steps: 5,
+            ..tight(LinearSolver::Dense)
+        },
+    )
+    .unwrap();
+    match s.step_past(100.0) {
+        Err(CvodeError::Solver {
+            routine,
+            name,
+            t,
+            message,
+            ..
+        }) => {
+            assert_eq!(routine, "CVode");
+            assert_eq!(name, "CV_TOO_MUCH_WORK");
+            assert_eq!(s.stats().steps, 5);
+            assert_eq!(s.t(), t);
+            assert!(message.contains("mxstep"), "{message}");
+        }
+        other => panic!("expected CV_TOO_MUCH_WORK, got {other:?}"),
+    }
+}
