@@ -944,6 +944,10 @@ fn run_reference(model: &Model, atol: &[f64], rtol: f64, dt: f64, max_step: f64)
         assert_eq!(sys::CVodeSetMaxNumSteps(mem, 200_000 as c_long), 0);
         assert_eq!(sys::CVodeSetMaxStep(mem, max_step), 0);
         assert_eq!(sys::CVodeSetMaxOrd(mem, 2), 0);
+        // The simulator's Newton convergence coefficient (conv-sim's
+        // `run::NONLINEAR_CONVERGENCE_COEFFICIENT`), so that both programs
+        // solve the same way.
+        assert_eq!(sys::CVodeSetNonlinConvCoef(mem, 0.05), 0);
         assert_eq!(sys::CVodeRootInit(mem, 1, Some(root_c)), 0);
 
         let snapshot =

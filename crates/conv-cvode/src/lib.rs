@@ -399,6 +399,11 @@ pub struct Options {
     pub init_step: f64,
     /// Maximum BDF order (1..=5); `None` keeps CVODE's default of 5.
     pub max_order: Option<i32>,
+    /// The safety factor in the Newton iteration's convergence test
+    /// (`CVodeSetNonlinConvCoef`, finite and `> 0`): the iteration stops once
+    /// its estimated error is below this fraction of the local error test's
+    /// bound. `None` keeps CVODE's default of 0.1.
+    pub nonlinear_convergence_coefficient: Option<f64>,
 }
 
 impl Default for Options {
@@ -414,6 +419,7 @@ impl Default for Options {
             max_step: 0.0,
             init_step: 0.0,
             max_order: None,
+            nonlinear_convergence_coefficient: None,
         }
     }
 }
@@ -1017,6 +1023,13 @@ fn validate_options(options: &Options, n: usize) -> Result<(), CvodeError> {
             return invalid(format!("max_order = {q} must be in 1..=5 for BDF"));
         }
     }
+    if let Some(c) = options.nonlinear_convergence_coefficient {
+        if !c.is_finite() || c <= 0.0 {
+            return invalid(format!(
+                "nonlinear_convergence_coefficient = {c} must be finite and > 0"
+            ));
+        }
+    }
     Ok(())
 }
 
@@ -1231,6 +1244,10 @@ impl<S: OdeSystem> Solver<S> {
                 let rc = sys::CVodeSetMaxOrd(self.mem, q);
                 self.check("CVodeSetMaxOrd", rc, Family::Cv)?;
             }
+            if let Some(c) = options.nonlinear_convergence_coefficient {
+                let rc = sys::CVodeSetNonlinConvCoef(self.mem, c);
+                self.check("CVodeSetNonlinConvCoef", rc, Family::Cv)?;
+            }
             if n_roots_c > 0 {
                 let rc = sys::CVodeRootInit(self.mem, n_roots_c, Some(root_trampoline::<S>));
                 self.check("CVodeRootInit", rc, Family::Cv)?;
@@ -1380,10 +1397,6 @@ impl<S: OdeSystem> Solver<S> {
     /// [`Options::max_steps`] bounds the steps of one call. On error the
     /// state is the last successful step's solution.
     ///
-    /// The simulator does not use it yet: measured on the paper's start it
-    /// halves the root evaluations (-6 % of the process's instructions), but
-    /// the root times it finds move a fragile two-AMT scenario onto a
-    /// trajectory CVODE fails on (docs/performance.md, "2026-12-22, evening").
     pub fn step_past(&mut self, t_out: f64) -> Result<Step, CvodeError> {
         if !t_out.is_finite() {
             return invalid(format!("output time {t_out} is not finite"));

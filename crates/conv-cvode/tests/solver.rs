@@ -643,6 +643,20 @@ fn invalid_input_is_rejected_before_c() {
         ),
         "max_order",
     );
+    for c in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        expect_invalid(
+            Solver::new(
+                decay(1.0, false),
+                0.0,
+                &[1.0],
+                Options {
+                    nonlinear_convergence_coefficient: Some(c),
+                    ..opts()
+                },
+            ),
+            "nonlinear_convergence_coefficient",
+        );
+    }
     expect_invalid(
         Solver::new(
             decay(1.0, false),
@@ -1247,4 +1261,42 @@ fn step_past_keeps_the_step_budget() {
         }
         other => panic!("expected CV_TOO_MUCH_WORK, got {other:?}"),
     }
+}
+
+/// A smaller convergence coefficient asks the Newton iteration for more: on
+/// the stiff Robertson problem it iterates more often per step and solves
+/// the steps' nonlinear systems closer, so the run is not the default's.
+#[test]
+fn nonlinear_convergence_coefficient_reaches_cvode() {
+    let run = |c: Option<f64>| {
+        let mut s = Solver::new(
+            Robertson { analytic: true },
+            0.0,
+            &[1.0, 0.0, 0.0],
+            Options {
+                rtol: 1e-4,
+                atol: Tolerance::Vector(vec![1e-8, 1e-14, 1e-6]),
+                nonlinear_convergence_coefficient: c,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        s.clear_stop_time().unwrap();
+        let mut t_out = 0.4;
+        while t_out < 4e4 {
+            match s.step_to(t_out).unwrap() {
+                Step::Reached(_) => t_out *= 10.0,
+                Step::Root { .. } | Step::StopTime(_) => {}
+            }
+        }
+        s.stats()
+    };
+    let default = run(None);
+    assert_eq!(run(Some(0.1)), default, "0.1 is CVODE's default");
+    let strict = run(Some(0.001));
+    assert!(
+        strict.nonlin_iters as f64 / strict.steps as f64
+            > default.nonlin_iters as f64 / default.steps as f64,
+        "iterations per step: {strict:?} against {default:?}"
+    );
 }

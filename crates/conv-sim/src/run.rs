@@ -21,6 +21,10 @@ const CHATTER_EVENTS: usize = 50;
 /// The highest BDF order CVODE may use (see the comment at its use).
 const MAX_BDF_ORDER: i32 = 2;
 
+/// CVODE's safety factor on the Newton iteration's convergence test (see the
+/// comment at its use).
+const NONLINEAR_CONVERGENCE_COEFFICIENT: f64 = 0.05;
+
 pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<SimResult, SimError> {
     let started = Instant::now();
     let mut model = Model::new(scenario)?;
@@ -74,6 +78,17 @@ pub fn simulate(scenario: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Si
         // stiff. Order 2 is A-stable and keeps spurious ringing out of the
         // accelerations and jerks (docs/model.md, "Integrator").
         max_order: Some(MAX_BDF_ORDER),
+        // Half CVODE's default of 0.1. A drive pulley's slip speed is a very
+        // stiff state (its own eigenvalue -6e7 /s in the two-AMT tandem
+        // start, with a tolerance of a few nm/s from `absolute_tolerances`):
+        // a Newton iteration stopped at the default left it off its slow
+        // manifold by tens of its tolerances, and the next step then failed
+        // CVODE's error test down to h = 3e-7 s (that start at 15.305 s for
+        // rtol 0.95e-6 and 0.998e-6: tests/several_drives.rs). At 0.05 none
+        // of 14 tolerances from 0.95e-6 to 1.1e-6 fails, and the paper's
+        // per-gear peaks stay as close to the converged reference
+        // (docs/performance.md, "2026-12-22, evening").
+        nonlinear_convergence_coefficient: Some(NONLINEAR_CONVERGENCE_COEFFICIENT),
     };
     let mut stats = SolverStats {
         states: len,

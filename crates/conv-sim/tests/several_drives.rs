@@ -1044,18 +1044,18 @@ fn drive_index(s: &conv_sema::scenario::Scenario, name: &str) -> usize {
         .unwrap_or_else(|| panic!("a drive `{name}`"))
 }
 
-/// Open, found while measuring CVODE's one-step mode (docs/performance.md,
-/// "2026-12-22, evening"): the two-AMT tandem start fails with CVODE's
+/// Found while measuring CVODE's one-step mode (docs/performance.md,
+/// "2026-12-22, evening"): the two-AMT tandem start failed with CVODE's
 /// repeated error-test failures at t = 15.305 s (the hold of gear 2, both
-/// clutches locked; the failing component is the head drive's pulley-slip
-/// speed, at h = 3e-7 s after steps of 0.03 s) for tolerances next to the
-/// file's own: with the simulator as it is, at rtol = 0.95e-6 and 0.998e-6
-/// (15.3051 s and 15.3050 s; 1e-6 itself and twelve other values between
-/// 0.98e-6 and 1.1e-6 run). The right-hand side has no time-driven jump
-/// there (evaluated at fixed state over the next 0.2 s), so the cause is a
-/// state the step history reaches, not yet found. Each run must finish.
+/// clutches locked) for tolerances next to the file's own - rtol = 0.95e-6
+/// and 0.998e-6 (1e-6 itself and twelve other values between 0.98e-6 and
+/// 1.1e-6 ran). The failing component was the head drive's pulley-slip
+/// speed, a state with its own eigenvalue of -5.9e7 /s and a tolerance of
+/// 5e-9 m/s, which the Newton iteration had left 66 tolerances off its slow
+/// manifold; with the convergence coefficient halved (`run.rs`,
+/// `NONLINEAR_CONVERGENCE_COEFFICIENT`) all fourteen run. Each run must
+/// finish.
 #[test]
-#[ignore = "open: CVODE error-test failures at 15.305 s for rtol next to 1e-6"]
 fn the_tandem_amt_start_runs_at_tolerances_next_to_its_own() {
     for rtol in [0.95e-6, 0.998e-6] {
         let mut s = common::load_scenario("tests/scenarios/li2022-tandem-two-amt.conv");
