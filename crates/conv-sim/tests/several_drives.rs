@@ -1164,3 +1164,25 @@ fn a_trip_condition_that_never_holds_fails_the_run() {
     let follower = series(&r, "tail.motor_torque");
     assert!(follower.last().is_some_and(|t| *t > 0.0));
 }
+
+/// Found while measuring CVODE's one-step mode (docs/performance.md,
+/// "2026-12-22, evening"): the two-AMT tandem start failed with CVODE's
+/// repeated error-test failures at t = 15.305 s (the hold of gear 2, both
+/// clutches locked) for tolerances next to the file's own - rtol = 0.95e-6
+/// and 0.998e-6 (1e-6 itself and twelve other values between 0.98e-6 and
+/// 1.1e-6 ran). The failing component was the head drive's pulley-slip
+/// speed, a state with its own eigenvalue of -5.9e7 /s and a tolerance of
+/// 5e-9 m/s, which the Newton iteration had left 66 tolerances off its slow
+/// manifold; with the convergence coefficient halved (`run.rs`,
+/// `NONLINEAR_CONVERGENCE_COEFFICIENT`) all fourteen run. Each run must
+/// finish.
+#[test]
+fn the_tandem_amt_start_runs_at_tolerances_next_to_its_own() {
+    for rtol in [0.95e-6, 0.998e-6] {
+        let mut s = common::load_scenario("tests/scenarios/li2022-tandem-two-amt.conv");
+        s.simulate.rtol.si = rtol;
+        if let Err(e) = conv_sim::simulate(&s, &mut |_| {}) {
+            panic!("rtol = {rtol}: {e}");
+        }
+    }
+}
