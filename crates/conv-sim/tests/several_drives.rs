@@ -1047,23 +1047,10 @@ fn drive_index(s: &conv_sema::scenario::Scenario, name: &str) -> usize {
 }
 
 /// head-tail-trip.conv with its `trip` line replaced, through the real
-/// front end (one file per call: the tests run in parallel).
+/// front end.
 fn trip_edited(trip: &str) -> conv_sema::scenario::Scenario {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text =
-        std::fs::read_to_string(dir.join("tests/scenarios/head-tail-trip.conv")).expect("readable");
     let written = "trip { drive = tail   at = end_of_start + 20 s   time_constant = 1 s }";
-    assert!(text.contains(written));
-    let text = text.replace(written, trip);
-    static EDITS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let edit = EDITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("head-tail-trip-edited-{edit}.conv"));
-    std::fs::write(&path, text).expect("writable");
-    let checked = conv_sema::check_file(&path).expect("readable");
-    checked
-        .scenario
-        .unwrap_or_else(|| panic!("does not lower: {:#?}", checked.diagnostics))
+    common::scenario_edited("tests/scenarios/head-tail-trip.conv", &[(written, trip)])
 }
 
 #[test]

@@ -139,28 +139,6 @@ fn the_stopping_wave_reaches_the_tail_after_l_over_c() {
     assert!(r.summary.stop.as_ref().unwrap().stopping_time.is_none());
 }
 
-/// `relative` (a scenario of this crate) with each `(from, to)` replaced,
-/// through the real front end.
-fn scenario_edited(relative: &str, edits: &[(&str, &str)]) -> conv_sema::scenario::Scenario {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut text = std::fs::read_to_string(dir.join(relative)).expect("readable");
-    for (from, to) in edits {
-        assert!(text.contains(from), "{relative} has no `{from}`");
-        text = text.replace(from, to);
-    }
-    // One file per edit: the tests run in parallel.
-    static EDITS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let edit = EDITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(relative.replace('/', "_"))
-        .with_extension(format!("edited-{edit}.conv"));
-    std::fs::write(&path, text).expect("writable");
-    let checked = conv_sema::check_file(&path).expect("readable");
-    checked
-        .scenario
-        .unwrap_or_else(|| panic!("does not lower: {:#?}", checked.diagnostics))
-}
-
 #[test]
 fn flywheels_lengthen_the_coast_down_by_their_reflected_inertia() {
     let plain = common::load_scenario("tests/scenarios/coast-rigid-level.conv");
@@ -168,7 +146,7 @@ fn flywheels_lengthen_the_coast_down_by_their_reflected_inertia() {
     let flywheels = format!(
         "{pulley}\n    flywheel motor {{ inertia = 1 kg*m^2 }}\n    flywheel reducer_input {{ inertia = 0.5 kg*m^2 }}"
     );
-    let with_flywheels = scenario_edited(
+    let with_flywheels = common::scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
         &[(pulley, &flywheels)],
     );
@@ -232,7 +210,7 @@ fn a_holdback_holds_an_inclined_loaded_belt_with_the_torque_statics_gives() {
 
 #[test]
 fn without_a_holdback_the_inclined_belt_runs_back_and_fails_its_verdict() {
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "tests/scenarios/incline-holdback.conv",
         &[("    holdback { capacity = 6 kN*m }\n", "")],
     );
@@ -258,7 +236,7 @@ fn a_belt_already_at_rest_when_the_stop_begins_is_at_rest_then() {
     // the stop's time (before, the run went on to `until` and failed the
     // verdict of a belt that had never moved).
     // The drive's designed speed and the start's target, both 5 mm/s.
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
         &[
             (
@@ -280,7 +258,7 @@ fn a_belt_already_at_rest_when_the_stop_begins_is_at_rest_then() {
 
 #[test]
 fn a_brake_after_a_delay_stops_the_belt_in_the_hand_time_and_its_heat_is_the_hand_share() {
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
         &[(
             "stop coast { at = end_of_start + 2 s }",
@@ -413,7 +391,7 @@ fn a_brake_weaker_than_the_downhill_pull_cannot_hold_the_belt() {
     // 0.41 kN, at a creep speed v_s artanh(0.41 / 2) = 2.1 mm/s, and the
     // belt creeps on downhill: the brake never sticks and the stop's
     // verdict fails. The design check says so before the run.
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "tests/scenarios/brake-rigid-downhill.conv",
         &[
             ("torque = 15 kN*m", "torque = 9.6 kN*m"),
@@ -511,7 +489,7 @@ fn a_brake_holds_an_inclined_belt_against_running_back() {
     // holds the belt against its weight, with the torque against turning
     // back (negative) that the statics give: the net weight,
     // 300 t/h / 2.5 m/s over a 40 m lift, at the 0.5 m pulley.
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "../../examples/stops/incline-runback.conv",
         &[(
             "stop coast { at = end_of_start + 10 s }",
@@ -548,7 +526,7 @@ fn a_brake_on_the_high_speed_shaft_acts_as_its_torque_times_the_reducer_ratio_on
     let on_pulley = conv_sim::simulate(&pulley, &mut |_| {}).expect("runs");
     let reference = on_pulley.summary.stop.as_ref().unwrap();
     for shaft in ["motor", "reducer_input"] {
-        let s = scenario_edited(
+        let s = common::scenario_edited(
             "tests/scenarios/brake-rigid-downhill.conv",
             &[("torque = 15 kN*m", &format!("on = {shaft}   {high_speed}"))],
         );
@@ -584,7 +562,7 @@ fn a_power_failure_half_way_through_the_start_coasts_down_from_the_speed_reached
     // start cut by a power failure at 4 s: every drive's power goes off
     // there, the rest of the start never happens, and the belt coasts down
     // from the speed the start had reached.
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
         &[(
             "stop coast { at = end_of_start + 2 s }",
@@ -670,7 +648,7 @@ fn a_power_failure_in_a_shifts_neutral_leaves_the_belt_to_coast_without_the_gear
     // 0.1 s each). Without power the AMT's shift actuator does not move: no
     // gear is engaged for the rest of the run, so the belt coasts with the
     // output side alone - the gearbox input shaft and the motor take no part.
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "../../examples/stops/power-failure-during-start.conv",
         &[(
             "stop coast { at = 0.5 * end_of_start }",
@@ -743,7 +721,7 @@ fn at_time(time: &[f64], series: &[f64], t: f64) -> f64 {
 fn a_stop_on_a_speed_condition_fires_where_the_curve_reaches_it_and_coasts_in_the_hand_time() {
     // The rigid level belt of the coast-down test, its 8 s triangular start
     // cut by a power failure when the belt at `front` reaches 1 m/s.
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
         &[(
             "stop coast { at = end_of_start + 2 s }",
@@ -814,7 +792,7 @@ fn a_stop_on_a_speed_condition_fires_where_the_curve_reaches_it_and_coasts_in_th
     // One path: the same stop written at the time the condition held
     // stops the belt the same way (the solver's histories differ only by
     // where each integration was restarted).
-    let timed = scenario_edited(
+    let timed = common::scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
         &[(
             "stop coast { at = end_of_start + 2 s }",
@@ -855,7 +833,7 @@ fn a_stop_on_a_speed_condition_fires_where_the_curve_reaches_it_and_coasts_in_th
 fn a_stop_condition_that_never_holds_fails_the_run() {
     // The belt runs at 4 m/s for about a minute: its `front` never travels
     // 1 km, so the stop never happens - and the run says so.
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
         &[(
             "stop coast { at = end_of_start + 2 s }",
@@ -885,7 +863,7 @@ fn a_braked_stop_on_a_position_condition_after_the_start_fires_and_brakes_in_the
     // after the start. Then the power is off: 0.5 s of coasting at
     // F_f / M, and from there the 3 kN*m brake on the 0.5 m pulley adds
     // 6 kN to the 2 kN resistance.
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "tests/scenarios/coast-rigid-level.conv",
         &[(
             "stop coast { at = end_of_start + 2 s }",
@@ -922,7 +900,7 @@ fn a_falling_speed_condition_fires_where_the_speed_falls_to_it_in_a_shifts_dip()
     // 1.325 m/s (the example's comments); in the 0.9 s shift to gear 5 the
     // belt runs without drive torque and slows at about F / M = 0.2 m/s^2,
     // so it falls through 1.25 m/s in that shift, and nowhere before.
-    let s = scenario_edited(
+    let s = common::scenario_edited(
         "../../examples/stops/power-failure-at-speed.conv",
         &[(
             "stop coast { when { front.speed >= 1.5 m/s } }",

@@ -332,3 +332,25 @@ pub fn load_scenario(relative: &str) -> Scenario {
         .scenario
         .unwrap_or_else(|| panic!("scenario does not lower: {:#?}", checked.diagnostics))
 }
+
+/// `relative` (a scenario of this crate) with each `(from, to)` replaced,
+/// through the real front end.
+pub fn scenario_edited(relative: &str, edits: &[(&str, &str)]) -> conv_sema::scenario::Scenario {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut text = std::fs::read_to_string(dir.join(relative)).expect("readable");
+    for (from, to) in edits {
+        assert!(text.contains(from), "{relative} has no `{from}`");
+        text = text.replace(from, to);
+    }
+    // One file per edit: the tests run in parallel.
+    static EDITS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let edit = EDITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(relative.replace('/', "_"))
+        .with_extension(format!("edited-{edit}.conv"));
+    std::fs::write(&path, text).expect("writable");
+    let checked = conv_sema::check_file(&path).expect("readable");
+    checked
+        .scenario
+        .unwrap_or_else(|| panic!("does not lower: {:#?}", checked.diagnostics))
+}
