@@ -564,6 +564,57 @@ fn flag_name(family: Family, flag: c_int) -> &'static str {
     }
 }
 
+impl CvodeError {
+    /// What went wrong, in plain words and without SUNDIALS' own message or
+    /// flag (those are for [`detail`](CvodeError::detail)): what a user
+    /// reads first.
+    pub fn plain(&self) -> String {
+        match self {
+            CvodeError::Solver { name, .. } => match *name {
+                "CV_TOO_MUCH_WORK" => {
+                    "it used up its step limit before reaching the next output".to_string()
+                }
+                "CV_TOO_MUCH_ACC" => {
+                    "the accuracy asked is finer than the machine's arithmetic allows".to_string()
+                }
+                "CV_ERR_FAILURE" => {
+                    "its error estimate stayed above the tolerances even at the smallest steps"
+                        .to_string()
+                }
+                "CV_CONV_FAILURE" => "its Newton iteration kept failing to converge".to_string(),
+                "CV_RHSFUNC_FAIL"
+                | "CV_FIRST_RHSFUNC_ERR"
+                | "CV_REPTD_RHSFUNC_ERR"
+                | "CV_UNREC_RHSFUNC_ERR" => {
+                    "the model's equations gave no finite value there".to_string()
+                }
+                _ => "the integrator stopped with an internal failure".to_string(),
+            },
+            CvodeError::Callback { message, .. } => {
+                format!("the model's equations failed: {message}")
+            }
+            CvodeError::InvalidInput(message) => format!("it was given {message}"),
+            CvodeError::Allocation(what) => format!("there was no memory for {what}"),
+        }
+    }
+
+    /// SUNDIALS' own report (routine, flag and message), for a developer or
+    /// a bug report; the likely cause is left to the caller's help line.
+    pub fn detail(&self) -> String {
+        match self {
+            CvodeError::Solver {
+                routine,
+                flag,
+                name,
+                t,
+                message,
+                ..
+            } => format!("{routine} returned {name} ({flag}) at t = {t:.6e}: {message}"),
+            other => other.to_string(),
+        }
+    }
+}
+
 fn likely_cause(name: &str) -> &'static str {
     match name {
         "CV_TOO_MUCH_WORK" => {
@@ -573,7 +624,7 @@ fn likely_cause(name: &str) -> &'static str {
             "the requested accuracy is finer than machine precision allows; loosen rtol/atol"
         }
         "CV_ERR_FAILURE" => {
-            "repeated local error test failures, usually a discontinuity or a near-singularity in the model; stop at the event and reinit"
+            "the model changes abruptly there (a switch the run does not stop at) or one state is far stiffer than the rest; try a slightly different `simulate.rtol` or a smaller `simulate.max_step`, and report the case with its file"
         }
         "CV_CONV_FAILURE" => {
             "the Newton iteration kept failing to converge: the right-hand side jumps (a switch that no event stops at) or changes too fast for the tolerances; try tighter rtol/atol or a smaller largest step"
@@ -1717,5 +1768,40 @@ mod tests {
         let text = err.to_string();
         assert!(text.contains("at t = 1.000000e-300:"), "{text}");
         assert!(text.len() < 400, "{text}");
+    }
+
+    #[test]
+    fn the_plain_words_leave_sundials_report_to_the_detail() {
+        let err = CvodeError::Solver {
+            routine: "CVode",
+            flag: -3,
+            name: "CV_ERR_FAILURE",
+            t: 15.3051,
+            message: "cvHandleFailure: At t = 15.3051 and h = 3.2e-07, the error test failed repeatedly or with |h| = hmin.".into(),
+            cause: likely_cause("CV_ERR_FAILURE"),
+        };
+        let plain = err.plain();
+        assert_eq!(
+            plain,
+            "its error estimate stayed above the tolerances even at the smallest steps"
+        );
+        for raw in ["CV_", "cvHandleFailure", "hmin"] {
+            assert!(!plain.contains(raw), "{plain}");
+        }
+        let detail = err.detail();
+        assert!(
+            detail.starts_with(
+                "CVode returned CV_ERR_FAILURE (-3) at t = 1.530510e1: cvHandleFailure"
+            ),
+            "{detail}"
+        );
+        // The likely cause is the help line's, not repeated in the detail.
+        assert!(!detail.contains("likely cause"), "{detail}");
+        // And the help names scenario settings, not solver internals.
+        let cause = likely_cause("CV_ERR_FAILURE");
+        assert!(
+            cause.contains("simulate.rtol") && !cause.contains("reinit"),
+            "{cause}"
+        );
     }
 }

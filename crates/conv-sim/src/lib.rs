@@ -85,7 +85,8 @@ pub enum SimError {
     Invalid(String),
     /// CVODE gave up.
     #[error(
-        "the solver failed at t = {t:.4} s in the {phase} phase of gear step {step}: {source}"
+        "the solver failed at t = {t:.4} s in the {phase} phase of gear step {step}: {}",
+        .source.plain()
     )]
     Solver {
         t: f64,
@@ -151,6 +152,16 @@ impl SimError {
             SimError::ClutchChatter { .. } => codes::SIM_CLUTCH_CHATTER,
             SimError::EventChatter { .. } => codes::SIM_EVENT_CHATTER,
             SimError::SecondLaw { .. } => codes::SIM_SECOND_LAW,
+        }
+    }
+
+    /// The solver's own report of a failure (SUNDIALS' routine, flag and
+    /// message), for the note under the diagnostic; `None` for the other
+    /// errors.
+    pub fn solver_detail(&self) -> Option<String> {
+        match self {
+            SimError::Solver { source, .. } => Some(source.detail()),
+            _ => None,
         }
     }
 

@@ -253,6 +253,9 @@ fn simulate_case(args: &Args, case: &LoadCase) -> Result<conv_sim::SimResult, Ex
         if let Some(cause) = e.likely_cause() {
             eprintln!("  help: {cause}");
         }
+        if let Some(detail) = e.solver_detail() {
+            eprintln!("  note: solver detail: {detail}");
+        }
         eprintln!("  = explain: convc explain {}", e.code());
         eprintln!(
             "no run directory was written: every load case must run for the file's run to be kept"

@@ -164,6 +164,9 @@ pub fn run(args: &Args, colour: bool) -> Result<RunOutcome, ExitCode> {
             if let Some(cause) = e.likely_cause() {
                 eprintln!("  help: {cause}");
             }
+            if let Some(detail) = e.solver_detail() {
+                eprintln!("  note: solver detail: {detail}");
+            }
             eprintln!("  = explain: convc explain {}", e.code());
             return Err(ExitCode::from(3));
         }
