@@ -1150,6 +1150,9 @@ pub enum StandardValue {
     /// `motor.rms_torque`: the head drive's rms motor torque from 0 to
     /// `end_of_start`, N*m.
     MotorRmsTorque,
+    /// `stop.at`: when the stop began, s (for a stop on a condition, when
+    /// the condition held).
+    StopAt,
     /// `stop.time`: from the stop to rest, s.
     StopTime,
     /// `stop.distance`: the belt's travel from the stop to rest, m.
@@ -1174,6 +1177,7 @@ impl StandardValue {
             StandardValue::SagRatio { .. } => ("sag", "SEGMENT"),
             StandardValue::TakeUpTravel => ("take_up", "travel"),
             StandardValue::MotorRmsTorque => ("motor", "rms_torque"),
+            StandardValue::StopAt => ("stop", "at"),
             StandardValue::StopTime => ("stop", "time"),
             StandardValue::StopDistance => ("stop", "distance"),
             StandardValue::StopReverseDistance => ("stop", "reverse_distance"),

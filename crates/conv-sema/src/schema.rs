@@ -1635,6 +1635,12 @@ pub const STANDARD_VALUES: &[(&str, &str, &str, &str)] = &[
     ),
     (
         "stop",
+        "at",
+        "s",
+        "when the stop began, from the run's start: its `at`, or for a stop on a `when` condition the time the run found it to hold (NaN, failing every comparison, when the condition never held)",
+    ),
+    (
+        "stop",
         "time",
         "s",
         "stopping time: from the stop to the belt at rest (a run with a `stop`; NaN, failing every comparison, while the belt is not at rest)",

@@ -747,6 +747,11 @@ pub fn standard_value(
         // stopping time one whose belt is not at rest by the end, has no such
         // value: the expectation fails with NaN, as the stop's own verdict
         // does, rather than compare a time the belt never stopped in.
+        // A stop on a condition that never held has no stop summary: NaN.
+        StandardValue::StopAt => {
+            let stop = summary.stop.as_ref()?;
+            Some((stop.at, stop.at, "stop.at".into()))
+        }
         StandardValue::StopTime => {
             let stop = summary.stop.as_ref()?;
             Some((stop.stopping_time?, stop.rest_time?, "stop.time".into()))

@@ -150,6 +150,7 @@ impl Cx<'_> {
                     return None;
                 }
                 match which {
+                    "at" => StandardValue::StopAt,
                     "time" => StandardValue::StopTime,
                     "ramp_error" => StandardValue::StopRampError,
                     "distance" => StandardValue::StopDistance,
