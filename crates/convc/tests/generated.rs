@@ -444,7 +444,7 @@ fn generated_fixtures_satisfy_every_invariant() {
 /// fixed, move its fixture up to tests/generated, where
 /// `generated_fixtures_satisfy_every_invariant` keeps it fixed.
 #[test]
-#[ignore = "open findings, reported to the lead (none open: tests/generated/open is absent)"]
+#[ignore = "open findings (seeds 8511, 8633, 8751, 8870, 8917: tests/generated/open)"]
 fn open_generated_findings_satisfy_every_invariant() {
     let failures = fixture_violations(&fixture_paths(&generated_fixtures_dir().join("open")));
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
