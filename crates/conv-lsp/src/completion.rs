@@ -478,16 +478,24 @@ fn signal_owners(model: &Model) -> (Vec<String>, Vec<String>) {
     (probes, drives)
 }
 
+/// The name just before a trailing dot (`front.` -> `front`), if the word
+/// before the cursor ends with one: a signal's owner.
+fn owner_before_dot(before_word: &str) -> Option<&str> {
+    let owner_end = before_word.strip_suffix('.')?;
+    Some(
+        owner_end
+            .rsplit(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .next()
+            .unwrap_or(""),
+    )
+}
+
 /// In a `when` block: probes and drives at the start, after a dot the
 /// quantities a condition can watch (`schema::CONDITION_PROBE_QUANTITIES`,
 /// `CONDITION_DRIVE_QUANTITIES`) with their units.
 fn condition_items(model: &Model, before_word: &str) -> Vec<CompletionItem> {
     let (probes, drives) = signal_owners(model);
-    if let Some(owner_end) = before_word.strip_suffix('.') {
-        let owner = owner_end
-            .rsplit(|c: char| !(c.is_alphanumeric() || c == '_'))
-            .next()
-            .unwrap_or("");
+    if let Some(owner) = owner_before_dot(before_word) {
         let (names, units): (&[&str], &[(&str, &str)]) = if probes.iter().any(|p| p == owner) {
             (schema::CONDITION_PROBE_QUANTITIES, schema::PROBE_QUANTITIES)
         } else if drives.iter().any(|d| d == owner) {
@@ -516,11 +524,7 @@ fn condition_items(model: &Model, before_word: &str) -> Vec<CompletionItem> {
 /// In `expect`: aggregates and owners at the start, quantities after a dot.
 fn expect_items(model: &Model, before_word: &str) -> Vec<CompletionItem> {
     let (probes, drives) = signal_owners(model);
-    if let Some(owner_end) = before_word.strip_suffix('.') {
-        let owner = owner_end
-            .rsplit(|c: char| !(c.is_alphanumeric() || c == '_'))
-            .next()
-            .unwrap_or("");
+    if let Some(owner) = owner_before_dot(before_word) {
         let table: &[(&str, &str)] = if probes.iter().any(|p| p == owner) || owner == "belt" {
             schema::PROBE_QUANTITIES
         } else if drives.iter().any(|d| d == owner) {

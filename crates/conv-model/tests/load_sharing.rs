@@ -342,7 +342,11 @@ fn a_delayed_follower_leaves_the_head_everything_until_it_starts() {
     // The moments around the tail's switch-on are judged too: just before
     // 20 s (tail off) and at 20 s (tail on), besides the peak and steady
     // running after the start (where a downhill belt is held back hardest).
-    let points = pulley_slip::judged_points(&s, &conv_model::load_sharing::BeltLoad::of(&s));
+    let points = pulley_slip::judged_points(
+        &s,
+        &conv_model::ring::discretise(&s),
+        &conv_model::load_sharing::BeltLoad::of(&s),
+    );
     assert_eq!(points.len(), 4);
     assert!(points[1].0.accel == 0.0 && points[1].0.time.is_infinite());
     assert!(points[2].0.time < 20.0 && points[3].0.time == 20.0);

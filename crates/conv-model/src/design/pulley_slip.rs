@@ -239,12 +239,18 @@ impl PeakSource {
 /// designed plateau for gear 1 and a written `a_max`), a curve's peak, steady
 /// running after the start and, with several drives, each further drive's
 /// `start_delay` inside the start, just before and as it switches on.
-pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, PeakSource)> {
+pub fn judged_points(
+    s: &Scenario,
+    ring: &Ring,
+    load: &BeltLoad,
+) -> Vec<(OperatingPoint, PeakSource)> {
     let mut points = Vec::new();
     // The belt's lowest mode with the drive pulleys held, the condition of a
     // start (`conv::design::belt_waves`): a rise shorter than a few of its
     // periods overshoots (`modal::ramp_load_factor`).
-    let held = modal::belt_modes_held(s, &ring::discretise(s));
+    let held = modal::belt_modes_held(s, ring);
+    // The programme, planned once for every moment below.
+    let programme = crate::programme::Programme::from_scenario(s).ok();
     let (period, zeta) = (held.fundamental_period(), held.fundamental_damping());
     // Only ever raised: a pulse short against the period pulls less than
     // statics in this one-mode picture, but the higher modes answer it
@@ -257,7 +263,6 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
     match &s.start {
         Start::Segmented(seg) => {
             let plan = gear_plan(s);
-            let programme = crate::programme::Programme::from_scenario(s).ok();
             // Coasting with every drive's torque interrupted.
             let coast = if load.mass > 0.0 {
                 -(load.resistance + load.lift) / load.mass
@@ -382,8 +387,7 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
             Start::Segmented(seg) => seg.span,
             Start::Curve(c) => c.target_speed.span,
         };
-        let end_of_start =
-            crate::programme::Programme::from_scenario(s).map_or(0.0, |p| p.start_ends());
+        let end_of_start = programme.as_ref().map_or(0.0, |p| p.start_ends());
         let trips: Vec<(&str, &conv_sema::scenario::Trip)> = s
             .drives
             .iter()
@@ -433,7 +437,7 @@ pub fn judged_points(s: &Scenario, load: &BeltLoad) -> Vec<(OperatingPoint, Peak
     if s.drives.len() < 2 {
         return points;
     }
-    let Ok(programme) = crate::programme::Programme::from_scenario(s) else {
+    let Some(programme) = programme else {
         return points;
     };
     for d in &s.drives {
@@ -527,7 +531,7 @@ pub struct DriveSlip {
 pub fn drive_slips(s: &Scenario) -> Vec<DriveSlip> {
     let ring = ring::discretise(s);
     let load = BeltLoad::of_ring(s, &ring);
-    let points: Vec<(Vec<LoadSplit>, PeakSource)> = judged_points(s, &load)
+    let points: Vec<(Vec<LoadSplit>, PeakSource)> = judged_points(s, &ring, &load)
         .into_iter()
         .map(|(point, source)| (load_sharing::splits(s, &load, point), source))
         .collect();
